@@ -1,0 +1,87 @@
+"""Eq. 4.46-4.49: the tuned model's transfer functions, recomputed.
+
+Each printed transfer function is compared with the channel it is labelled
+as, computed from Appendix B (the tuned model the controller was designed
+on).  To say where a mismatch comes from, every printed numerator is also
+matched against every channel of the §4.2 model for the damping value its
+denominator implies.
+
+Writes results/eq_4_46_transfer_functions.json and .md.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from qcar import consistency, frf, models, paths, results, thesis
+
+NAME = "eq_4_46_transfer_functions"
+LABELS = {"road_displacement": models.ROAD, "actuator_force": models.FORCE,
+          "body_acceleration": models.ACCELERATION, "suspension_deflection": models.DEFLECTION}
+
+
+def rel_mismatch(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest coefficient difference relative to the largest printed coefficient."""
+    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
+
+
+def main() -> None:
+    tuned = models.QuarterCarParams.tuned()
+    den_printed = np.array(thesis.value("transfer_functions.denominator"), dtype=float)
+    c_implied = consistency.damping_from_denominator(den_printed, tuned)["from_s3"]
+    app_b = models.appendix_b()
+    # Same D convention as the appendix (D = 0) so that like is compared with like.
+    implied = models.physical_model(tuned.replace(c=c_implied))
+    implied = implied.__class__(implied.A, implied.B, implied.C, 0 * implied.D,
+                                inputs=implied.input_labels, outputs=implied.output_labels)
+
+    values: dict = {"appendix_b_denominator": None, "c_implied_by_denominator": c_implied, "tf": {}}
+    rows = []
+    for key in ("TF11", "TF21", "TF12", "TF22"):
+        entry = thesis.value(f"transfer_functions.{key}")
+        out, inp = LABELS[entry["output"]], LABELS[entry["input"]]
+        num_b, den_b = frf.tf_coefficients(app_b, out, inp)
+        values["appendix_b_denominator"] = den_b
+        printed = frf.pad(entry["numerator"], len(den_b))
+        # Which channel of the c-implied model does the printed numerator belong to?
+        matches = []
+        for o in (models.ACCELERATION, models.DEFLECTION):
+            for i in (models.ROAD, models.FORCE):
+                n, _ = frf.tf_coefficients(implied, o, i)
+                matches.append((rel_mismatch(n, printed), o, i))
+        best = min(matches)
+        n_best, _ = frf.tf_coefficients(implied, best[1], best[2])
+        power = len(printed) - 1 - np.arange(len(printed))
+        off = [f"s^{k}: printed {p:g}, model {q:.6g}" for k, p, q in zip(power, printed, n_best)
+               if abs(p - q) > 1e-9 * max(np.max(np.abs(printed)), 1e-300)]
+        # Strictly proper remainder of a channel with feed-through is what a D = 0 model prints.
+        note = (f"labelled {inp} → {out}; Appendix B gives numerator {np.round(num_b, 6).tolist()}; "
+                f"closest channel with c = {c_implied:.3g}: {best[2]} → {best[1]} (max coefficient mismatch {best[0]:.2g}"
+                + (f"; differs at {'; '.join(off)})" if off else ", all coefficients equal)"))
+        values["tf"][key] = {
+            "numerator_appendix_b": {"value": num_b, "note": note},
+            "printed_numerator_padded": printed,
+            "best_channel": {"output": best[1], "input": best[2], "mismatch": best[0]},
+            "labelled_channel_mismatch_vs_appendix_b": rel_mismatch(num_b, printed),
+        }
+        rows.append([key, f"{inp} → {out}", str(entry["numerator"]), str(np.round(num_b, 4).tolist()),
+                     f"{best[2]} → {best[1]}", f"{best[0]:.2g}"])
+    values["appendix_b_denominator"] = {
+        "value": values["appendix_b_denominator"],
+        "note": f"det(sI - A) of Appendix B (c = 27); the printed denominator implies c = {c_implied:.6g} N s/m",
+    }
+    results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
+    text = (
+        "# Eq. 4.46–4.49 against the tuned model\n\n"
+        f"Printed denominator {den_printed.tolist()}; Appendix B: "
+        f"{np.round(values['appendix_b_denominator']['value'], 6).tolist()}; the printed one implies c = {c_implied:.6g} N s/m.\n\n"
+        + results.markdown_table(["eq.", "labelled channel", "printed numerator", "Appendix B numerator",
+                                  f"best-matching channel (c = {c_implied:.3g})", "mismatch"], rows)
+        + "\n"
+    )
+    results.write_text(paths.result(NAME, ".md"), text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()

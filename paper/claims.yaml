@@ -1,0 +1,544 @@
+# The claims ledger.
+#
+# One entry per quantitative (or checkable) statement of the thesis.  Fields:
+#   id, source, statement (our words), unit, kind (scalar | vector | polynomial
+#   | boolean | interval | hardware)
+#   thesis_ref:    key path into src/qcar/data/thesis.yaml (the transcription), or
+#   thesis_result: key path into the stage's result, for values the thesis
+#                  defines by a formula or a table that the stage evaluates
+#   stage, result: the DVC stage and the key path into results/<stage>.json
+#   tolerance:     {rel: r} and/or {abs: a}; an element is within tolerance when
+#                  |reproduced - thesis| <= a + r |thesis|
+#   tolerance_reason: why that tolerance
+#   planned_in:    for claims no stage checks yet (verdict not_attempted)
+#   note:          optional context; the stage adds the computed explanation
+# No verdicts here: analysis/claims.py computes them into results/claims.json.
+
+claims:
+
+  # ---------------------------------------------------------------- §5.2 H∞ norms
+  - id: hinf.mathematical.open_loop
+    source: "§5.2.1, Appendix A"
+    statement: "The mathematical model's road-to-body-acceleration H∞ norm is 11181."
+    unit: "(m/s²)/m"
+    kind: scalar
+    thesis_ref: hinf_norms.mathematical.open_loop
+    stage: tab_5_hinf_norms
+    result: mathematical.open_loop
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "matrices printed to 4 significant digits (half-unit rounding <= 5e-4 relative); 1e-3 allows a sensitivity of 2 of the peak to them"
+
+  - id: hinf.mathematical.closed_loop
+    source: "§5.2.1, Appendix A"
+    statement: "With the Appendix A controller the road-to-acceleration H∞ norm drops to 2924."
+    unit: "(m/s²)/m"
+    kind: scalar
+    thesis_ref: hinf_norms.mathematical.closed_loop
+    stage: tab_5_hinf_norms
+    result: mathematical.closed_loop_hinf
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "as for the open-loop norm: printed matrices to 4 significant digits"
+
+  - id: hinf.mathematical.closed_loop_peak_gain
+    source: "§5.2.1, Appendix A"
+    statement: "The printed closed loop's frequency-response peak (L∞ norm, what the thesis may have computed) is 2924."
+    unit: "(m/s²)/m"
+    kind: scalar
+    thesis_ref: hinf_norms.mathematical.closed_loop
+    stage: tab_5_hinf_norms
+    result: mathematical.closed_loop_peak_gain
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "printed matrices to 4 significant digits"
+
+  - id: hinf.mathematical.closed_loop_stable
+    source: "§5.2.1, Appendix A"
+    statement: "The Appendix A controller stabilises the mathematical model (u = K y, as hinfsyn/lft)."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.closed_loops_stable
+    stage: tab_5_hinf_norms
+    result: mathematical.closed_loop_stable
+
+  - id: hinf.tuned.open_loop
+    source: "§5.2.2, Appendix B"
+    statement: "The tuned model's road-to-body-acceleration H∞ norm is 18.7455."
+    unit: "(m/s²)/m"
+    kind: scalar
+    thesis_ref: hinf_norms.tuned.open_loop
+    stage: tab_5_hinf_norms
+    result: tuned.open_loop
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "Appendix B entries are exact short decimals (e.g. 1.35 = 27/20); 1e-3 covers the printed 6 digits and any rounding"
+
+  - id: hinf.tuned.closed_loop
+    source: "§5.2.2, Appendix B"
+    statement: "With the Appendix B controller the road-to-acceleration H∞ norm drops to 8.4951."
+    unit: "(m/s²)/m"
+    kind: scalar
+    thesis_ref: hinf_norms.tuned.closed_loop
+    stage: tab_5_hinf_norms
+    result: tuned.closed_loop_hinf
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "controller printed to 4 significant digits"
+
+  - id: hinf.tuned.closed_loop_peak_gain
+    source: "§5.2.2, Appendix B"
+    statement: "The printed tuned closed loop's frequency-response peak (L∞ norm) is 8.4951."
+    unit: "(m/s²)/m"
+    kind: scalar
+    thesis_ref: hinf_norms.tuned.closed_loop
+    stage: tab_5_hinf_norms
+    result: tuned.closed_loop_peak_gain
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "controller printed to 4 significant digits"
+
+  - id: hinf.tuned.closed_loop_stable
+    source: "§5.2.2, Appendix B"
+    statement: "The Appendix B controller stabilises the tuned model (u = K y)."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.closed_loops_stable
+    stage: tab_5_hinf_norms
+    result: tuned.closed_loop_stable
+
+  - id: hinf.n4s4.open_loop
+    source: "§5.2.3, Appendix C"
+    statement: "The N4S4 model's road-to-acceleration H∞ norm is 38.9257."
+    unit: "(accelerometer units)/(road units)"
+    kind: scalar
+    thesis_ref: hinf_norms.n4s4.open_loop
+    stage: tab_5_hinf_norms
+    result: n4s4.open_loop
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "matrices printed to 4 significant digits"
+
+  - id: hinf.n4s4.closed_loop
+    source: "§5.2.3, Appendix C"
+    statement: "With the Appendix C controller the N4S4 road-to-acceleration H∞ norm drops to 18.6001 (evaluated on the unfiltered model, the output the open-loop 38.9257 refers to)."
+    unit: "(accelerometer units)/(road units)"
+    kind: scalar
+    thesis_ref: hinf_norms.n4s4.closed_loop
+    stage: tab_5_hinf_norms
+    result: n4s4.closed_loop_hinf
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "controller printed to 4 decimals (6-7 significant digits)"
+
+  - id: hinf.n4s4.closed_loop_stable
+    source: "§5.2.3, Appendix C"
+    statement: "The Appendix C controller stabilises the N4S4 model (u = K y)."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.closed_loops_stable
+    stage: tab_5_hinf_norms
+    result: n4s4.closed_loop_stable
+
+  - id: n4s4.pole_region
+    source: "§5.2.3"
+    statement: "All closed-loop poles of the N4S4 design lie in Re λ < -2, |λ| < 150."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.n4s4_poles_in_region
+    stage: tab_5_hinf_norms
+    result: n4s4.closed_loop_design_plant.in_region
+
+  - id: n4s4.closed_loop_order
+    source: "§6.2"
+    statement: "The N4S4 closed loop (filtered plant with its controller) is of twelfth order."
+    unit: "states"
+    kind: scalar
+    thesis_ref: n4s4_design.closed_loop_order
+    stage: tab_5_hinf_norms
+    result: n4s4.closed_loop_design_plant.order
+    tolerance: {abs: 0}
+    tolerance_reason: "an integer"
+
+  - id: n4s4.controller_order
+    source: "§6.2"
+    statement: "The N4S4 controller is of sixth order."
+    unit: "states"
+    kind: scalar
+    thesis_ref: n4s4_design.controller_order
+    stage: tab_5_hinf_norms
+    result: n4s4.controller_order
+    tolerance: {abs: 0}
+    tolerance_reason: "an integer"
+
+  - id: n4s4.filtered_plant_order
+    source: "§6.1"
+    statement: "Adding the second-order filter makes the N4S4 plant sixth order."
+    unit: "states"
+    kind: scalar
+    thesis_ref: n4s4_design.filtered_plant_order
+    stage: tab_5_hinf_norms
+    result: n4s4.design_plant_order
+    tolerance: {abs: 0}
+    tolerance_reason: "an integer"
+
+  - id: hinf.real_system.open_loop
+    source: "§5.3"
+    statement: "On the real rig the open-loop H∞ norm of the acceleration performance output is 0.72."
+    unit: "as measured on the rig"
+    kind: hardware
+    thesis_ref: hinf_norms.real_system.open_loop
+    planned_in: "issue 4 (MuJoCo surrogate) and issue 6 (hardware adapter)"
+
+  - id: hinf.real_system.closed_loop
+    source: "§5.3"
+    statement: "On the real rig the N4S4 controller reduces that norm to 0.33."
+    unit: "as measured on the rig"
+    kind: hardware
+    thesis_ref: hinf_norms.real_system.closed_loop
+    planned_in: "issue 4 (MuJoCo surrogate) and issue 6 (hardware adapter)"
+
+  # ---------------------------------------------------------------- §5.2.3 filter
+  - id: filter.band
+    source: "§5.2.3, Appendix C"
+    statement: "The performance filter is a band-pass for 4-8 Hz (half-power band of the filter reconstructed from Appendix C)."
+    unit: "Hz"
+    kind: vector
+    thesis_ref: n4s4_design.filter_band_Hz
+    stage: app_c_filter
+    result: half_power_band_Hz
+    tolerance: {abs: 0.5}
+    tolerance_reason: "the band is stated to the nearest hertz"
+
+  - id: filter.order
+    source: "§5.2.3, §6.1"
+    statement: "The filter is second order."
+    unit: "states"
+    kind: scalar
+    thesis_ref: n4s4_design.filter_order
+    stage: app_c_filter
+    result: order
+    tolerance: {abs: 0}
+    tolerance_reason: "an integer"
+
+  # ---------------------------------------------------------------- models: Appendix B vs §4.3.2
+  - id: appendix_b.A_from_parameters
+    source: "Appendix B vs §4.3.2 and eq. 4.24"
+    statement: "Appendix B's A is eq. 4.24 with the tuned parameters of §4.3.2."
+    unit: "SI (1/s², 1/s)"
+    kind: vector
+    thesis_ref: appendix_b.plant.A
+    stage: app_ab_model_consistency
+    result: appendix_b_vs_params.A
+    tolerance: {abs: 5.0e-5}
+    tolerance_reason: "Appendix B prints four decimals"
+
+  - id: appendix_b.B_from_parameters
+    source: "Appendix B vs §4.3.2 and eq. 4.24"
+    statement: "Appendix B's B is eq. 4.24 with the tuned parameters of §4.3.2."
+    unit: "SI"
+    kind: vector
+    thesis_ref: appendix_b.plant.B
+    stage: app_ab_model_consistency
+    result: appendix_b_vs_params.B
+    tolerance: {abs: 5.0e-5}
+    tolerance_reason: "Appendix B prints four decimals"
+
+  - id: appendix_b.C_from_parameters
+    source: "Appendix B vs §4.3.2 and eq. 4.38-4.39"
+    statement: "Appendix B's C is eq. 4.38-4.39 with the tuned parameters of §4.3.2."
+    unit: "SI"
+    kind: vector
+    thesis_ref: appendix_b.plant.C
+    stage: app_ab_model_consistency
+    result: appendix_b_vs_params.C
+    tolerance: {abs: 5.0e-5}
+    tolerance_reason: "Appendix B prints four decimals"
+
+  - id: appendix_b.D_from_parameters
+    source: "Appendix B vs eq. 4.25 and Newton's law"
+    statement: "Appendix B's D equals the physical feed-through of the active model (F/m_s reaches the accelerometer)."
+    unit: "SI"
+    kind: vector
+    thesis_ref: appendix_b.plant.D
+    stage: app_ab_model_consistency
+    result: appendix_b_vs_params.D
+    tolerance: {abs: 5.0e-5}
+    tolerance_reason: "Appendix B prints four decimals"
+
+  - id: damping.appendix_b
+    source: "§4.3.2 vs Appendix B"
+    statement: "The tuned damping constant is c = 20 N s/m (as implied by Appendix B's matrices)."
+    unit: "N s/m"
+    kind: scalar
+    thesis_ref: tuned_parameters.c_N_s_m
+    stage: app_ab_model_consistency
+    result: damping.appendix_b
+    tolerance: {abs: 0.5}
+    tolerance_reason: "c is stated as an integer"
+
+  - id: damping.eq_4_46
+    source: "§4.3.2 vs eq. 4.46-4.49"
+    statement: "The tuned damping constant is c = 20 N s/m (as implied by the denominator of eq. 4.46-4.49)."
+    unit: "N s/m"
+    kind: scalar
+    thesis_ref: tuned_parameters.c_N_s_m
+    stage: app_ab_model_consistency
+    result: damping.eq_4_46_s3
+    tolerance: {abs: 0.5}
+    tolerance_reason: "c is stated as an integer"
+
+  # ---------------------------------------------------------------- models: Appendix A, C internal
+  - id: appendix_a.Bu_consistent
+    source: "Appendix A vs eq. 4.24"
+    statement: "Appendix A's B_u is [0, 0, 1/m_s, -1/m_u] for the masses its A implies."
+    unit: "1/kg"
+    kind: vector
+    thesis_ref: appendix_a.plant.Bu
+    stage: app_ab_model_consistency
+    result: appendix_a.Bu_implied
+    tolerance: {abs: 0.5}
+    tolerance_reason: "B_u is printed without decimals ('1', '-0')"
+
+  - id: appendix_a.C1_consistent
+    source: "Appendix A vs eq. 4.38"
+    statement: "Appendix A's C_1 is the body-acceleration row of its A (eq. 4.38)."
+    unit: "SI"
+    kind: vector
+    thesis_ref: appendix_a.plant.C1
+    stage: app_ab_model_consistency
+    result: appendix_a.C1_from_A
+    tolerance: {abs: 0.5}
+    tolerance_reason: "C_1 is printed as integers"
+
+  - id: appendix_a.Bw_consistent
+    source: "Appendix A vs eq. 4.24"
+    statement: "Appendix A's B_w equals k_t/m_u as implied by its A."
+    unit: "1/s²"
+    kind: vector
+    thesis_ref: appendix_a.plant.Bw
+    stage: app_ab_model_consistency
+    result: appendix_a.Bw_from_A
+    tolerance: {abs: 0.1}
+    tolerance_reason: "A is printed to one decimal (333.3, 2333.3): the difference carries ±0.1"
+
+  - id: appendix_c.filtered_contains_n4s4
+    source: "Appendix C"
+    statement: "The filtered plant's first four states are the N4S4 model unchanged."
+    unit: "1/s"
+    kind: vector
+    thesis_ref: appendix_c.n4s4.A
+    stage: app_ab_model_consistency
+    result: appendix_c.n4s4_block_of_filtered
+    tolerance: {abs: 0}
+    tolerance_reason: "the same printed numbers"
+
+  # ---------------------------------------------------------------- Chapter 2 formulas
+  - id: eq_2_27.first_natural_frequency
+    source: "§2.1.4, eq. 2.27"
+    statement: "Eq. 2.27 gives the first natural frequency of the quarter car (tuned parameters)."
+    unit: "rad/s"
+    kind: scalar
+    thesis_result: natural_frequencies.eq_2_27_as_printed
+    stage: app_ab_model_consistency
+    result: natural_frequencies.eigen_wn1_rad_s
+    tolerance: {rel: 1.0e-9}
+    tolerance_reason: "a closed-form formula and an eigenvalue solver agree to round-off"
+
+  - id: eq_2_28.second_natural_frequency
+    source: "§2.1.4, eq. 2.28"
+    statement: "Eq. 2.28 gives the second natural frequency of the quarter car (tuned parameters)."
+    unit: "rad/s"
+    kind: scalar
+    thesis_result: natural_frequencies.eq_2_28_as_printed
+    stage: app_ab_model_consistency
+    result: natural_frequencies.eigen_wn2_rad_s
+    tolerance: {rel: 1.0e-9}
+    tolerance_reason: "a closed-form formula and an eigenvalue solver agree to round-off"
+
+  - id: damping_ratio.tuned_model
+    source: "§4.3.1"
+    statement: "The response to a road step is underdamped with damping ratio much closer to 1 than to 0 (here: the tuned model's dominant mode has 0.5 < ζ < 1)."
+    unit: "-"
+    kind: interval
+    thesis_ref: statements.step_response_damping_ratio
+    stage: app_ab_model_consistency
+    result: damping_ratios.appendix_b_slowest_mode_zeta
+
+  - id: damping_ratio.measured_step
+    source: "§4.3.1, Fig. 4.5"
+    statement: "The measured road-step response of the rig is underdamped with ζ much closer to 1."
+    unit: "-"
+    kind: hardware
+    thesis_ref: statements.step_response_damping_ratio
+    planned_in: "issue 5 (read off a simulated step) and issue 6 (hardware)"
+
+  # ---------------------------------------------------------------- eq. 4.46-4.49
+  - id: eq_4_46.denominator
+    source: "eq. 4.46-4.49 vs Appendix B"
+    statement: "The common denominator of eq. 4.46-4.49 is the tuned model's characteristic polynomial."
+    unit: "SI"
+    kind: polynomial
+    thesis_ref: transfer_functions.denominator.value
+    stage: eq_4_46_transfer_functions
+    result: appendix_b_denominator
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "the coefficients are short exact decimals; 1e-3 allows a rounded last digit"
+
+  - id: eq_4_46.TF11
+    source: "eq. 4.46 vs Appendix B"
+    statement: "Eq. 4.46 is the tuned model's road → suspension deflection numerator."
+    unit: "SI"
+    kind: polynomial
+    thesis_ref: transfer_functions.TF11.numerator
+    stage: eq_4_46_transfer_functions
+    result: tf.TF11.numerator_appendix_b
+    tolerance: {rel: 1.0e-3, abs: 1.0e-9}
+    tolerance_reason: "short exact decimals; abs for the structural zeros"
+
+  - id: eq_4_47.TF21
+    source: "eq. 4.47 vs Appendix B"
+    statement: "Eq. 4.47 is the tuned model's force → suspension deflection numerator."
+    unit: "SI"
+    kind: polynomial
+    thesis_ref: transfer_functions.TF21.numerator
+    stage: eq_4_46_transfer_functions
+    result: tf.TF21.numerator_appendix_b
+    tolerance: {rel: 1.0e-3, abs: 1.0e-9}
+    tolerance_reason: "short exact decimals; abs for the structural zeros"
+
+  - id: eq_4_48.TF12
+    source: "eq. 4.48 vs Appendix B"
+    statement: "Eq. 4.48 is the tuned model's road → body acceleration numerator."
+    unit: "SI"
+    kind: polynomial
+    thesis_ref: transfer_functions.TF12.numerator
+    stage: eq_4_46_transfer_functions
+    result: tf.TF12.numerator_appendix_b
+    tolerance: {rel: 1.0e-3, abs: 1.0e-9}
+    tolerance_reason: "short exact decimals; abs for the structural zeros"
+
+  - id: eq_4_49.TF22
+    source: "eq. 4.49 vs Appendix B"
+    statement: "Eq. 4.49 is the tuned model's force → body acceleration numerator (strictly proper part, D = 0 as in Appendix B)."
+    unit: "SI"
+    kind: polynomial
+    thesis_ref: transfer_functions.TF22.numerator
+    stage: eq_4_46_transfer_functions
+    result: tf.TF22.numerator_appendix_b
+    tolerance: {rel: 1.0e-3, abs: 1.0e-9}
+    tolerance_reason: "short exact decimals; abs for the structural zeros"
+
+  # ---------------------------------------------------------------- Table 4.1 / Fig. 4.6
+  - id: table_4_1.count
+    source: "§4.3.2, Table 4.1"
+    statement: "The sine test covers forty-eight frequencies."
+    unit: "frequencies"
+    kind: scalar
+    thesis_ref: sine_test.n_frequencies
+    stage: fig_4_6_sine_test
+    result: measured.n_frequencies
+    tolerance: {abs: 0}
+    tolerance_reason: "an integer"
+
+  - id: table_4_1.measured
+    source: "Table 4.1"
+    statement: "The measured transmissibility ratios ||x_s||/||x_r|| of the sine test."
+    unit: "-"
+    kind: hardware
+    thesis_ref: sine_test.table_4_1.ratio
+    planned_in: "issue 3 (MuJoCo surrogate) and issue 6 (hardware)"
+
+  - id: table_4_1.tuned_fits_better
+    source: "§4.3.2, Fig. 4.6-4.9"
+    statement: "The tuned model fits the sine-test data better than the mathematical model (by normalised fit and by rms log error)."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.tuned_fits_better_than_mathematical
+    stage: fig_4_6_sine_test
+    result: tuned_fits_better_than_mathematical
+
+  - id: table_4_1.tuned_resonance
+    source: "§4.3.2, Table 4.1"
+    statement: "The tuned model's transmissibility peak sits at the measured resonance of Table 4.1."
+    unit: "rad/s"
+    kind: scalar
+    thesis_result: measured.resonance_rad_s
+    stage: fig_4_6_sine_test
+    result: tuned.peak_rad_s
+    tolerance: {abs: 1.0}
+    tolerance_reason: "Table 4.1 samples every 1 rad/s around its resonance"
+
+  # ---------------------------------------------------------------- Table 4.2 (rig data)
+  - id: table_4_2.mathematical.acceleration
+    source: "Table 4.2"
+    statement: "Average absolute error of the mathematical model, body acceleration, against the rig."
+    unit: "m/s²"
+    kind: hardware
+    thesis_ref: table_4_2.mathematical.body_acceleration
+    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+
+  - id: table_4_2.mathematical.deflection
+    source: "Table 4.2"
+    statement: "Average absolute error of the mathematical model, suspension deflection, against the rig."
+    unit: "rig units (not stated)"
+    kind: hardware
+    thesis_ref: table_4_2.mathematical.suspension_deflection
+    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+
+  - id: table_4_2.tuned.acceleration
+    source: "Table 4.2"
+    statement: "Average absolute error of the tuned model, body acceleration, against the rig."
+    unit: "m/s²"
+    kind: hardware
+    thesis_ref: table_4_2.tuned.body_acceleration
+    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+
+  - id: table_4_2.tuned.deflection
+    source: "Table 4.2"
+    statement: "Average absolute error of the tuned model, suspension deflection, against the rig."
+    unit: "rig units (not stated)"
+    kind: hardware
+    thesis_ref: table_4_2.tuned.suspension_deflection
+    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+
+  - id: table_4_2.n4s4.acceleration
+    source: "Table 4.2, §4.4"
+    statement: "Average absolute error of the N4S4 model, body acceleration, against the rig."
+    unit: "m/s²"
+    kind: hardware
+    thesis_ref: table_4_2.n4s4.body_acceleration
+    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+
+  - id: table_4_2.n4s4.deflection
+    source: "Table 4.2, §4.4"
+    statement: "Average absolute error of the N4S4 model, suspension deflection, against the rig."
+    unit: "rig units (not stated)"
+    kind: hardware
+    thesis_ref: table_4_2.n4s4.suspension_deflection
+    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+
+  # ---------------------------------------------------------------- later issues
+  - id: actuator.mathematical_controller_exceeds
+    source: "§5.2.1, Abstract"
+    statement: "The mathematical model's controller demands more than the XTB38 can deliver on the road profiles."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.mathematical_controller_exceeds_actuator_limits
+    planned_in: "issue 4 (closed-loop simulations, Figs. 5.6/5.9)"
+
+  - id: actuator.tuned_controller_within
+    source: "§5.2.2 (contradicted by the Abstract)"
+    statement: "The tuned model's controller stays within the actuator's saturation limits."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.tuned_controller_within_actuator_limits
+    planned_in: "issue 4 (closed-loop simulations, Figs. 5.12/5.15)"
+
+  - id: actuator.n4s4_controller_within
+    source: "§5.2.3, Abstract"
+    statement: "The N4S4 controller stays within the actuator's force limits."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.n4s4_controller_within_actuator_limits
+    planned_in: "issue 4 (closed-loop simulations, Figs. 5.18/5.21)"
+
+  - id: road_profiles.amplitude
+    source: "§5.2, Fig. 5.3"
+    statement: "The two 20-sine road profiles reach 4-5 cm of road displacement."
+    unit: "m"
+    kind: interval
+    thesis_ref: road_profiles.amplitude_m
+    planned_in: "issue 3 (road profiles)"

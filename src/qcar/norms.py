@@ -1,0 +1,322 @@
+"""H∞ norm of LTI systems, with a stability guard and two independent methods.
+
+python-control's ``norm(sys, 'inf')`` and ``linfnorm`` compute the *L∞* norm
+(the peak of the frequency response), which is finite for an unstable system
+without imaginary-axis poles.  The H∞ norm is only that peak for a stable
+system, so :func:`hinf_norm` checks stability first and raises
+:class:`UnstableSystemError` naming the offending poles.  :func:`peak_gain`
+returns the L∞ peak without that check, for reporting what a printed (possibly
+unstable) loop's frequency response shows.
+
+Two methods are implemented so that one can check the other:
+
+* ``"hamiltonian"`` - the Boyd-Balakrishnan / Bruinsma-Steinbuch two-step
+  algorithm: a lower bound from frequency-response evaluations, improved until
+  the Hamiltonian H(γ) at γ = (1 + 2 rtol)·lower bound has no imaginary-axis
+  eigenvalue, which certifies γ as an upper bound.
+* ``"grid"`` - a dense frequency grid seeded at every pole's frequency, each
+  local maximum refined by bounded Brent search.  It uses nothing but
+  frequency-response evaluations.
+
+Discrete-time systems are mapped to continuous time by the bilinear transform
+``s = (z - 1)/(z + 1)``, which maps the unit circle onto the imaginary axis and
+so preserves the norm; the peak frequency is mapped back.
+
+Examples
+--------
+>>> import control as ct
+>>> from qcar.norms import hinf_norm
+>>> r = hinf_norm(ct.tf([100], [1, 2, 100]))       # ζ = 0.1, ω_n = 10
+>>> round(r.value, 6), round(r.peak_frequency_rad_s, 4)
+(5.025189, 9.8995)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+import scipy.linalg
+from scipy.optimize import minimize_scalar
+
+
+class UnstableSystemError(ValueError):
+    """The H∞ norm is infinite: the system has poles outside the stability region."""
+
+    def __init__(self, message: str, poles: np.ndarray):
+        super().__init__(message)
+        self.poles = poles
+
+
+@dataclass(frozen=True)
+class NormResult:
+    """An H∞ (or L∞) norm with the frequency at which it is attained.
+
+    Attributes
+    ----------
+    value : float
+        The norm (largest singular value of the frequency response).
+    peak_frequency_rad_s : float
+        Frequency of the peak [rad/s]; ``math.inf`` when the supremum is
+        approached as ω → ∞ (continuous) and π/dt at Nyquist (discrete).
+    method : str
+        ``"hamiltonian"`` or ``"grid"``.
+    rtol : float
+        Relative accuracy the method guarantees (hamiltonian) or aims for (grid).
+    """
+
+    value: float
+    peak_frequency_rad_s: float
+    method: str
+    rtol: float
+
+    def __float__(self) -> float:
+        return self.value
+
+
+# --------------------------------------------------------------------------
+# helpers
+
+
+def _matrices(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+    ss = ct.ss(sys)
+    A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (ss.A, ss.B, ss.C, ss.D))
+    if A.size == 0:
+        A = np.zeros((0, 0))
+        B = np.zeros((0, D.shape[1]))
+        C = np.zeros((D.shape[0], 0))
+    dt = 0.0 if ss.dt in (None, 0) else (1.0 if ss.dt is True else float(ss.dt))
+    return A, B, C, D, dt
+
+
+def poles(sys) -> np.ndarray:
+    """Eigenvalues of the state matrix."""
+    A = _matrices(sys)[0]
+    return np.linalg.eigvals(A) if A.size else np.zeros(0, dtype=complex)
+
+
+def is_stable(sys, *, margin: float = 0.0) -> bool:
+    """True if every pole satisfies Re λ < -margin (continuous) or |λ| < 1 - margin (discrete)."""
+    p = poles(sys)
+    dt = _matrices(sys)[4]
+    if p.size == 0:
+        return True
+    return bool(np.all(np.abs(p) < 1.0 - margin)) if dt else bool(np.all(p.real < -margin))
+
+
+def check_stable(sys, what: str = "system") -> None:
+    """Raise :class:`UnstableSystemError` listing the poles that are not stable."""
+    if is_stable(sys):
+        return
+    p = poles(sys)
+    dt = _matrices(sys)[4]
+    bad = p[np.abs(p) >= 1.0] if dt else p[p.real >= 0]
+    listed = ", ".join(f"{z.real:.6g}{z.imag:+.6g}j" for z in bad)
+    region = "|z| >= 1" if dt else "Re(s) >= 0"
+    raise UnstableSystemError(
+        f"{what} is not stable, so its H∞ norm is infinite: {bad.size} pole(s) with {region}: {listed}",
+        bad,
+    )
+
+
+def _balance(A: np.ndarray, B: np.ndarray, C: np.ndarray):
+    """Diagonal similarity that balances A; leaves the transfer function unchanged."""
+    if A.size == 0:
+        return A, B, C
+    _, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
+    Ti = 1.0 / scale
+    return (Ti[:, None] * A) * scale[None, :], Ti[:, None] * B, C * scale[None, :]
+
+
+def _to_continuous(A, B, C, D):
+    """Inverse bilinear map of a stable discrete system (no eigenvalue at -1)."""
+    n = A.shape[0]
+    if n == 0:
+        return A, B, C, D
+    Ai = np.linalg.inv(A + np.eye(n))
+    r2 = math.sqrt(2.0)
+    return Ai @ (A - np.eye(n)), r2 * Ai @ B, r2 * C @ Ai, D - C @ Ai @ B
+
+
+def _sigma(A, B, C, D, w: np.ndarray) -> np.ndarray:
+    """Largest singular value of C (jωI - A)^{-1} B + D at each ω (continuous)."""
+    w = np.atleast_1d(np.asarray(w, dtype=float))
+    n = A.shape[0]
+    out = np.empty(w.size)
+    for k, wk in enumerate(w):
+        if np.isinf(wk):
+            G = D
+        elif n:
+            G = C @ np.linalg.solve(1j * wk * np.eye(n) - A, B) + D
+        else:
+            G = D.astype(complex)
+        out[k] = np.linalg.norm(G, 2) if G.size else 0.0
+    return out
+
+
+def frequency_response(sys, w) -> np.ndarray:
+    """Complex frequency response, shape ``(len(w), noutputs, ninputs)``.
+
+    ``w`` in rad/s; for a discrete system evaluated at ``z = exp(j ω dt)``.
+    """
+    A, B, C, D, dt = _matrices(sys)
+    w = np.atleast_1d(np.asarray(w, dtype=float))
+    n = A.shape[0]
+    s = np.exp(1j * w * dt) if dt else 1j * w
+    if n == 0:
+        return np.broadcast_to(D.astype(complex), (w.size,) + D.shape).copy()
+    A, B, C = _balance(A, B, C)
+    M = s[:, None, None] * np.eye(n)[None] - A[None]
+    X = np.linalg.solve(M, np.broadcast_to(B.astype(complex), (w.size,) + B.shape))
+    return C[None] @ X + D[None]
+
+
+# --------------------------------------------------------------------------
+# the two methods on a continuous-time realisation
+
+
+def _imag_axis_poles(A: np.ndarray) -> bool:
+    if A.size == 0:
+        return False
+    lam = np.linalg.eigvals(A)
+    return bool(np.any(np.abs(lam.real) <= 1e-12 * np.maximum(1.0, np.abs(lam))))
+
+
+def _seed_frequencies(A: np.ndarray) -> np.ndarray:
+    lam = np.linalg.eigvals(A) if A.size else np.zeros(0)
+    mags = np.abs(lam)
+    return np.unique(np.concatenate([[0.0], mags[mags > 0], np.abs(lam.imag)[np.abs(lam.imag) > 0]]))
+
+
+def _hamiltonian(A, B, C, D, rtol: float, max_iter: int = 200) -> tuple[float, float]:
+    n = A.shape[0]
+    m, p = B.shape[1], C.shape[0]
+    cand = np.concatenate([_seed_frequencies(A), [np.inf]])
+    sig = _sigma(A, B, C, D, cand)
+    k = int(np.argmax(sig))
+    lb, w_peak = float(sig[k]), float(cand[k])
+    if n == 0 or lb == 0.0:
+        return lb, w_peak
+    for _ in range(max_iter):
+        g = (1.0 + 2.0 * rtol) * lb
+        R = D.T @ D - g * g * np.eye(m)
+        S = D @ D.T - g * g * np.eye(p)
+        Ri = np.linalg.inv(R)
+        Si = np.linalg.inv(S)
+        H = np.block([
+            [A - B @ Ri @ D.T @ C, -g * B @ Ri @ B.T],
+            [g * C.T @ Si @ C, -A.T + C.T @ D @ Ri @ B.T],
+        ])
+        lam = np.linalg.eigvals(H)
+        scale = max(1.0, float(np.max(np.abs(lam))))
+        on_axis = np.abs(lam.real) <= 1e-8 * scale
+        wi = np.sort(np.unique(np.round(np.abs(lam[on_axis].imag), 14)))
+        if wi.size == 0:
+            return lb, w_peak
+        if wi.size == 1:
+            mids = wi
+        else:
+            mids = np.concatenate([(wi[:-1] + wi[1:]) / 2.0, wi])
+        s = _sigma(A, B, C, D, mids)
+        k = int(np.argmax(s))
+        if s[k] <= lb * (1.0 + 1e-15):
+            # No progress: the crossings are numerical artefacts around the peak.
+            return lb, w_peak
+        lb, w_peak = float(s[k]), float(mids[k])
+    raise RuntimeError("Hamiltonian H∞ iteration did not converge within max_iter iterations")
+
+
+def _grid(A, B, C, D, rtol: float, n_grid: int = 4000) -> tuple[float, float]:
+    lam = np.linalg.eigvals(A) if A.size else np.zeros(0, dtype=complex)
+    mags = np.abs(lam[np.abs(lam) > 0])
+    lo = (mags.min() if mags.size else 1.0) * 1e-4
+    hi = (mags.max() if mags.size else 1.0) * 1e4
+    grid = [np.geomspace(lo, hi, n_grid), [0.0]]
+    # Lightly damped poles have peaks of width ~|Re λ|; sample across each one.
+    for z in lam:
+        if abs(z.imag) > 0:
+            grid.append(np.abs(z.imag) + abs(z.real) * np.linspace(-4, 4, 33))
+    w = np.unique(np.concatenate(grid))
+    w = w[w >= 0]
+    s = _sigma(A, B, C, D, w)
+    best_val, best_w = float(s.max()), float(w[int(np.argmax(s))])
+    # Refine every local maximum within a factor 2 of the best one.
+    idx = [i for i in range(len(w)) if s[i] >= best_val / 2
+           and (i == 0 or s[i] >= s[i - 1]) and (i == len(w) - 1 or s[i] >= s[i + 1])]
+    for i in idx:
+        a = w[max(i - 1, 0)]
+        b = w[min(i + 1, len(w) - 1)]
+        if b <= a:
+            continue
+        res = minimize_scalar(lambda x: -_sigma(A, B, C, D, [x])[0], bounds=(a, b), method="bounded",
+                              options={"xatol": max(1e-14, rtol * 1e-3 * max(b, 1e-300)), "maxiter": 500})
+        if -res.fun > best_val:
+            best_val, best_w = float(-res.fun), float(res.x)
+    d_inf = float(np.linalg.norm(D, 2)) if D.size else 0.0
+    if d_inf > best_val:
+        best_val, best_w = d_inf, math.inf
+    return best_val, best_w
+
+
+def _compute(sys, method: str, rtol: float, *, require_stable: bool, what: str) -> NormResult:
+    if method not in ("hamiltonian", "grid"):
+        raise ValueError(f"method: expected 'hamiltonian' or 'grid', got {method!r}")
+    if not (0 < rtol < 1e-2):
+        raise ValueError(f"rtol: expected a relative tolerance in (0, 1e-2), got {rtol!r}")
+    A, B, C, D, dt = _matrices(sys)
+    if require_stable:
+        check_stable(sys, what)
+    if dt:
+        if A.size and np.any(np.abs(np.linalg.eigvals(A) + 1.0) < 1e-12):
+            raise UnstableSystemError(f"{what} has a pole at z = -1 (on the unit circle)", np.array([-1.0]))
+        if A.size and np.any(np.abs(np.abs(np.linalg.eigvals(A)) - 1.0) < 1e-12):
+            raise UnstableSystemError(f"{what} has poles on the unit circle: its L∞ norm is infinite",
+                                      np.linalg.eigvals(A))
+        A, B, C, D = _to_continuous(A, B, C, D)
+    elif _imag_axis_poles(A):
+        raise UnstableSystemError(f"{what} has poles on the imaginary axis: its L∞ norm is infinite",
+                                  np.linalg.eigvals(A))
+    A, B, C = _balance(A, B, C)
+    value, w = (_hamiltonian if method == "hamiltonian" else _grid)(A, B, C, D, rtol)
+    if dt:
+        w = 2.0 * math.atan(w) / dt if math.isfinite(w) else math.pi / dt
+    return NormResult(value=value, peak_frequency_rad_s=w, method=method, rtol=rtol)
+
+
+def hinf_norm(sys, *, method: str = "hamiltonian", rtol: float = 1e-10, what: str = "system") -> NormResult:
+    """H∞ norm of a stable LTI system and the frequency of its peak.
+
+    Parameters
+    ----------
+    sys : LTI
+        Any python-control LTI system (state space or transfer function),
+        continuous or discrete time.
+    method : {"hamiltonian", "grid"}
+        Algorithm; see the module docstring.  Both agree to better than 1e-6.
+    rtol : float
+        Relative accuracy.
+    what : str
+        Name used in error messages.
+
+    Returns
+    -------
+    NormResult
+
+    Raises
+    ------
+    UnstableSystemError
+        If a pole is outside the open left half-plane (unit disc); the message
+        lists the poles.
+    """
+    return _compute(sys, method, rtol, require_stable=True, what=what)
+
+
+def peak_gain(sys, *, method: str = "hamiltonian", rtol: float = 1e-10, what: str = "system") -> NormResult:
+    """L∞ norm (peak of σ_max over frequency) without requiring stability.
+
+    Equals :func:`hinf_norm` for stable systems.  For an unstable system it is
+    what a frequency-response plot shows, not a bound on any signal.
+    """
+    return _compute(sys, method, rtol, require_stable=False, what=what)
