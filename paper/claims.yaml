@@ -58,6 +58,7 @@ claims:
     thesis_ref: statements.closed_loops_stable
     stage: tab_5_hinf_norms
     result: mathematical.closed_loop_stable
+    note: "whether a controller within the printed rounding of Appendix matrices stabilises the loop is examined by issue 4"
 
   - id: hinf.tuned.open_loop
     source: "§5.2.2, Appendix B"
@@ -100,6 +101,7 @@ claims:
     thesis_ref: statements.closed_loops_stable
     stage: tab_5_hinf_norms
     result: tuned.closed_loop_stable
+    note: "whether a controller within the printed rounding of Appendix matrices stabilises the loop is examined by issue 4"
 
   - id: hinf.n4s4.open_loop
     source: "§5.2.3, Appendix C"

@@ -13,7 +13,12 @@ Two methods are implemented so that one can check the other:
 * ``"hamiltonian"`` - the Boyd-Balakrishnan / Bruinsma-Steinbuch two-step
   algorithm: a lower bound from frequency-response evaluations, improved until
   the Hamiltonian H(γ) at γ = (1 + 2 rtol)·lower bound has no imaginary-axis
-  eigenvalue, which certifies γ as an upper bound.
+  eigenvalue, which would certify γ as an upper bound in exact arithmetic.
+  In floating point, crossings closer together than the eigenvalue accuracy
+  (repeated or nearly repeated poles) can escape the test, so the result is
+  polished by a local search and, in :mod:`qcar.verify`, always checked
+  against the grid method (agreement 1e-6 relative is what is guaranteed;
+  on random systems the two agree to ~1e-7 in the worst cases seen).
 * ``"grid"`` - a dense frequency grid seeded at every pole's frequency, each
   local maximum refined by bounded Brent search.  It uses nothing but
   frequency-response evaluations.
@@ -39,7 +44,6 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 import scipy.linalg
-from scipy.optimize import minimize_scalar
 
 
 class UnstableSystemError(ValueError):
@@ -190,6 +194,9 @@ def _seed_frequencies(A: np.ndarray) -> np.ndarray:
     return np.unique(np.concatenate([[0.0], mags[mags > 0], np.abs(lam.imag)[np.abs(lam.imag) > 0]]))
 
 
+AXIS_TOL = 1e-5
+
+
 def _hamiltonian(A, B, C, D, rtol: float, max_iter: int = 200) -> tuple[float, float]:
     n = A.shape[0]
     m, p = B.shape[1], C.shape[0]
@@ -210,10 +217,17 @@ def _hamiltonian(A, B, C, D, rtol: float, max_iter: int = 200) -> tuple[float, f
             [g * C.T @ Si @ C, -A.T + C.T @ D @ Ri @ B.T],
         ])
         lam = np.linalg.eigvals(H)
-        scale = max(1.0, float(np.max(np.abs(lam))))
-        on_axis = np.abs(lam.real) <= 1e-8 * scale
+        # Repeated plant poles make H's eigenvalues ill-conditioned (errors ~ sqrt(eps)),
+        # so the test is generous: a false candidate only costs an evaluation below.
+        on_axis = np.abs(lam.real) <= AXIS_TOL * np.maximum(1.0, np.abs(lam))
         wi = np.sort(np.unique(np.round(np.abs(lam[on_axis].imag), 14)))
         if wi.size == 0:
+            # Polish: crossings closer than the eigenvalue accuracy can hide a
+            # sliver of peak above lb; a local search around the peak finds it.
+            if math.isfinite(w_peak):
+                val, wk = _zoom(A, B, C, D, w_peak * (1 - 1e-3), w_peak * (1 + 1e-3) + 1e-12, rtol)
+                if val > lb:
+                    return val, wk
             return lb, w_peak
         if wi.size == 1:
             mids = wi
@@ -222,10 +236,35 @@ def _hamiltonian(A, B, C, D, rtol: float, max_iter: int = 200) -> tuple[float, f
         s = _sigma(A, B, C, D, mids)
         k = int(np.argmax(s))
         if s[k] <= lb * (1.0 + 1e-15):
-            # No progress: the crossings are numerical artefacts around the peak.
-            return lb, w_peak
+            # No progress at the midpoints: polish around each crossing, which
+            # settles near-axis eigenvalues that are artefacts of round-off.
+            polished = [_zoom(A, B, C, D, x * (1 - 1e-3), x * (1 + 1e-3) + 1e-12, rtol) for x in wi]
+            val, wk = max(polished)
+            if val <= lb * (1.0 + rtol):
+                return lb, w_peak
+            lb, w_peak = val, wk
+            continue
         lb, w_peak = float(s[k]), float(mids[k])
     raise RuntimeError("Hamiltonian H∞ iteration did not converge within max_iter iterations")
+
+
+def _zoom(A, B, C, D, a: float, b: float, rtol: float, n: int = 41) -> tuple[float, float]:
+    """Maximise σ_max on [a, b] by repeated sampling and shrinking around the best sample.
+
+    Unlike a unimodal line search this keeps working where two singular values
+    cross inside the bracket (σ_max then has a kink and may have two maxima).
+    """
+    best_val, best_w = -1.0, a
+    for _ in range(200):
+        x = np.linspace(a, b, n)
+        v = _sigma(A, B, C, D, x)
+        k = int(np.argmax(v))
+        if v[k] > best_val:
+            best_val, best_w = float(v[k]), float(x[k])
+        a, b = x[max(k - 1, 0)], x[min(k + 1, n - 1)]
+        if b - a <= rtol * 1e-2 * max(abs(best_w), 1e-12):
+            break
+    return best_val, best_w
 
 
 def _grid(A, B, C, D, rtol: float, n_grid: int = 4000) -> tuple[float, float]:
@@ -246,14 +285,10 @@ def _grid(A, B, C, D, rtol: float, n_grid: int = 4000) -> tuple[float, float]:
     idx = [i for i in range(len(w)) if s[i] >= best_val / 2
            and (i == 0 or s[i] >= s[i - 1]) and (i == len(w) - 1 or s[i] >= s[i + 1])]
     for i in idx:
-        a = w[max(i - 1, 0)]
-        b = w[min(i + 1, len(w) - 1)]
-        if b <= a:
-            continue
-        res = minimize_scalar(lambda x: -_sigma(A, B, C, D, [x])[0], bounds=(a, b), method="bounded",
-                              options={"xatol": max(1e-14, rtol * 1e-3 * max(b, 1e-300)), "maxiter": 500})
-        if -res.fun > best_val:
-            best_val, best_w = float(-res.fun), float(res.x)
+        # Three samples either side: near-duplicate samples must not shrink the bracket.
+        val, wk = _zoom(A, B, C, D, w[max(i - 3, 0)], w[min(i + 3, len(w) - 1)], rtol)
+        if val > best_val:
+            best_val, best_w = val, wk
     d_inf = float(np.linalg.norm(D, 2)) if D.size else 0.0
     if d_inf > best_val:
         best_val, best_w = d_inf, math.inf
