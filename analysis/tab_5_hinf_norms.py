@@ -92,7 +92,7 @@ def main() -> None:
         best = min(mine, key=lambda k: abs(mine[k] - t))
         ol = values[key]["open_loop"]
         ol["note"] = (f"road→acceleration peak at {ol['peak_frequency_rad_s']:.4g} rad/s (two methods agree to "
-                      f"{ol['method_rel_difference']:.1e}); closest of {len(mine)} variants to {t:g}: "
+                      f"≤ {ol['method_rel_difference']:.0e}); closest of {len(mine)} variants to {t:g}: "
                       f"{best} = {mine[best]:.6g}")
 
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})

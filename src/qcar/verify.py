@@ -45,8 +45,9 @@ def checked_norm(sys: ct.StateSpace, *, stable_only: bool, what: str) -> dict:
     rel = abs(a.value - b.value) / max(abs(a.value), 1e-300)
     if rel > METHOD_AGREEMENT_RTOL:
         raise MethodDisagreementError(f"{what}: hamiltonian {a.value!r} vs grid {b.value!r} (rel {rel:.2e})")
+    # Differences below 1e-12 are round-off whose digits vary between machines.
     return {"value": a.value, "peak_frequency_rad_s": a.peak_frequency_rad_s,
-            "grid_value": b.value, "method_rel_difference": rel}
+            "grid_value": b.value, "method_rel_difference": float(f"{max(rel, 1e-12):.1e}")}
 
 
 def pole_list(p: np.ndarray) -> list[list[float]]:
