@@ -1,4 +1,6 @@
-# Every output is `cache: false`: results and figures are small and committed
+# Each stage depends on its script and the whole library (src/qcar, including
+# the transcription data/thesis.yaml), so no library change can leave a stale
+# result.  Every output is `cache: false`: results and figures are small and committed
 # to git, so a reader sees them without running anything, and CI checks that
 # a forced rebuild reproduces them byte for byte.
 stages:
@@ -6,12 +8,7 @@ stages:
     cmd: python analysis/tab_5_hinf_norms.py
     deps:
       - analysis/tab_5_hinf_norms.py
-      - src/qcar/data/thesis.yaml
-      - src/qcar/models.py
-      - src/qcar/plant.py
-      - src/qcar/norms.py
-      - src/qcar/verify.py
-      - src/qcar/results.py
+      - src/qcar
     outs:
       - results/tab_5_hinf_norms.json: {cache: false}
       - results/tab_5_hinf_norms.md: {cache: false}
@@ -20,10 +17,7 @@ stages:
     cmd: python analysis/app_ab_model_consistency.py
     deps:
       - analysis/app_ab_model_consistency.py
-      - src/qcar/data/thesis.yaml
-      - src/qcar/models.py
-      - src/qcar/consistency.py
-      - src/qcar/results.py
+      - src/qcar
     outs:
       - results/app_ab_model_consistency.json: {cache: false}
       - results/app_ab_model_consistency.md: {cache: false}
@@ -32,11 +26,7 @@ stages:
     cmd: python analysis/eq_4_46_transfer_functions.py
     deps:
       - analysis/eq_4_46_transfer_functions.py
-      - src/qcar/data/thesis.yaml
-      - src/qcar/models.py
-      - src/qcar/consistency.py
-      - src/qcar/frf.py
-      - src/qcar/results.py
+      - src/qcar
     outs:
       - results/eq_4_46_transfer_functions.json: {cache: false}
       - results/eq_4_46_transfer_functions.md: {cache: false}
@@ -45,10 +35,7 @@ stages:
     cmd: python analysis/app_c_filter.py
     deps:
       - analysis/app_c_filter.py
-      - src/qcar/data/thesis.yaml
-      - src/qcar/frf.py
-      - src/qcar/verify.py
-      - src/qcar/results.py
+      - src/qcar
     params:
       - app_c_filter
     outs:
@@ -58,11 +45,7 @@ stages:
     cmd: python analysis/fig_4_6_sine_test.py
     deps:
       - analysis/fig_4_6_sine_test.py
-      - src/qcar/data/thesis.yaml
-      - src/qcar/models.py
-      - src/qcar/frf.py
-      - src/qcar/plotting.py
-      - src/qcar/results.py
+      - src/qcar
     params:
       - fig_4_6_sine_test
     outs:
@@ -73,11 +56,7 @@ stages:
     cmd: python analysis/fig_4_7_bode_tuned.py
     deps:
       - analysis/fig_4_7_bode_tuned.py
-      - src/qcar/data/thesis.yaml
-      - src/qcar/models.py
-      - src/qcar/frf.py
-      - src/qcar/plotting.py
-      - src/qcar/results.py
+      - src/qcar
     params:
       - fig_4_7_bode_tuned
     outs:
@@ -89,8 +68,7 @@ stages:
     deps:
       - analysis/claims.py
       - paper/claims.yaml
-      - src/qcar/claims.py
-      - src/qcar/data/thesis.yaml
+      - src/qcar
       - results/tab_5_hinf_norms.json
       - results/app_ab_model_consistency.json
       - results/eq_4_46_transfer_functions.json

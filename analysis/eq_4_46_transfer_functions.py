@@ -32,8 +32,7 @@ def main() -> None:
     app_b = models.appendix_b()
     # Same D convention as the appendix (D = 0) so that like is compared with like.
     implied = models.physical_model(tuned.replace(c=c_implied))
-    implied = implied.__class__(implied.A, implied.B, implied.C, 0 * implied.D,
-                                inputs=implied.input_labels, outputs=implied.output_labels)
+    implied = models.with_outputs(implied, implied.C, np.zeros_like(implied.D), implied.output_labels)
 
     values: dict = {"appendix_b_denominator": None, "c_implied_by_denominator": c_implied, "tf": {}}
     rows = []

@@ -11,6 +11,8 @@ Writes figures/fig_4_6_sine_test.png and results/fig_4_6_sine_test.json.
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
@@ -19,11 +21,11 @@ from qcar import frf, models, paths, plotting, results, thesis
 NAME = "fig_4_6_sine_test"
 
 
-def curves() -> dict[str, tuple[str, callable]]:
+def curves() -> dict[str, tuple[str, Callable[[np.ndarray], np.ndarray]]]:
     """Label and |x_s/x_r|(ω) function for each model."""
     def body(sys):
-        g = sys.__class__(sys.A, sys.B[:, :1], np.array([[1.0, 0, 0, 0]]), 0)
-        return lambda w: np.abs(g(1j * w)).ravel()
+        g = models.body_displacement(sys)
+        return lambda w: np.abs(frf.response(g, w, models.BODY_DISPLACEMENT, models.ROAD))
 
     n4 = models.appendix_c_n4s4()
     return {

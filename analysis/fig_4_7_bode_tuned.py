@@ -33,9 +33,7 @@ def main() -> None:
     values = {}
     for key, (label, sys, color) in variants.items():
         if key == "appendix_b_c27":
-            # Appendix B's outputs are [z; y]; x_s is its first state.
-            sys = sys.__class__(sys.A, sys.B, np.array([[1.0, 0, 0, 0]]), np.zeros((1, 2)),
-                                inputs=sys.input_labels, outputs=[models.BODY_DISPLACEMENT])
+            sys = models.body_displacement(sys)  # Appendix B's outputs are [z; y]
         h = frf.response(sys, w, models.BODY_DISPLACEMENT, models.ROAD)
         mag = np.abs(h)
         peaks = frf.local_maxima(w, mag)

@@ -89,3 +89,13 @@ def test_thesis_models_have_the_published_dimensions():
     assert models.appendix_a().nstates == 4
     assert models.appendix_c_n4s4_filtered().nstates == thesis.value("n4s4_design.filtered_plant_order")
     assert models.appendix_c_controller().nstates == thesis.value("n4s4_design.controller_order")
+
+
+def test_body_displacement_of_appendix_b_equals_builder_with_c_27(tuned):
+    w = np.array([0.5, 1.5, 4.8])
+    a = frf.response(models.body_displacement(models.appendix_b()), w, models.BODY_DISPLACEMENT, models.ROAD)
+    b = frf.response(models.physical_model(tuned.replace(c=27.0), outputs=[models.BODY_DISPLACEMENT]),
+                     w, models.BODY_DISPLACEMENT, models.ROAD)
+    np.testing.assert_allclose(a, b, rtol=1e-9)
+    with pytest.raises(ValueError, match="C must be"):
+        models.with_outputs(models.appendix_b(), [[1.0, 0.0]], [[0.0, 0.0]], ["x"])

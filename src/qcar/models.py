@@ -296,6 +296,26 @@ DESIGNS: dict[str, Design] = {
 }
 
 
+def with_outputs(sys: ct.StateSpace, C: np.ndarray, D: np.ndarray, outputs: Sequence[str]) -> ct.StateSpace:
+    """The same dynamics and inputs with other output rows (e.g. x_s of Appendix B).
+
+    For models with the physical states of eq. 4.24, ``C = [[1, 0, 0, 0]]``
+    reads the body displacement.
+    """
+    C = np.atleast_2d(np.asarray(C, dtype=float))
+    D = np.atleast_2d(np.asarray(D, dtype=float))
+    if C.shape != (len(outputs), sys.nstates) or D.shape != (len(outputs), sys.ninputs):
+        raise ValueError(f"C must be {len(outputs)}x{sys.nstates} and D {len(outputs)}x{sys.ninputs}; "
+                         f"got {C.shape} and {D.shape}")
+    return ct.ss(sys.A, sys.B, C, D, inputs=list(sys.input_labels), outputs=list(outputs),
+                 states=list(sys.state_labels), name=sys.name)
+
+
+def body_displacement(sys: ct.StateSpace) -> ct.StateSpace:
+    """x_s of a model with the physical states [x_s, x_u, v_s, v_u] (eq. 4.24)."""
+    return with_outputs(sys, [[1.0, 0.0, 0.0, 0.0]], np.zeros((1, sys.ninputs)), [BODY_DISPLACEMENT])
+
+
 # --------------------------------------------------------------------------
 # Modal quantities
 
