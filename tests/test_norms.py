@@ -71,7 +71,7 @@ def test_methods_agree_on_random_stable_systems(seed):
     assert b == pytest.approx(a, rel=1e-6)
 
 
-def test_against_slicot_ab13dd(rng):
+def test_against_slicot_ab13dd():
     for key, d in models.DESIGNS.items():
         ol = plant.open_loop(plant.generalized_plant(d.evaluation_plant()))
         ref = float(ct.linfnorm(ol)[0])  # SLICOT AB13DD, an independent implementation

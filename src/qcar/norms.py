@@ -20,8 +20,8 @@ Two methods are implemented so that one can check the other:
   against the grid method (agreement 1e-6 relative is what is guaranteed;
   on random systems the two agree to ~1e-7 in the worst cases seen).
 * ``"grid"`` - a dense frequency grid seeded at every pole's frequency, each
-  local maximum refined by bounded Brent search.  It uses nothing but
-  frequency-response evaluations.
+  local maximum refined by repeated sampling and shrinking (:func:`_zoom`).
+  It uses nothing but frequency-response evaluations.
 
 Discrete-time systems are mapped to continuous time by the bilinear transform
 ``s = (z - 1)/(z + 1)``, which maps the unit circle onto the imaginary axis and
@@ -225,7 +225,7 @@ def _hamiltonian(A, B, C, D, rtol: float, max_iter: int = 200) -> tuple[float, f
             # Polish: crossings closer than the eigenvalue accuracy can hide a
             # sliver of peak above lb; a local search around the peak finds it.
             if math.isfinite(w_peak):
-                val, wk = _zoom(A, B, C, D, w_peak * (1 - 1e-3), w_peak * (1 + 1e-3) + 1e-12, rtol)
+                val, wk = _polish(A, B, C, D, w_peak, rtol)
                 if val > lb:
                     return val, wk
             return lb, w_peak
@@ -238,7 +238,7 @@ def _hamiltonian(A, B, C, D, rtol: float, max_iter: int = 200) -> tuple[float, f
         if s[k] <= lb * (1.0 + 1e-15):
             # No progress at the midpoints: polish around each crossing, which
             # settles near-axis eigenvalues that are artefacts of round-off.
-            polished = [_zoom(A, B, C, D, x * (1 - 1e-3), x * (1 + 1e-3) + 1e-12, rtol) for x in wi]
+            polished = [_polish(A, B, C, D, x, rtol) for x in wi]
             val, wk = max(polished)
             if val <= lb * (1.0 + rtol):
                 return lb, w_peak
@@ -265,6 +265,11 @@ def _zoom(A, B, C, D, a: float, b: float, rtol: float, n: int = 41) -> tuple[flo
         if b - a <= rtol * 1e-2 * max(abs(best_w), 1e-12):
             break
     return best_val, best_w
+
+
+def _polish(A, B, C, D, w0: float, rtol: float) -> tuple[float, float]:
+    """:func:`_zoom` on ±0.1 % around ``w0`` (the offset keeps the bracket open at ω = 0)."""
+    return _zoom(A, B, C, D, w0 * (1 - 1e-3), w0 * (1 + 1e-3) + 1e-12, rtol)
 
 
 def _grid(A, B, C, D, rtol: float, n_grid: int = 4000) -> tuple[float, float]:
