@@ -63,6 +63,72 @@ stages:
       - figures/fig_4_7_bode_tuned.png: {cache: false}
       - results/fig_4_7_bode_tuned.json: {cache: false}
 
+  mjcf_quarter_car:
+    cmd: python analysis/mjcf_quarter_car.py
+    deps:
+      - analysis/mjcf_quarter_car.py
+      - src/qcar
+    params:
+      - rig
+      - mjcf_quarter_car
+    outs:
+      - mjcf/quarter_car.xml: {cache: false}
+      - mjcf/quarter_car_servo_road.xml: {cache: false}
+      - mjcf/scene.xml: {cache: false}
+      - mjcf/scene_servo_road.xml: {cache: false}
+      - results/mjcf_quarter_car.json: {cache: false}
+
+  # The rendering needs a headless OpenGL (EGL or OSMesa); without one the
+  # script keeps the committed picture, which `persist` stops DVC deleting.
+  fig_rig:
+    cmd: python analysis/fig_rig.py
+    deps:
+      - analysis/fig_rig.py
+      - mjcf/quarter_car.xml
+      - mjcf/scene.xml
+    params:
+      - fig_rig
+    outs:
+      - figures/fig_rig.png: {cache: false, persist: true}
+
+  fig_4_6_sine_test_rig:
+    cmd: python analysis/fig_4_6_sine_test_rig.py
+    deps:
+      - analysis/fig_4_6_sine_test_rig.py
+      - src/qcar
+    params:
+      - rig
+      - sensors
+      - fig_4_6_sine_test_rig
+    outs:
+      - figures/fig_4_6_sine_test_rig.png: {cache: false}
+      - results/fig_4_6_sine_test_rig.json: {cache: false}
+
+  fig_4_5_transient_response:
+    cmd: python analysis/fig_4_5_transient_response.py
+    deps:
+      - analysis/fig_4_5_transient_response.py
+      - src/qcar
+      - results/fig_4_6_sine_test_rig.json
+    params:
+      - rig
+      - sensors
+      - fig_4_5_transient_response
+    outs:
+      - figures/fig_4_5_transient_response.png: {cache: false}
+      - results/fig_4_5_transient_response.json: {cache: false}
+
+  fig_5_3_road_profiles:
+    cmd: python analysis/fig_5_3_road_profiles.py
+    deps:
+      - analysis/fig_5_3_road_profiles.py
+      - src/qcar
+    params:
+      - fig_5_3_road_profiles
+    outs:
+      - figures/fig_5_3_road_profiles.png: {cache: false}
+      - results/fig_5_3_road_profiles.json: {cache: false}
+
   claims:
     cmd: python analysis/claims.py
     deps:
@@ -75,6 +141,10 @@ stages:
       - results/app_c_filter.json
       - results/fig_4_6_sine_test.json
       - results/fig_4_7_bode_tuned.json
+      - results/mjcf_quarter_car.json
+      - results/fig_4_6_sine_test_rig.json
+      - results/fig_4_5_transient_response.json
+      - results/fig_5_3_road_profiles.json
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}

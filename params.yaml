@@ -17,3 +17,70 @@ app_c_filter:
   f_min_Hz: 0.01
   f_max_Hz: 100.0
   n_points: 200001
+
+# ---------------------------------------------------------------- the MuJoCo rig (issue 3)
+# Choices of this replication; none of these numbers is in the thesis except
+# where a comment points to the transcription.
+rig:
+  parameters: tuned_section_4_3_2   # m_s, m_u, k_s, k_t, c of §4.3.2 (src/qcar/data/thesis.yaml)
+  force_limit: continuous           # XTB38 continuous force, lower end (137 N, §4.1.1); see qcar.rig.force_limit
+  stroke_m: 0.05                    # ± travel of the upper motor; not stated in the thesis
+  timestep_s: 0.001                 # one RK4 step per 1 kHz sample
+  integrator: RK4
+  gravity_m_s2: 9.80665
+  frictionloss_N: 0.0               # optional Coulomb friction on the upper rod, off
+  servo_road:                       # the lower motor as a position servo (hardware-like runs)
+    plate_mass_kg: 2.0
+    kp_N_m: 400000.0
+    kv_N_s_m: 1250.0
+    force_limit_N: 1860.0
+
+# Sensor model of the simulated rig (assumed; the thesis gives no noise or
+# resolution figures): white noise std and quantisation step, SI units.
+sensors:
+  noise_std:
+    road_displacement_m: 2.0e-5
+    suspension_deflection_m: 2.0e-5
+    body_displacement_m: 2.0e-5
+    body_acceleration_m_s2: 0.02
+  quantum:
+    road_displacement_m: 1.0e-6
+    suspension_deflection_m: 1.0e-6
+    body_displacement_m: 1.0e-6
+
+mjcf_quarter_car:
+  # time-domain check against the exact discretisation
+  check_duration_s: 10.0
+  check_sample_rate_Hz: 1000.0
+  check_seed: 3
+  check_n_sines: 12
+  check_band_rad_s: [1.0, 100.0]
+  check_road_peak_m: 0.01
+  check_force_peak_N: 20.0
+  linearization_step: 1.0e-5
+
+fig_rig:
+  width_px: 720
+  height_px: 720
+  camera: front
+
+fig_4_6_sine_test_rig:
+  amplitude_m: 0.005                # road sine amplitude; not stated in the thesis
+  sample_rate_Hz: 1000.0
+  seed: 20150
+  fit_grid: [0.1, 1.0, 10.0, 100.0, 1000.0]
+
+fig_4_5_transient_response:
+  amplitude_m: 0.01                 # "shortened unit step" read as a 1 cm step (see qcar.signals.step)
+  start_s: 0.5
+  duration_s: 12.0
+  sample_rate_Hz: 1000.0
+  seed: 45
+
+fig_5_3_road_profiles:
+  duration_s: 20.0
+  sample_rate_Hz: 1000.0
+  seeds: [1, 2]
+  band_rad_s: [1.0, 100.0]          # §5.2: suspensions are inspected around 10-100 rad/s
+  peak_m: 0.045                     # middle of the thesis's 4-5 cm
+  iso_8608: {road_class: C, speed_m_s: 10.0, seed: 8608, n_waves: 200}

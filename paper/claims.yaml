@@ -365,7 +365,18 @@ claims:
     unit: "-"
     kind: hardware
     thesis_ref: statements.step_response_damping_ratio
-    planned_in: "issue 5 (read off a simulated step) and issue 6 (hardware)"
+    stage: fig_4_5_transient_response
+    result: tuned.zeta_from_response
+    note: "surrogate shown: ζ read off the step on the MuJoCo rig with the §4.3.2 tuned parameters"
+
+  - id: damping_ratio.fitted_to_table_4_1
+    source: "§4.3.1, Fig. 4.5, Table 4.1"
+    statement: "The rig described by the thesis's own sine-test data (the model fitted to Table 4.1) has a step response with ζ much closer to 1 (here 0.5 < ζ < 1), read off a simulated step."
+    unit: "-"
+    kind: interval
+    thesis_ref: statements.step_response_damping_ratio
+    stage: fig_4_5_transient_response
+    result: fitted.zeta_from_response
 
   # ---------------------------------------------------------------- eq. 4.46-4.49
   - id: eq_4_46.denominator
@@ -441,7 +452,31 @@ claims:
     unit: "-"
     kind: hardware
     thesis_ref: sine_test.table_4_1.ratio
-    planned_in: "issue 3 (MuJoCo surrogate) and issue 6 (hardware)"
+    stage: fig_4_6_sine_test_rig
+    result: tuned.ratio_mean
+    note: "surrogate shown: the same sine test on the MuJoCo rig with the §4.3.2 tuned parameters; real data need the hardware adapter (issue 6)"
+
+  - id: table_4_1.rig_tuned
+    source: "§4.3.2, Table 4.1, Fig. 4.6"
+    statement: "The §4.3.2 tuned model, put through the thesis's sine test (5 × 9 s per frequency, ratio of 2-norms) on the MuJoCo rig, gives the ratios of Table 4.1."
+    unit: "-"
+    kind: vector
+    thesis_ref: sine_test.table_4_1.ratio
+    stage: fig_4_6_sine_test_rig
+    result: tuned.ratio_mean
+    tolerance: {rel: 0.1}
+    tolerance_reason: "a model is taken as consistent with a measured ratio within 10 % (fixed before the run; the thesis gives no spread)"
+
+  - id: table_4_1.rig_fitted
+    source: "§4.3.2, Table 4.1"
+    statement: "A two-mass model of the §4.2 structure, fitted to Table 4.1 (masses of §4.3.2, k_s, k_t, c by least squares) and put through the same sine test on the MuJoCo rig, gives the ratios of Table 4.1."
+    unit: "-"
+    kind: vector
+    thesis_ref: sine_test.table_4_1.ratio
+    stage: fig_4_6_sine_test_rig
+    result: fitted.ratio_mean
+    tolerance: {rel: 0.1}
+    tolerance_reason: "as table_4_1.rig_tuned: 10 %, fixed before the run"
 
   - id: table_4_1.tuned_fits_better
     source: "§4.3.2, Fig. 4.6-4.9"
@@ -543,4 +578,28 @@ claims:
     unit: "m"
     kind: interval
     thesis_ref: road_profiles.amplitude_m
-    planned_in: "issue 3 (road profiles)"
+    stage: fig_5_3_road_profiles
+    result: peak_m_smallest
+
+  # ---------------------------------------------------------------- the replication's own checks
+  - id: replication.mjcf_linearization
+    source: "replication (issue 3): MJCF rig vs the §4.2 state-space model"
+    statement: "The MuJoCo rig, linearized by central differences of mj_forward, has the A, B, C, D of the §4.2 model built from the same parameters (max relative mismatch <= 1e-6)."
+    unit: "-"
+    kind: scalar
+    thesis_result: linearization.expected_mismatch
+    stage: mjcf_quarter_car
+    result: linearization.max_mismatch
+    tolerance: {abs: 1.0e-6}
+    tolerance_reason: "acceptance bound of the replication (issue 3); central differences of a linear model are exact to round-off"
+
+  - id: replication.mjcf_time_domain
+    source: "replication (issue 3): MJCF rig vs the exact discretisation"
+    statement: "A two-input sine-sum run on the MuJoCo rig (RK4) equals the exact zero-order-hold discretisation of the §4.2 model (max error relative to each signal's peak <= 1e-6)."
+    unit: "-"
+    kind: scalar
+    thesis_result: time_domain.expected_error
+    stage: mjcf_quarter_car
+    result: time_domain.max_relative_error
+    tolerance: {abs: 1.0e-6}
+    tolerance_reason: "the replication's acceptance bound; the stage also checks the tighter bound N (ρh)^5/5! derived from the dynamics"

@@ -1,0 +1,100 @@
+"""Table 4.1 / Fig. 4.6 re-run: the §4.3.2 sine test on the MuJoCo rig.
+
+The experiment is the thesis's: a road sine at each of the 48 frequencies of
+Table 4.1, five repeats of 9 s each, ratio ||x_s|| / ||x_r|| of the 2-norms
+over the run (transient included), averaged over the repeats.  It runs on the
+MuJoCo rig, with the sensor model of params.yaml (so repeats differ), for
+
+* the §4.3.2 tuned parameters (the thesis's model), and
+* the parameters fitted to Table 4.1 by least squares (qcar.fit): masses held
+  at the §4.3.2 values, since a transmissibility fixes only ratios of
+  parameters, and k_s, k_t, c fitted on log ratios.
+
+The noise-free linear model's ratio is computed too, as a cross-check of the
+rig run.  Writes figures/fig_4_6_sine_test_rig.png and
+results/fig_4_6_sine_test_rig.json.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from matplotlib.ticker import NullFormatter
+
+from qcar import catalog, experiment, fit, frf, models, paths, plotting, results, rig, thesis
+
+NAME = "fig_4_6_sine_test_rig"
+FREE = ("k_s", "k_t", "c")
+
+
+def sensors() -> experiment.SensorModel:
+    s = results.params("sensors")
+    return experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
+
+
+def main() -> None:
+    p = results.params(NAME)
+    table = thesis.value("sine_test.table_4_1")
+    w = np.array(table["frequency_rad_s"], dtype=float)
+    measured = np.array(table["ratio"], dtype=float)
+    duration = float(thesis.value("sine_test.duration_s"))
+    rig_section = results.params("rig")
+    tuned = models.QuarterCarParams.tuned()
+
+    fitted = fit.fit_sine_test(w, measured, start=tuned, duration_s=duration, sample_rate_Hz=p["sample_rate_Hz"],
+                               free=FREE, grid=tuple(p["fit_grid"]))
+    cases = {"tuned": ("§4.3.2 tuned parameters", tuned), "fitted": ("fitted to Table 4.1", fitted.params)}
+    values: dict = {"frequency_rad_s": w, "thesis_ratio": measured,
+                    "fit": dict(fitted.describe(), note="masses fixed at §4.3.2; k_s, k_t, c fitted on log ratios")}
+    runs = catalog.sine_test(amplitude_m=p["amplitude_m"], sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed"])
+    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 4.4))
+    colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}
+    dense = np.geomspace(1.0, 100.0, 800)
+    for key, (label, params) in cases.items():
+        cfg = rig.RigConfig.from_params(rig_section, params=params)
+        backend = experiment.MujocoBackend(cfg, sensors=sensors())
+        t0 = time.perf_counter()
+        recs = experiment.run_many(runs, backend)
+        elapsed = time.perf_counter() - t0
+        tab = catalog.sine_test_table(recs)
+        mean = np.array(tab["ratio_mean"])
+        linear = fit.sine_test_ratios(params, w, duration_s=duration, sample_rate_Hz=p["sample_rate_Hz"])
+        values[key] = {
+            "params": vars(params),
+            "ratio_mean": {"value": mean, "note": f"MuJoCo rig, {label}, mean of 5 noisy repeats"},
+            "ratio_std": tab["ratio_std"],
+            "linear_noise_free_ratio": linear,
+            "rig_vs_linear_max_rel_difference": float(np.max(np.abs(mean - linear) / linear)),
+            "fit_percent": frf.fit_percent(measured, mean),
+            "rms_log_error_dB": frf.rms_log_error_db(measured, mean),
+            "modes": models.modes(models.physical_model(params)),
+            "wall_time_s": {"value": elapsed, "note": "240 runs x 9 s at 1 kHz, mujoco.rollout on all cores"},
+        }
+        print(f"{key}: {elapsed:.1f} s, fit {values[key]['fit_percent']:.1f} %, {values[key]['rms_log_error_dB']:.2f} dB")
+        for ax in axes:
+            ax.errorbar(w, mean, yerr=tab["ratio_std"], fmt="s", ms=3.5, color=colors[key], capsize=2,
+                        label=f"MuJoCo rig, {label}: fit {values[key]['fit_percent']:.0f} %, "
+                              f"{values[key]['rms_log_error_dB']:.1f} dB rms")
+            ax.plot(dense, fit.transmissibility(params, dense), color=colors[key], lw=1, alpha=0.6)
+    for ax in axes:
+        ax.plot(w, measured, "o", color=plotting.COLORS["measured"], ms=4, label="Table 4.1 (measured on the real rig)")
+        ax.set_xlabel("frequency ω [rad/s]")
+        ax.set_ylabel("ratio ||x_s|| / ||x_r|| [-]")
+    axes[0].set_xlim(0, 90)
+    axes[0].set_ylim(0, 1.8)
+    axes[0].set_title("Fig. 4.6 re-run on the MuJoCo rig (5 repeats, ±1 σ)")
+    axes[1].set_xscale("log")
+    axes[1].set_yscale("log")
+    axes[1].xaxis.set_minor_formatter(NullFormatter())
+    axes[1].set_ylim(5e-3, 20)
+    axes[1].set_title("same, log axes; lines: steady-state |x_s/x_r|")
+    axes[1].legend(loc="lower left")
+    plotting.save(fig, paths.figure(NAME))
+    values["fitted_beats_tuned"] = bool(values["fitted"]["rms_log_error_dB"] < values["tuned"]["rms_log_error_dB"])
+    results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
+    print("fitted parameters:", fitted.params, "relative σ:", fitted.rel_std)
+
+
+if __name__ == "__main__":
+    main()

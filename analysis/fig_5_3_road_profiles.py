@@ -1,0 +1,54 @@
+"""Fig. 5.3: the two road profiles of §5.2, and an ISO 8608 road beyond the thesis.
+
+§5.2: "randomized sine-sum of twenty sine-waves ... adjusted as such for the
+road displacement to be around 4-5 centimeters".  The frequencies, phases and
+amplitudes are drawn from fixed seeds (params.yaml) and the sum is scaled to
+the peak displacement in params.yaml.  The ISO 8608 road (class and speed in
+params.yaml) is synthesised by harmonic superposition (qcar.signals.iso_8608).
+
+Writes figures/fig_5_3_road_profiles.png and results/fig_5_3_road_profiles.json.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from qcar import catalog, paths, plotting, results, signals
+
+NAME = "fig_5_3_road_profiles"
+
+
+def main() -> None:
+    p = results.params(NAME)
+    profiles = catalog.road_profiles(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"],
+                                     seeds=tuple(p["seeds"]), band_rad_s=tuple(p["band_rad_s"]), peak_m=p["peak_m"])
+    t = signals.time_vector(p["duration_s"], p["sample_rate_Hz"])
+    iso = p["iso_8608"]
+    x_iso, iso_info = signals.iso_8608(t, road_class=iso["road_class"], speed_m_s=iso["speed_m_s"], seed=iso["seed"],
+                                       n_waves=iso["n_waves"])
+    fig, axes = plotting.figure(nrows=2, ncols=1, figsize=(9, 5.5), sharex=True)
+    values: dict = {"profiles": []}
+    for (x, info), color, label in zip(profiles, ("c", "m"), ("first input (cyan)", "second input (magenta)")):
+        axes[0].plot(t, x * 100, color=color, lw=1, label=label)
+        values["profiles"].append({"seed": info["seed"], "peak_m": float(np.max(np.abs(x))),
+                                   "rms_m": float(np.sqrt(np.mean(x**2))), "frequency_rad_s": info["frequency_rad_s"],
+                                   "amplitude_m": info["amplitude_m"], "phase_rad": info["phase_rad"]})
+    peaks = [v["peak_m"] for v in values["profiles"]]
+    values["peak_m_smallest"] = {"value": min(peaks), "note": f"peaks {peaks} m; each sum is scaled to {p['peak_m']} m "
+                                 "by construction, so this checks the generator, not a measurement"}
+    values["iso_8608"] = dict(iso_info, rms_m=float(np.sqrt(np.mean(x_iso**2))), peak_m=float(np.max(np.abs(x_iso))))
+    axes[0].set_ylabel("road x_r [cm]")
+    axes[0].set_title("Fig. 5.3: road profiles, random 20-sine sums (§5.2)")
+    axes[0].legend(loc="upper right")
+    axes[1].plot(t, x_iso * 100, color="0.3", lw=1,
+                 label=f"ISO 8608 class {iso['road_class']} at {iso['speed_m_s']:g} m/s (beyond the thesis)")
+    axes[1].set_ylabel("road x_r [cm]")
+    axes[1].set_xlabel("time [s]")
+    axes[1].legend(loc="upper right")
+    plotting.save(fig, paths.figure(NAME))
+    results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
+    print("peaks [m]:", peaks, "ISO rms [m]:", values["iso_8608"]["rms_m"])
+
+
+if __name__ == "__main__":
+    main()
