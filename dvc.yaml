@@ -76,6 +76,7 @@ stages:
       - mjcf/quarter_car_servo_road.xml: {cache: false}
       - mjcf/scene.xml: {cache: false}
       - mjcf/scene_servo_road.xml: {cache: false}
+      - mjcf/README.md: {cache: false}
       - results/mjcf_quarter_car.json: {cache: false}
 
   # The rendering needs a headless OpenGL (EGL or OSMesa); without one the

@@ -84,3 +84,14 @@ fig_5_3_road_profiles:
   band_rad_s: [1.0, 100.0]          # §5.2: suspensions are inspected around 10-100 rad/s
   peak_m: 0.045                     # middle of the thesis's 4-5 cm
   iso_8608: {road_class: C, speed_m_s: 10.0, seed: 8608, n_waves: 200}
+
+# The §4.4 identification experiment (used by the CLI now and by the
+# identification stages): random sine sums on both motors.
+sine_sum:
+  duration_s: 60.0
+  sample_rate_Hz: 1000.0
+  seed: 44
+  n_sines: 30
+  band_rad_s: [1.0, 150.0]
+  road_peak_m: 0.01
+  force_peak_N: 3.0                 # the §4.3.2 rig is soft (k_s = 100 N/m): 3 N deflects ~3 cm

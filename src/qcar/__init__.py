@@ -10,6 +10,14 @@ models   : §4.2 physical models and the Appendix A-C state-space models
 plant    : generalized plant P: [w; u] -> [z; y] and the lower LFT (MATLAB ``lft``)
 norms    : H∞ norm (two independent methods) with a stability guard
 frf      : frequency responses and fit figures of merit
+rig      : the MJCF rig generated from parameters, named accessors, linearization
+experiment : experiment definition, linear and MuJoCo backends, the runner
+catalog  : the thesis's experiments (sine test, step, sine sum, road test)
+signals  : sines, steps, random sine sums, road profiles, ISO 8608 roads
+recording: the on-disk recording format (CSV + JSON metadata, crash-safe)
+fit      : grey-box least-squares fit of the sine test (Table 4.1)
+transient: damping ratio and natural frequency read off a step response
+cli      : ``python -m qcar``: run any experiment on any backend
 claims   : the claims ledger (``paper/claims.yaml`` -> ``results/claims.json``)
 """
 

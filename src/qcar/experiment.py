@@ -255,47 +255,63 @@ class SensorModel:
     def active(self) -> bool:
         return any(self.noise_std.values()) or any(self.quantum.values())
 
-    def apply(self, signals: dict[str, np.ndarray], rng: np.random.Generator) -> dict[str, np.ndarray]:
-        out = dict(signals)
-        for name in ALL_SIGNALS:
-            if name not in out:
-                continue
-            x = np.asarray(out[name], dtype=float)
-            s = self.noise_std.get(name, 0.0)
-            if s:
-                x = x + rng.normal(0.0, s, size=x.shape)
-            q = self.quantum.get(name, 0.0)
-            if q:
-                x = q * np.round(x / q)
-            out[name] = x
-        return out
+    def draw(self, n: int, seed: int) -> dict[str, np.ndarray]:
+        """The run's noise, per signal, drawn up front from ``seed`` in a fixed order.
+
+        Drawing it once per run makes the noise independent of how the run is
+        executed (batch, sample by sample, in blocks) and lets the deflection
+        a controller reads at sample k be exactly the one recorded.
+        """
+        rng = np.random.default_rng(seed)
+        return {name: rng.normal(0.0, self.noise_std[name], size=n)
+                for name in ALL_SIGNALS if self.noise_std.get(name, 0.0)}
+
+    def measure(self, name: str, x: np.ndarray | float, noise: dict[str, np.ndarray],
+                index: slice | int) -> np.ndarray | float:
+        """True value(s) x of signal ``name`` at ``index`` as the sensor reports them."""
+        if name in noise:
+            x = x + noise[name][index]
+        q = self.quantum.get(name, 0.0)
+        if q:
+            x = q * np.round(np.asarray(x) / q)
+            if np.ndim(x) == 0:
+                x = float(x)
+        return x
+
+    def apply(self, signals: dict[str, np.ndarray], seed: int) -> dict[str, np.ndarray]:
+        """Whole recorded runs (arrays from sample 0) as the sensors report them."""
+        if not self.active:
+            return signals
+        n = len(next(iter(signals.values())))
+        noise = self.draw(n, seed)
+        return {k: (self.measure(k, np.asarray(v, dtype=float), noise, slice(0, n)) if k in ALL_SIGNALS else v)
+                for k, v in signals.items()}
 
 
 class _SimulatedSensors:
-    """Sensor noise for simulated backends: the deflection the controller reads at
-    sample k is the one recorded for sample k."""
+    """Sensor noise for simulated backends, drawn per run (see :meth:`SensorModel.draw`)."""
 
     sensors: SensorModel
-    rng: np.random.Generator
-    _fb: float | None = None
+    _noise: dict[str, np.ndarray]
+    _k: int
+
+    def _start_sensors(self, experiment: "Experiment") -> None:
+        self._noise = self.sensors.draw(experiment.n_samples, experiment.seed) if self.sensors.active else {}
+        self._k = 0
 
     def _feedback(self, y: float) -> dict[str, float]:
         if self.sensors.active:
-            y = float(self.sensors.apply({models.DEFLECTION: np.array([y])}, self.rng)[models.DEFLECTION][0])
-        self._fb = y
+            y = float(self.sensors.measure(models.DEFLECTION, y, self._noise, self._k))
         return {models.DEFLECTION: y}
 
     def _measured(self, out: dict[str, float]) -> dict[str, float]:
         if self.sensors.active:
-            noisy = self.sensors.apply({k: np.array([v]) for k, v in out.items()}, self.rng)
-            out = {k: float(v[0]) for k, v in noisy.items()}
-            if self._fb is not None:
-                out[models.DEFLECTION] = self._fb
-        self._fb = None
+            out = {k: float(self.sensors.measure(k, v, self._noise, self._k)) for k, v in out.items()}
+        self._k += 1
         return out
 
     def _measured_batch(self, sig: dict[str, np.ndarray], seed: int) -> dict[str, np.ndarray]:
-        return self.sensors.apply(sig, np.random.default_rng(seed)) if self.sensors.active else sig
+        return self.sensors.apply(sig, seed)
 
 
 class Backend(Protocol):
@@ -362,7 +378,7 @@ class LinearBackend(_SimulatedSensors):
     def reset(self, experiment: Experiment) -> None:
         self._discretise(experiment.dt_s)
         self.x = np.zeros(self.sys.nstates)
-        self.rng = np.random.default_rng(experiment.seed)
+        self._start_sensors(experiment)
 
     def feedback(self) -> dict[str, float]:
         return self._feedback(float(self.C[self._iy] @ self.x))
@@ -428,7 +444,56 @@ class MujocoBackend(_SimulatedSensors):
         self.nsub = self._substeps(experiment)
         mujoco.mj_resetData(self.rig.model, self.rig.data)
         self.rig.set_road(0.0)
-        self.rng = np.random.default_rng(experiment.seed)
+        self._start_sensors(experiment)
+        self._exp = experiment
+        self._raw = np.empty((experiment.n_samples, self.rig.model.nsensordata))
+
+    def run_block(self, ctrl: "DiscreteController | None", commanded: np.ndarray, a: int, b: int,
+                  force_cap: float, stroke_abort: float | None) -> int:
+        """Samples a .. b-1 in one tight loop: the runner's fast path, same samples as :meth:`step`.
+
+        Returns the index after the last sample run; less than ``b`` when the
+        deflection of that sample exceeded ``stroke_abort``.
+        """
+        r, exp = self.rig, self._exp
+        m, d = r.model, r.data
+        qpos, ctrl_arr, sensordata, raw = d.qpos, d.ctrl, d.sensordata, self._raw
+        road, ff, nsub = exp.road_m, exp.force_N, self.nsub
+        iqs, iqu, iact = r._qs, r._qu, r._act
+        noisy = self.sensors.active
+        servo = r.servo
+        road_slot = (r._road_act if servo else r._mocap)
+        mocap = d.mocap_pos
+        i_defl = r.sensor_slices[rig.SENSOR_DEFLECTION].start
+        step = mujoco.mj_step
+        for k in range(a, b):
+            u = ff[k]
+            if ctrl is not None:
+                y = qpos[iqs] - qpos[iqu]
+                if noisy:
+                    y = float(self.sensors.measure(models.DEFLECTION, y, self._noise, k))
+                u += ctrl.update(y)
+            commanded[k] = u
+            u = force_cap if u > force_cap else (-force_cap if u < -force_cap else u)
+            if servo:
+                ctrl_arr[road_slot] = road[k]
+            else:
+                mocap[road_slot, 2] = rig.Z_ROAD + road[k]
+            ctrl_arr[iact] = u
+            step(m, d, nsub)
+            raw[k] = sensordata
+            if stroke_abort is not None and abs(sensordata[i_defl]) > stroke_abort:
+                return k + 1
+        return b
+
+    def block_signals(self, a: int, b: int) -> dict[str, np.ndarray]:
+        """Named, sensor-modelled signals of samples a .. b-1 run by :meth:`run_block`."""
+        sig = rig.signals_from_sensordata(self.rig, self._raw[a:b])
+        if not self.rig.servo:
+            sig[models.ROAD] = self._exp.road_m[a:b].copy()
+        if self.sensors.active:
+            sig = {k: np.asarray(self.sensors.measure(k, v, self._noise, slice(a, b))) for k, v in sig.items()}
+        return sig
 
     def feedback(self) -> dict[str, float]:
         return self._feedback(self.rig.deflection())
@@ -524,7 +589,9 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
 
     Samples are kept in memory and, if ``writer`` is given, streamed to it in
     blocks of ``block`` samples; an exception (or Ctrl-C) flushes what was
-    measured and marks the recording aborted before re-raising.
+    measured and marks the recording aborted before re-raising.  Backends
+    with a ``run_block`` method (MuJoCo) run each block in one tight loop;
+    the samples are the same as through ``step``.
     """
     n = exp.n_samples
     backend.reset(exp)
@@ -534,38 +601,55 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
     buf: dict[str, np.ndarray] = {}
     commanded = np.zeros(n)
     limit_force = exp.limits.force_N if exp.limits else math.inf
-    written = 0
+    stroke_abort = exp.limits.stroke_m if (exp.limits is not None and exp.limits.abort) else None
+    fast = hasattr(backend, "run_block")
+    written = have = 0   # samples streamed to the writer / measured so far
     status, reason = "complete", None
-    k = 0
+
+    def store(a: int, sig: Mapping[str, np.ndarray | float]) -> None:
+        nonlocal buf
+        if not buf:
+            buf = {name: np.full(n, np.nan) for name in sig}
+        for name, v in sig.items():
+            buf[name][a:a + np.size(v)] = v
+
+    def stroke_exceeded(k: int) -> None:
+        raise LimitExceeded(f"sample {k}: |deflection| = {abs(buf[models.DEFLECTION][k]):.4g} m exceeds the "
+                            f"stroke limit {exp.limits.stroke_m} m")  # type: ignore[union-attr]
+
     try:
-        for k in range(n):
-            u = exp.force_N[k]
-            if ctrl is not None:
-                u += ctrl.update(backend.feedback()[ctrl.input_name])
-            commanded[k] = u
-            u = min(max(u, -limit_force), limit_force)
-            meas = backend.step(float(exp.road_m[k]), u)
-            if not buf:
-                buf = {name: np.full(n, np.nan) for name in meas}
-            for name, v in meas.items():
-                buf[name][k] = v
-            if exp.limits is not None and exp.limits.abort and abs(meas.get(models.DEFLECTION, 0.0)) > exp.limits.stroke_m:
-                raise LimitExceeded(f"sample {k}: |deflection| = {abs(meas[models.DEFLECTION]):.4g} m exceeds the "
-                                    f"stroke limit {exp.limits.stroke_m} m")
-            if writer is not None and k + 1 - written >= block:
-                writer.append(exp.time_s[written:k + 1], {c: buf[c][written:k + 1] for c in writer.columns})
-                written = k + 1
-            if progress is not None and (k + 1) % block == 0:
-                progress(block)
-        k = n
+        while have < n:
+            b = min(n, have + block)
+            if fast:
+                done = backend.run_block(ctrl, commanded, have, b, limit_force, stroke_abort)  # type: ignore[attr-defined]
+                store(have, backend.block_signals(have, done))  # type: ignore[attr-defined]
+                start, have = have, done
+                if done < b:
+                    stroke_exceeded(done - 1)
+            else:
+                start = have
+                for k in range(have, b):
+                    u = exp.force_N[k]
+                    if ctrl is not None:
+                        u += ctrl.update(backend.feedback()[ctrl.input_name])
+                    commanded[k] = u
+                    meas = backend.step(float(exp.road_m[k]), min(max(u, -limit_force), limit_force))
+                    store(k, meas)
+                    have = k + 1
+                    if stroke_abort is not None and abs(meas.get(models.DEFLECTION, 0.0)) > stroke_abort:
+                        stroke_exceeded(k)
+            if writer is not None:
+                writer.append(exp.time_s[written:have], {c: buf[c][written:have] for c in writer.columns})
+                written = have
+            if progress is not None:
+                progress(have - start)
     except BaseException as exc:
         status, reason = "aborted", f"{type(exc).__name__}: {exc}"
         raise
     finally:
         if writer is not None:
-            done = k if status == "aborted" else n
-            if done > written:
-                writer.append(exp.time_s[written:done], {c: buf[c][written:done] for c in writer.columns})
+            if have > written and buf:
+                writer.append(exp.time_s[written:have], {c: buf[c][written:have] for c in writer.columns})
             writer.close(status, reason)
     return _finish(exp, backend, buf, _limit_counts(exp, buf, commanded))
 

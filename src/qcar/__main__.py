@@ -1,0 +1,7 @@
+"""``python -m qcar``: see :mod:`qcar.cli`."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

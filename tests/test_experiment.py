@@ -1,0 +1,215 @@
+"""The experiment API: one definition, the same samples on every backend, recordings that survive a crash."""
+
+from __future__ import annotations
+
+import json
+
+import control as ct
+import numpy as np
+import pytest
+from scipy.signal import cont2discrete, dlsim
+
+from qcar import catalog, experiment, models, recording, results, rig, signals
+from qcar.experiment import DiscreteController, Experiment, ExperimentError, Limits
+
+
+@pytest.fixture(scope="module")
+def cfg() -> rig.RigConfig:
+    return rig.RigConfig.from_params(results.params("rig"))
+
+
+def _stable_controller(dt: float) -> DiscreteController:
+    # A spring and a filtered damper across the suspension, u = -(200 + 50 s / (s/100 + 1)^2) y:
+    # second order with a direct term, and a stable loop on the §4.3.2 rig (poles checked below).
+    K = ct.ss(ct.tf([-50.0, 0.0], [1 / 100**2, 2 / 100, 1.0])) + ct.ss([], [], [], [[-200.0]])
+    K = ct.ss(K.A, K.B, K.C, K.D, inputs=[models.DEFLECTION], outputs=[models.FORCE], name="K_test")
+    return DiscreteController.from_continuous(K, dt)
+
+
+def _road(seed=5, duration=4.0, fs=1000.0):
+    t = signals.time_vector(duration, fs)
+    return signals.road_profile(t, seed=seed, n_sines=20, band_rad_s=(1.0, 100.0), peak_m=0.01)[0]
+
+
+def test_open_loop_same_samples_on_linear_and_mujoco(cfg):
+    # 3 N peak: the §4.3.2 rig is soft (k_s = 100 N/m), larger forces reach the stroke stops.
+    exp = catalog.sine_sum(duration_s=3.0, sample_rate_Hz=1000.0, seed=2, n_sines=10, band_rad_s=(1.0, 60.0),
+                           road_peak_m=0.01, force_peak_N=3.0)
+    a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
+    b = experiment.run(exp, experiment.MujocoBackend(cfg))
+    assert set(a.signals) == set(b.signals) == set(experiment.ALL_SIGNALS)
+    for s in a.signals:
+        scale = max(np.max(np.abs(a.signals[s])), 1e-300)
+        assert np.max(np.abs(a.signals[s] - b.signals[s])) / scale < 1e-8, s
+
+
+def test_batch_path_gives_the_per_sample_samples(cfg):
+    runs = catalog.sine_test(amplitude_m=0.005, sample_rate_Hz=1000.0, seed=1, frequencies_rad_s=[4.0, 30.0])
+    sm = experiment.SensorModel(noise_std={models.DEFLECTION: 1e-5, models.ACCELERATION: 0.01},
+                                quantum={models.BODY_DISPLACEMENT: 1e-6})
+    for backend in (experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N), experiment.MujocoBackend(cfg),
+                    experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N, sensors=sm),
+                    experiment.MujocoBackend(cfg, sensors=sm)):
+        batch = experiment.run_many(runs, backend)
+        for exp, rb in zip(runs[:2], batch[:2]):
+            rs = experiment.run(exp, backend)
+            for s in rs.signals:
+                np.testing.assert_allclose(rb.signals[s], rs.signals[s], rtol=0, atol=1e-14 * max(1, np.max(np.abs(rs.signals[s]))))
+
+
+def test_closed_loop_on_the_linear_backend_equals_the_discrete_interconnection(cfg):
+    # Independent reference: plant ZOH (scipy) and the discrete controller assembled into one
+    # discrete closed loop and simulated by scipy.signal.dlsim.
+    fs, dt = 1000.0, 1e-3
+    K = _stable_controller(dt)
+    road = _road()
+    exp = Experiment("cl", fs, road_m=road, controller=K)
+    rec = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, force_limit_N=1e9))
+    G = models.physical_model(cfg.params, outputs=[models.ACCELERATION, models.DEFLECTION])
+    Ad, Bd, Cd, Dd, _ = cont2discrete((np.asarray(G.A), np.asarray(G.B), np.asarray(G.C), np.asarray(G.D)), dt)
+    Ak, Bk, Ck, Dk = K.A, K.B, K.C, K.D
+    # u = Ck xk + Dk (C_y x); plant x+ = Ad x + Bd_r r + Bd_u u; controller xk+ = Ak xk + Bk C_y x
+    Cy = Cd[1:2]
+    Acl = np.block([[Ad + Bd[:, 1:2] @ Dk @ Cy, Bd[:, 1:2] @ Ck], [Bk @ Cy, Ak]])
+    Bcl = np.vstack([Bd[:, :1], np.zeros((Ak.shape[0], 1))])
+    Ccl = np.vstack([np.hstack([Cy, np.zeros((1, Ak.shape[0]))]), np.hstack([Dk @ Cy, Ck])])
+    _, y, _ = dlsim((Acl, Bcl, Ccl, np.zeros((2, 1)), dt), road)
+    assert np.max(np.abs(np.linalg.eigvals(Acl))) < 1.0
+    np.testing.assert_allclose(rec.signals[models.DEFLECTION], y[:, 0], atol=1e-12 * np.max(np.abs(y[:, 0])))
+    np.testing.assert_allclose(rec.signals[models.FORCE], y[:, 1], atol=1e-9 * np.max(np.abs(y[:, 1])))
+    assert np.max(np.abs(y[:, 1])) > 0.1   # the controller does act (0.18 N peak here)
+
+
+def test_tight_mujoco_loop_equals_the_generic_step_path(cfg):
+    # run() takes MujocoBackend.run_block; the Backend protocol's feedback()/step() must give the same samples.
+    class Generic:
+        name = "generic"
+        def __init__(self, inner):
+            self.inner = inner
+        def __getattr__(self, attr):
+            if attr in ("run_block", "block_signals"):
+                raise AttributeError(attr)
+            return getattr(self.inner, attr)
+    sm = experiment.SensorModel(noise_std={models.DEFLECTION: 1e-5}, quantum={models.DEFLECTION: 1e-6})
+    exp = Experiment("cl", 1000.0, road_m=_road(duration=2.0), controller=_stable_controller(1e-3), seed=4)
+    fast = experiment.run(exp, experiment.MujocoBackend(cfg, sensors=sm))
+    slow = experiment.run(exp, Generic(experiment.MujocoBackend(cfg, sensors=sm)))
+    for s in fast.signals:
+        np.testing.assert_array_equal(fast.signals[s], slow.signals[s])
+
+
+def test_closed_loop_same_on_linear_and_mujoco(cfg):
+    exp = Experiment("cl", 1000.0, road_m=_road(), controller=_stable_controller(1e-3))
+    a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
+    b = experiment.run(exp, experiment.MujocoBackend(cfg))
+    for s in (models.DEFLECTION, models.FORCE, models.ACCELERATION):
+        assert np.max(np.abs(a.signals[s] - b.signals[s])) / np.max(np.abs(a.signals[s])) < 1e-8, s
+
+
+def test_saturation_is_the_same_on_both_backends(cfg):
+    t = signals.time_vector(1.0, 1000.0)
+    exp = Experiment("sat", 1000.0, road_m=np.zeros_like(t), force_N=400.0 * np.sin(10 * t))
+    a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
+    b = experiment.run(exp, experiment.MujocoBackend(cfg))
+    assert np.max(np.abs(a.signals[models.FORCE])) == pytest.approx(cfg.force_limit_N)
+    np.testing.assert_allclose(a.signals[models.FORCE], b.signals[models.FORCE], atol=1e-12)
+    assert a.meta["force_peak_commanded_N"] == pytest.approx(400.0, rel=1e-4)
+
+
+def test_sensor_noise_is_seeded_and_differs_between_seeds(cfg):
+    sm = experiment.SensorModel(noise_std={models.BODY_DISPLACEMENT: 1e-4}, quantum={models.DEFLECTION: 1e-5})
+    backend = experiment.MujocoBackend(cfg, sensors=sm)
+    runs = catalog.sine_test(amplitude_m=0.005, sample_rate_Hz=1000.0, seed=3, frequencies_rad_s=[10.0])[:2]
+    r1, r2 = experiment.run_many(runs, backend), experiment.run_many(runs, backend)
+    np.testing.assert_array_equal(r1[0].signals[models.BODY_DISPLACEMENT], r2[0].signals[models.BODY_DISPLACEMENT])
+    assert not np.array_equal(r1[0].signals[models.BODY_DISPLACEMENT], r1[1].signals[models.BODY_DISPLACEMENT])
+    q = r1[0].signals[models.DEFLECTION] / 1e-5
+    np.testing.assert_allclose(q, np.round(q), atol=1e-6)
+    noise = r1[0].signals[models.BODY_DISPLACEMENT] - experiment.run_many(runs[:1], experiment.MujocoBackend(cfg))[0].signals[models.BODY_DISPLACEMENT]
+    assert np.std(noise) == pytest.approx(1e-4, rel=0.05)   # 9000 samples: the std estimate is within ~1.5 %
+
+
+def test_controller_sees_the_recorded_noisy_deflection(cfg):
+    sm = experiment.SensorModel(noise_std={models.DEFLECTION: 1e-4})
+    K = DiscreteController(np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), [[-100.0]], 1e-3)   # u = -100 y
+    exp = Experiment("p", 1000.0, road_m=_road(duration=1.0), controller=K)
+    rec = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, 1e9, sensors=sm))
+    np.testing.assert_allclose(rec.signals[models.FORCE], -100.0 * rec.signals[models.DEFLECTION], rtol=1e-12)
+
+
+@pytest.mark.parametrize("kwargs,field", [
+    ({"force_N": np.zeros(5)}, "force_N"),
+    ({"road_m": np.array([0.0, np.nan, 0.0])}, "road_m"),
+    ({"record": ("body_acceleration_g",)}, "record"),
+    ({"sample_rate_Hz": 0.0}, "sample_rate_Hz"),
+    ({"controller": DiscreteController(np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), [[1.0]], 0.01)}, "controller"),
+])
+def test_bad_experiment_names_the_field(kwargs, field):
+    base = {"name": "x", "sample_rate_Hz": 1000.0, "road_m": np.zeros(10)}
+    base.update(kwargs)
+    with pytest.raises(ExperimentError, match=field):
+        Experiment(**base)
+
+
+def test_backend_refuses_a_sample_period_that_is_not_a_multiple_of_the_step(cfg):
+    exp = Experiment("x", 300.0, road_m=np.zeros(10))
+    with pytest.raises(ExperimentError, match="multiple"):
+        experiment.run(exp, experiment.MujocoBackend(cfg))
+
+
+def test_stroke_limit_abort_keeps_the_samples(cfg, tmp_path):
+    t = signals.time_vector(5.0, 1000.0)
+    exp = Experiment("push", 1000.0, road_m=np.zeros_like(t), force_N=np.full_like(t, 100.0),
+                     limits=Limits(force_N=137.0, stroke_m=0.02, abort=True))
+    w = recording.Writer(tmp_path / "rec", list(exp.record), {"experiment": exp.describe()}, flush_every=100)
+    with pytest.raises(experiment.LimitExceeded, match="stroke"):
+        experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, 137.0), writer=w)
+    rec = recording.read(tmp_path / "rec")
+    assert rec.meta["status"] == "aborted" and "stroke" in rec.meta["reason"]
+    assert 0 < len(rec) < exp.n_samples
+    assert np.max(np.abs(rec.signals[models.DEFLECTION][:-1])) <= 0.02 < abs(rec.signals[models.DEFLECTION][-1])
+
+
+def test_recording_round_trip_is_exact_and_never_overwrites(cfg, tmp_path):
+    exp = catalog.step(amplitude_m=0.01, start_s=0.1, duration_s=2.5, sample_rate_Hz=1000.0)
+    folder = tmp_path / "step"
+    w = recording.Writer(folder, list(exp.record), {"experiment": exp.describe()}, flush_every=500)
+    rec = experiment.run(exp, experiment.MujocoBackend(cfg), writer=w)
+    back = recording.read(folder)
+    assert back.meta["status"] == "complete" and back.meta["n_samples"] == exp.n_samples
+    for s in exp.record:
+        np.testing.assert_array_equal(back.signals[s], rec.signals[s])
+    before = (folder / "samples.csv").read_bytes()
+    with pytest.raises(recording.RecordingError, match="never overwritten"):
+        recording.Writer(folder, list(exp.record), {})
+    assert (folder / "samples.csv").read_bytes() == before
+
+
+def test_a_crashed_run_keeps_every_flushed_sample(tmp_path):
+    w = recording.Writer(tmp_path / "crash", ["road_displacement_m"], {"experiment": "x"}, flush_every=10)
+    for k in range(5):
+        w.append(np.arange(10) * 1e-3 + k * 1e-2, {"road_displacement_m": np.full(10, float(k))})
+    # no close(): the process "dies" here
+    rec = recording.read(tmp_path / "crash")
+    assert rec.meta["status"] == "running" and len(rec) == 50 and rec.meta["n_samples"] == 50
+    w._fh.close()
+
+
+def test_ctrl_c_marks_the_recording_aborted(tmp_path):
+    with pytest.raises(KeyboardInterrupt):
+        with recording.Writer(tmp_path / "int", ["road_displacement_m"], {}) as w:
+            w.append([0.0], {"road_displacement_m": [1.0]})
+            raise KeyboardInterrupt()
+    meta = json.loads((tmp_path / "int" / "meta.json").read_text())
+    assert meta["status"] == "aborted" and meta["reason"].startswith("KeyboardInterrupt") and meta["n_samples"] == 1
+
+
+def test_recording_metadata_names_backend_parameters_and_software(cfg, tmp_path):
+    exp = catalog.step(amplitude_m=0.01, start_s=0.1, duration_s=0.2, sample_rate_Hz=1000.0, seed=9)
+    backend = experiment.MujocoBackend(cfg)
+    w = recording.Writer(tmp_path / "m", list(exp.record), {"experiment": exp.describe(), "backend": backend.describe()})
+    experiment.run(exp, backend, writer=w)
+    meta = recording.read(tmp_path / "m").meta
+    assert meta["backend"]["rig"]["params"]["k_t"] == cfg.params.k_t
+    assert meta["experiment"]["seed"] == 9 and meta["software"]["mujoco"] != "not installed"
+    assert meta["columns"][0] == "time_s" and all(c.endswith(("_m", "_N", "_m_s2")) for c in meta["columns"][1:])
