@@ -69,8 +69,8 @@ def main() -> None:
             "fit_percent": frf.fit_percent(measured, mean),
             "rms_log_error_dB": frf.rms_log_error_db(measured, mean),
             "modes": models.modes(models.physical_model(params)),
-            "wall_time_s": {"value": elapsed, "note": "240 runs x 9 s at 1 kHz, mujoco.rollout on all cores"},
         }
+        # wall time is printed, not stored: results must be byte-stable (benchmarks/rig.py measures speed)
         print(f"{key}: {elapsed:.1f} s, fit {values[key]['fit_percent']:.1f} %, {values[key]['rms_log_error_dB']:.2f} dB")
         for ax in axes:
             ax.errorbar(w, mean, yerr=tab["ratio_std"], fmt="s", ms=3.5, color=colors[key], capsize=2,
