@@ -130,6 +130,17 @@ stages:
       - figures/fig_5_3_road_profiles.png: {cache: false}
       - results/fig_5_3_road_profiles.json: {cache: false}
 
+  tab_5_synthesis:
+    cmd: python analysis/tab_5_synthesis.py
+    deps:
+      - analysis/tab_5_synthesis.py
+      - src/qcar
+    params:
+      - tab_5_synthesis
+    outs:
+      - results/tab_5_synthesis.json: {cache: false}
+      - results/tab_5_synthesis.md: {cache: false}
+
   claims:
     cmd: python analysis/claims.py
     deps:
@@ -146,6 +157,7 @@ stages:
       - results/fig_4_6_sine_test_rig.json
       - results/fig_4_5_transient_response.json
       - results/fig_5_3_road_profiles.json
+      - results/tab_5_synthesis.json
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}

@@ -95,3 +95,9 @@ sine_sum:
   band_rad_s: [1.0, 150.0]
   road_peak_m: 0.01
   force_peak_N: 3.0                 # the §4.3.2 rig is soft (k_s = 100 N/m): 3 N deflects ~3 cm
+
+tab_5_synthesis:
+  eps: [0.1, 0.01, 0.001]           # regularisation weights on u (in z) and sensor noise (in y)
+  slicot_eps: 0.01                  # where SB10AD's reported γ is checked
+  lmi_bounds: [100.0, 1000.0]       # bounds on the LMI's new variables for the singular problem (scaled units)
+  timeout_s: 10.0                   # SB10AD is killed after this (it loops on the filtered N4S4 plant)

@@ -581,6 +581,49 @@ claims:
     stage: fig_5_3_road_profiles
     result: peak_m_smallest
 
+  # ---------------------------------------------------------------- §5.2 re-synthesised
+  - id: synthesis.mathematical.optimal_gamma
+    source: "§5.2.1, Appendix A"
+    statement: "The closed-loop norm 2924 of §5.2.1 is the optimal H∞ level of the Appendix A plant (road → body acceleration, y = deflection), as hinfsyn's γ-iteration reports it."
+    unit: "m/s² per m"
+    kind: scalar
+    thesis_ref: hinf_norms.mathematical.closed_loop
+    stage: tab_5_synthesis
+    result: mathematical.optimal_gamma
+    tolerance: {rel: 0.01}
+    tolerance_reason: "hinfsyn's γ bisection stops within its relative tolerance TOLGAM, 0.01 by default in MATLAB's Robust Control Toolbox (the thesis does not state the setting)"
+
+  - id: synthesis.tuned.optimal_gamma
+    source: "§5.2.2, Appendix B"
+    statement: "The closed-loop norm 8.4951 of §5.2.2 is the optimal H∞ level of the Appendix B plant, as hinfsyn's γ-iteration reports it."
+    unit: "m/s² per m"
+    kind: scalar
+    thesis_ref: hinf_norms.tuned.closed_loop
+    stage: tab_5_synthesis
+    result: tuned.optimal_gamma
+    tolerance: {rel: 0.01}
+    tolerance_reason: "as synthesis.mathematical.optimal_gamma (TOLGAM default 0.01)"
+
+  - id: synthesis.n4s4.region_design_norm
+    source: "§5.2.3, Appendix C"
+    statement: "An H∞ design on the filtered N4S4 plant with the §5.2.3 pole region (Re λ < -2, |λ| < 150) brings the unfiltered road → acceleration norm to 18.6001."
+    unit: "(N4S4 units)"
+    kind: scalar
+    thesis_ref: hinf_norms.n4s4.closed_loop
+    stage: tab_5_synthesis
+    result: n4s4.region_design.unfiltered_closed_loop_norm
+    tolerance: {rel: 0.01}
+    tolerance_reason: "as the other synthesis claims; the thesis's weights and γ bounds are not known, so this compares one reasonable design"
+
+  - id: synthesis.n4s4.region_met
+    source: "§5.2.3"
+    statement: "An H∞ controller for the filtered N4S4 plant can place the closed-loop poles left of -2 inside a radius of 150."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.n4s4_poles_in_region
+    stage: tab_5_synthesis
+    result: n4s4.region_design.in_region
+
   # ---------------------------------------------------------------- the replication's own checks
   - id: replication.mjcf_linearization
     source: "replication (issue 3): MJCF rig vs the §4.2 state-space model"
@@ -603,3 +646,14 @@ claims:
     result: time_domain.max_relative_error
     tolerance: {abs: 1.0e-6}
     tolerance_reason: "the replication's acceptance bound; the stage also checks the tighter bound N (ρh)^5/5! derived from the dynamics"
+
+  - id: replication.riccati_lmi_agreement
+    source: "replication (issue 4): two synthesis methods"
+    statement: "On the regularised (well-posed) plants, the optimal γ of the project's Riccati γ-iteration and of the LMI synthesis agree within 1 %."
+    unit: "-"
+    kind: scalar
+    thesis_result: riccati_lmi_expected_difference
+    stage: tab_5_synthesis
+    result: riccati_lmi_max_rel_difference
+    tolerance: {abs: 0.01}
+    tolerance_reason: "the acceptance bound of issue 4"

@@ -248,6 +248,40 @@ def _hamiltonian(A, B, C, D, rtol: float, max_iter: int = 200) -> tuple[float, f
     raise RuntimeError("Hamiltonian H∞ iteration did not converge within max_iter iterations")
 
 
+def certify_below(sys, gamma: float, *, axis_tol: float = 1e-6, what: str = "system") -> bool:
+    """True if ||sys||∞ < gamma is certified: stable, σ(D) < γ, and the Hamiltonian at γ has
+    no eigenvalue within ``axis_tol`` (relative) of the imaginary axis.
+
+    A bound check at a level above the peak is well conditioned even where the
+    norm itself is not (the flat σ_max of a near-optimal H∞ loop), which is
+    why controller verification uses it.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> certify_below(ct.tf([1], [1, 1]), 1.01), certify_below(ct.tf([1], [1, 1]), 0.99)
+    (True, False)
+    """
+    A, B, C, D, dt = _matrices(sys)
+    if dt:
+        raise ValueError("certify_below: continuous-time systems only")
+    if not is_stable(sys):
+        return False
+    m, p = B.shape[1], C.shape[0]
+    if D.size and np.linalg.norm(D, 2) >= gamma:
+        return False
+    if A.size == 0:
+        return True
+    A, B, C = _balance(A, B, C)
+    g = float(gamma)
+    Ri = np.linalg.inv(D.T @ D - g * g * np.eye(m))
+    Si = np.linalg.inv(D @ D.T - g * g * np.eye(p))
+    H = np.block([[A - B @ Ri @ D.T @ C, -g * B @ Ri @ B.T],
+                  [g * C.T @ Si @ C, -A.T + C.T @ D @ Ri @ B.T]])
+    lam = np.linalg.eigvals(H)
+    return not bool(np.any(np.abs(lam.real) <= axis_tol * np.maximum(1.0, np.abs(lam))))
+
+
 def _zoom(A, B, C, D, a: float, b: float, rtol: float, n: int = 41) -> tuple[float, float]:
     """Maximise σ_max on [a, b] by repeated sampling and shrinking around the best sample.
 

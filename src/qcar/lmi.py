@@ -1,0 +1,193 @@
+"""H∞ output-feedback synthesis by LMIs (cvxpy + Clarabel), with an optional pole region.
+
+The change of variables of Gahinet & Apkarian (1994) in the form of Scherer,
+Gahinet & Chilali (IEEE TAC 42(7), 1997): with closed-loop Lyapunov matrix
+built from X, Y and the new variables Â, B̂, Ĉ, D̂, the bounded-real lemma of
+the closed loop becomes the LMI (D22 = 0)
+
+    [ He(𝒜)   ℬ     𝒞ᵀ ]
+    [ ℬᵀ     -γI    𝒟ᵀ ]  < 0,     𝒳 = [X  I; I  Y] > 0,
+    [ 𝒞      𝒟    -γI ]
+
+    𝒜 = [A X + B2 Ĉ,  A + B2 D̂ C2;  Â,  Y A + B̂ C2],   ℬ = [B1 + B2 D̂ D21;  Y B1 + B̂ D21],
+    𝒞 = [C1 X + D12 Ĉ,  C1 + D12 D̂ C2],                 𝒟 = D11 + D12 D̂ D21,
+
+and ||F_l(P, K)||∞ < γ.  The Chilali-Gahinet (1996) LMI region
+{Re s < -α} ∩ {|s| < r} adds He(𝒜) + 2α𝒳 < 0 and [-r𝒳, 𝒜; 𝒜ᵀ, -r𝒳] < 0
+(with one common Lyapunov matrix, so γ is an upper bound of the regional
+optimum).  No rank condition on D12 or D21 is needed, which is why this method
+applies to the thesis's D = 0 plants; there the optimum is approached only
+with growing controller gains.
+
+Numerics: the plant is first scaled (states balanced, u and y normalised,
+z scaled to unit open-loop gain order, :func:`qcar.synthesis.scale_plant`;
+time scaled so that its fastest mode is at 1 rad/s, which leaves the H∞
+norm unchanged), the
+strict inequalities are imposed with a margin δ = 1e-7 (in scaled units), and
+the problem is solved by Clarabel (interior point; cvxpy default tolerances,
+1e-8).  A first solve minimises γ; a second, at γ = (1 + ``backoff``) γ_min,
+keeps 𝒳 away from singularity (maximises its smallest eigenvalue, bounded
+above) so that I - XY is well conditioned for the controller reconstruction.
+Every controller is then verified independently (:func:`qcar.synthesis.verify_controller`).
+
+Examples
+--------
+>>> import control as ct
+>>> from qcar import lmi
+>>> P = ct.ss([[1.0]], [[0.5, 2.0]], [[1.0], [1.0]], [[0.0, 1.0], [1.0, 0.0]])
+>>> res = lmi.hinf_lmi(P, nmeas=1, ncon=1)
+>>> round(float(res.info["gamma_lmi"]), 3), res.verified
+(1.0, True)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import control as ct
+import cvxpy as cp
+import numpy as np
+
+from . import synthesis
+from .synthesis import SynthesisError, SynthesisResult
+
+DELTA = 1e-7
+SOLVER = "CLARABEL"
+
+
+@dataclass(frozen=True)
+class Region:
+    """Closed-loop pole region {Re s < -alpha} ∩ {|s| < radius} (either may be None)."""
+
+    alpha: float | None = None
+    radius: float | None = None
+
+    def contains(self, poles: np.ndarray) -> bool:
+        p = np.asarray(poles)
+        ok = True
+        if self.alpha is not None:
+            ok &= bool(np.all(p.real < -self.alpha))
+        if self.radius is not None:
+            ok &= bool(np.all(np.abs(p) < self.radius))
+        return ok
+
+
+def _sym(M):
+    return 0.5 * (M + M.T)
+
+
+def _solve_lmis(m: dict[str, np.ndarray], *, gamma: float | None, region: Region | None,
+                backoff_objective: bool, bound: float | None) -> dict[str, Any]:
+    A, B1, B2, C1, C2, D11, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21"))
+    n, nw, nu = A.shape[0], B1.shape[1], B2.shape[1]
+    nz, ny = C1.shape[0], C2.shape[0]
+    X = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((n, n), symmetric=True)
+    Ah = cp.Variable((n, n))
+    Bh = cp.Variable((n, ny))
+    Ch = cp.Variable((nu, n))
+    Dh = cp.Variable((nu, ny))
+    g = cp.Variable() if gamma is None else gamma
+    In = np.eye(n)
+    AA = cp.bmat([[A @ X + B2 @ Ch, A + B2 @ Dh @ C2], [Ah, Y @ A + Bh @ C2]])
+    BB = cp.bmat([[B1 + B2 @ Dh @ D21], [Y @ B1 + Bh @ D21]])
+    CC = cp.bmat([[C1 @ X + D12 @ Ch, C1 + D12 @ Dh @ C2]])
+    DD = D11 + D12 @ Dh @ D21
+    XX = cp.bmat([[X, In], [In, Y]])
+    M = cp.bmat([[AA + AA.T, BB, CC.T], [BB.T, -g * np.eye(nw), DD.T], [CC, DD, -g * np.eye(nz)]])
+    N = M.shape[0]
+    t = cp.Variable()
+    # margin relative to γ: an absolute one biases γ upwards when γ̃ is small
+    cons = [_sym(M) << -DELTA * g * np.eye(N)]
+    if bound is not None:
+        # bounded new variables: keeps singular (D = 0) problems from running off to infinite gain
+        cons += [cp.abs(V) <= bound for V in (Ah, Bh, Ch, Dh)]
+    if backoff_objective:
+        # keep 𝒳 well inside the cone: smallest eigenvalue t, bounded so the problem stays bounded
+        cons += [_sym(XX) >> t * np.eye(2 * n), t <= 1.0, X << 1e6 * In, Y << 1e6 * In]
+    else:
+        cons += [_sym(XX) >> DELTA * np.eye(2 * n)]
+    if region is not None and region.alpha is not None:
+        cons.append(_sym(AA + AA.T + 2 * region.alpha * XX) << -DELTA * np.eye(2 * n))
+    if region is not None and region.radius is not None:
+        r = region.radius
+        cons.append(_sym(cp.bmat([[-r * XX, AA], [AA.T, -r * XX]])) << -DELTA * np.eye(4 * n))
+    objective = cp.Maximize(t) if backoff_objective else cp.Minimize(g)
+    prob = cp.Problem(objective, cons)
+    try:
+        prob.solve(solver=SOLVER)
+    except cp.error.SolverError as exc:
+        raise SynthesisError(f"LMI solver {SOLVER} failed: {exc}") from None
+    if prob.status not in ("optimal", "optimal_inaccurate"):
+        raise SynthesisError(f"LMI problem {prob.status} (solver {SOLVER})")
+    return {"X": X.value, "Y": Y.value, "Ah": Ah.value, "Bh": Bh.value, "Ch": Ch.value, "Dh": Dh.value,
+            "gamma": float(g.value) if gamma is None else float(gamma), "status": prob.status,
+            "t": float(t.value) if backoff_objective and t.value is not None else None}
+
+
+def _controller(m: dict[str, np.ndarray], s: dict[str, Any]) -> tuple[ct.StateSpace, float]:
+    """(Ak, Bk, Ck, Dk) from the LMI variables, with M = I - XY, N = I; and cond(M)."""
+    A, B2, C2 = m["A"], m["B2"], m["C2"]
+    X, Y, Ah, Bh, Ch, Dh = (s[k] for k in ("X", "Y", "Ah", "Bh", "Ch", "Dh"))
+    n = A.shape[0]
+    Mm = np.eye(n) - X @ Y
+    cond = float(np.linalg.cond(Mm))
+    MiT = np.linalg.inv(Mm.T)
+    Dk = Dh
+    Ck = (Ch - Dk @ C2 @ X) @ MiT
+    Bk = Bh - Y @ B2 @ Dk
+    Ak = (Ah - Bk @ C2 @ X - Y @ B2 @ Ck @ Mm.T - Y @ (A + B2 @ Dk @ C2) @ X) @ MiT
+    return ct.ss(Ak, Bk, Ck, Dk), cond
+
+
+def _time_scale(m: dict[str, np.ndarray], w0: float) -> dict[str, np.ndarray]:
+    """s = w0 s̃: Ã = A/w0, B̃ = B/√w0, C̃ = C/√w0 (the H∞ norm is unchanged)."""
+    r = math.sqrt(w0)
+    return dict(m, A=m["A"] / w0, B1=m["B1"] / r, B2=m["B2"] / r, C1=m["C1"] / r, C2=m["C2"] / r)
+
+
+def hinf_lmi(P: ct.StateSpace, nmeas: int, ncon: int, *, region: Region | None = None,
+             backoff: float = 1e-3, bound: float | None = None) -> SynthesisResult:
+    """Minimum-γ H∞ controller by LMIs (optionally with a pole region), verified.
+
+    Returns a :class:`qcar.synthesis.SynthesisResult` whose ``gamma`` is the
+    verified bound (the achieved norm is ≤ γ (1 + 1e-3)); ``info['gamma_lmi']``
+    is the solver's minimum.
+    """
+    m0 = synthesis.partition(P, nmeas, ncon)
+    if np.any(m0["D22"] != 0):
+        raise synthesis.AssumptionError("hinf_lmi needs D22 = 0 (loop-shift first)")
+    Ps, T, Su, Sy = synthesis.scale_plant(P, nmeas, ncon)
+    ms = synthesis.partition(Ps, nmeas, ncon)
+    # w and z scaled by scalars (a uniform scaling leaves the problem unchanged, γ̃ = sw sz γ)
+    # so that [B1; D21] and [C1, D12] have unit norm: the road gain of App. A is 2000.
+    sw = 1.0 / max(np.linalg.norm(np.vstack([ms["B1"], ms["D21"]]), 2), 1e-300)
+    sz = 1.0 / max(np.linalg.norm(np.hstack([ms["C1"], ms["D12"]]), 2), 1e-300)
+    ms = dict(ms, B1=sw * ms["B1"], D21=sw * ms["D21"], C1=sz * ms["C1"], D12=sz * ms["D12"],
+              D11=sz * sw * ms["D11"])
+    sz = sz * sw   # the factor from γ to γ̃
+    # time scaling: the plant's fastest mode at 1 rad/s (entries of App. A reach 1e3-1e6)
+    w0 = max(float(np.max(np.abs(np.linalg.eigvals(ms["A"])))), 1e-6)
+    ms = _time_scale(ms, w0)
+    reg = None if region is None else Region(alpha=None if region.alpha is None else region.alpha / w0,
+                                             radius=None if region.radius is None else region.radius / w0)
+    first = _solve_lmis(ms, gamma=None, region=reg, backoff_objective=False, bound=bound)
+    g_min = first["gamma"] / sz
+    second = _solve_lmis(ms, gamma=first["gamma"] * (1 + backoff), region=reg, backoff_objective=True, bound=bound)
+    Kt, cond = _controller(ms, second)
+    r = math.sqrt(w0)
+    Ks = ct.ss(w0 * np.asarray(Kt.A), r * np.asarray(Kt.B), r * np.asarray(Kt.C), np.asarray(Kt.D))
+    K = synthesis.unscale_controller(Ks, Su, Sy)
+    target = g_min * (1 + backoff)
+    ok, value, poles, why = synthesis.verify_controller(P, K, target, what=f"{P.name or 'plant'} LMI", region=region)
+    info = {"gamma_lmi": g_min, "gamma_backoff": target, "solver": SOLVER, "delta": DELTA,
+            "status": [first["status"], second["status"]], "cond_I_minus_XY": cond, "z_scale": sz,
+            "time_scale_rad_s": w0, "variable_bound": bound,
+            "verification": why}
+    if not ok:
+        raise SynthesisError(f"LMI controller failed verification: {why} (γ_lmi {g_min:.6g}, cond(I-XY) {cond:.3g})")
+    return SynthesisResult(K=K, gamma=max(target, value), achieved_norm=value,
+                           method="LMI (Scherer-Gahinet-Chilali), Clarabel", verified=True,
+                           closed_loop_poles=poles, info=info)

@@ -1,0 +1,429 @@
+"""H∞ output-feedback synthesis, guarded: assumption checks, a verified Riccati γ-iteration,
+regularisation of singular problems, and a time-limited call of SLICOT's SB10AD for comparison.
+
+Plant convention: ``P: [w; u] -> [z; y]`` with the last ``nmeas`` outputs and
+``ncon`` inputs the loop signals (:mod:`qcar.plant`), controllers close with
+``u = K y`` (MATLAB ``hinfsyn``/``lft``).
+
+The Riccati solution follows Glover & Doyle (1988) in the form of Zhou, Doyle
+& Glover, *Robust and Optimal Control* (1996), §16-17, for D11 = 0 and
+D22 = 0 with the cross terms D12ᵀC1 and B1D21ᵀ kept: u and y are first scaled
+so that D12ᵀD12 = I and D21D21ᵀ = I, then
+
+    X∞ = Ric [A - B2 D12ᵀC1,  γ⁻² B1B1ᵀ - B2B2ᵀ;  -C1ᵀ(I - D12D12ᵀ)C1,  -(A - B2 D12ᵀC1)ᵀ]
+    Y∞ = Ric [(A - B1D21ᵀC2)ᵀ,  γ⁻² C1ᵀC1 - C2ᵀC2;  -B1(I - D21ᵀD21)B1ᵀ,  -(A - B1D21ᵀC2)]
+
+and γ is admissible iff both stabilising solutions exist, are ≥ 0, and
+ρ(X∞Y∞) < γ².  Every candidate controller is then verified independently
+(closed loop stable, its H∞ norm by two methods ≤ γ (1 + 1e-3)) before a γ
+is accepted; the returned γ is the verified one, never the solver's.
+
+Examples
+--------
+>>> import control as ct, numpy as np
+>>> from qcar import synthesis
+>>> P = ct.ss([[1.0]], [[0.5, 2.0]], [[1.0], [1.0]], [[0.0, 1.0], [1.0, 0.0]])   # unstable, z = x + u, y = x + w
+>>> synthesis.check_assumptions(P, nmeas=1, ncon=1)["D12_full_column_rank"]
+True
+>>> res = synthesis.hinf_riccati(P, nmeas=1, ncon=1)
+>>> bool(res.verified and res.achieved_norm <= res.gamma * (1 + 1e-3))
+True
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing as mp
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import control as ct
+import numpy as np
+from scipy import linalg
+
+from . import norms, plant
+
+ACCEPT_RTOL = 1e-3          # achieved norm may exceed γ by this fraction (issue 4)
+# Near-optimal H∞ loops are flat (σ_max ≈ γ over wide bands), where Hamiltonian
+# eigenvalues near the axis are ill-conditioned and the two norm methods agree
+# only to ~1e-5..1e-4.  Verification therefore rests on a bound certificate at
+# γ (1 + ACCEPT_RTOL) (norms.certify_below), and reports the larger of the two
+# norm values with their difference.
+RANK_RTOL = 1e-9            # singular values below this fraction of the largest count as zero
+
+
+class AssumptionError(ValueError):
+    """A standard H∞ (DGKF) assumption fails; the message names which one and why."""
+
+
+class SynthesisError(RuntimeError):
+    """No verified controller was found (the message says what was tried)."""
+
+
+class SolverTimeout(RuntimeError):
+    """A guarded external solver call did not return within its time limit."""
+
+
+def partition(P: ct.StateSpace, nmeas: int, ncon: int) -> dict[str, np.ndarray]:
+    """A, B1, B2, C1, C2, D11, D12, D21, D22 of a generalized plant."""
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (P.A, P.B, P.C, P.D))
+    if not (0 < ncon < B.shape[1] and 0 < nmeas < C.shape[0]):
+        raise AssumptionError(f"plant has {B.shape[1]} inputs and {C.shape[0]} outputs; nmeas={nmeas} and "
+                              f"ncon={ncon} must leave at least one disturbance and one performance signal")
+    nw, nz = B.shape[1] - ncon, C.shape[0] - nmeas
+    return {"A": A, "B1": B[:, :nw], "B2": B[:, nw:], "C1": C[:nz], "C2": C[nz:],
+            "D11": D[:nz, :nw], "D12": D[:nz, nw:], "D21": D[nz:, :nw], "D22": D[nz:, nw:]}
+
+
+def _rank(M: np.ndarray, scale: float | None = None) -> int:
+    if M.size == 0:
+        return 0
+    s = np.linalg.svd(M, compute_uv=False)
+    ref = scale if scale is not None else (s[0] if s.size else 0.0)
+    return int(np.sum(s > RANK_RTOL * max(ref, 1e-300)))
+
+
+def _stabilizable(A: np.ndarray, B: np.ndarray) -> bool:
+    """PBH test on the eigenvalues with Re >= 0."""
+    n = A.shape[0]
+    scale = max(np.linalg.norm(A), np.linalg.norm(B), 1.0)
+    for lam in np.linalg.eigvals(A):
+        if lam.real >= -1e-12 * scale:
+            if _rank(np.hstack([A - lam * np.eye(n), B]), scale) < n:
+                return False
+    return True
+
+
+def _imag_axis_rank(M: Callable[[complex], np.ndarray], full: int, A: np.ndarray, scale: float) -> tuple[bool, float]:
+    """min over ω of the smallest singular value of M(jω), checked on a dense grid and at ω = 0."""
+    w_max = max(10.0 * float(np.max(np.abs(np.linalg.eigvals(A)))), 1.0)
+    ws = np.concatenate([[0.0], np.geomspace(1e-4, w_max, 800)])
+    worst = math.inf
+    for w in ws:
+        s = np.linalg.svd(M(1j * w), compute_uv=False)
+        worst = min(worst, float(s[min(full, s.size) - 1]) if s.size >= full else 0.0)
+    return worst > RANK_RTOL * scale, worst
+
+
+def check_assumptions(P: ct.StateSpace, nmeas: int, ncon: int, *, raise_on_failure: bool = False) -> dict[str, Any]:
+    """The standard assumptions of the Riccati (DGKF) H∞ solution, each checked.
+
+    A1 (A, B2) stabilizable and (C2, A) detectable; A2 D12 full column rank and
+    D21 full row rank; A3 [A - jωI, B2; C1, D12] full column rank for all ω;
+    A4 [A - jωI, B1; C2, D21] full row rank for all ω.  Ranks use a relative
+    threshold :data:`RANK_RTOL`, never a 0/0 test.
+
+    Returns a dictionary of booleans (and the smallest singular values seen);
+    with ``raise_on_failure`` raises :class:`AssumptionError` naming the first
+    violated assumption.
+    """
+    m = partition(P, nmeas, ncon)
+    A, B1, B2, C1, C2, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D12", "D21"))
+    n = A.shape[0]
+    scale = max(np.linalg.norm(np.asarray(P.A)), np.linalg.norm(np.asarray(P.B)), np.linalg.norm(np.asarray(P.C)),
+                np.linalg.norm(np.asarray(P.D)), 1e-300)
+    sv12 = np.linalg.svd(D12, compute_uv=False)
+    sv21 = np.linalg.svd(D21, compute_uv=False)
+    out: dict[str, Any] = {
+        "A_B2_stabilizable": _stabilizable(A, B2),
+        "C2_A_detectable": _stabilizable(A.T, C2.T),
+        "D12_full_column_rank": bool(_rank(D12, scale) == D12.shape[1]),
+        "D21_full_row_rank": bool(_rank(D21, scale) == D21.shape[0]),
+        "D12_singular_values": sv12.tolist(),
+        "D21_singular_values": sv21.tolist(),
+        "D11_zero": bool(np.all(m["D11"] == 0)),
+        "D22_zero": bool(np.all(m["D22"] == 0)),
+    }
+    ok3, s3 = _imag_axis_rank(lambda s: np.block([[A - s * np.eye(n), B2], [C1, D12]]), n + B2.shape[1], A, scale)
+    ok4, s4 = _imag_axis_rank(lambda s: np.block([[A - s * np.eye(n), B1], [C2, D21]]).conj().T, n + C2.shape[0], A, scale)
+    out.update(no_imag_axis_zeros_P12=ok3, no_imag_axis_zeros_P21=ok4, P12_min_sv=s3, P21_min_sv=s4)
+    if raise_on_failure:
+        reasons = {
+            "A_B2_stabilizable": "(A, B2) is not stabilizable: no controller can stabilise the plant",
+            "C2_A_detectable": "(C2, A) is not detectable: the measurement does not see an unstable mode",
+            "D12_full_column_rank": f"D12 (z <- u) is not of full column rank (singular values {sv12.tolist()}): "
+                                    "the control effort is not penalised; regularise (see regularize) or use the LMI method",
+            "D21_full_row_rank": f"D21 (y <- w) is not of full row rank (singular values {sv21.tolist()}): "
+                                 "the measurement is noise-free; regularise (see regularize) or use the LMI method",
+            "no_imag_axis_zeros_P12": f"P12 = (A, B2, C1, D12) loses rank on the imaginary axis (min σ {s3:.3g})",
+            "no_imag_axis_zeros_P21": f"P21 = (A, B1, C2, D21) loses rank on the imaginary axis (min σ {s4:.3g})",
+            "D11_zero": "D11 != 0: this Riccati implementation needs D11 = 0 (loop-shift first)",
+            "D22_zero": "D22 != 0: this Riccati implementation needs D22 = 0 (loop-shift first)",
+        }
+        for key, msg in reasons.items():
+            if not out[key]:
+                raise AssumptionError(f"H∞ assumption violated: {msg}")
+    return out
+
+
+def regularize(P: ct.StateSpace, nmeas: int, ncon: int, eps_u: float, eps_y: float) -> ct.StateSpace:
+    """P with ε-weights: z_ε = [z; eps_u u], w_ε = [w; v], y = y + eps_y v.
+
+    The added rows and columns make D12 full column rank and D21 full row rank
+    (the well-posed problem the thesis's D = 0 plants lack).  The performance
+    channel w -> z keeps its meaning; the norm is now that of [z; ε u] from
+    [w; v].
+    """
+    if eps_u <= 0 or eps_y <= 0:
+        raise ValueError(f"eps_u and eps_y must be > 0, got {eps_u!r} and {eps_y!r}")
+    m = partition(P, nmeas, ncon)
+    n = m["A"].shape[0]
+    nw, nz = m["B1"].shape[1], m["C1"].shape[0]
+    B1 = np.hstack([m["B1"], np.zeros((n, nmeas))])
+    C1 = np.vstack([m["C1"], np.zeros((ncon, n))])
+    D11 = np.block([[m["D11"], np.zeros((nz, nmeas))], [np.zeros((ncon, nw + nmeas))]])
+    D12 = np.vstack([m["D12"], eps_u * np.eye(ncon)])
+    D21 = np.hstack([m["D21"], eps_y * np.eye(nmeas)])
+    B = np.hstack([B1, m["B2"]])
+    C = np.vstack([C1, m["C2"]])
+    D = np.block([[D11, D12], [D21, m["D22"]]])
+    ins = list(P.input_labels[:nw]) + [f"w:sensor_noise_{i}" for i in range(nmeas)] + list(P.input_labels[nw:])
+    outs = list(P.output_labels[:nz]) + [f"z:eps_control_{i}" for i in range(ncon)] + list(P.output_labels[nz:])
+    return ct.ss(m["A"], B, C, D, inputs=ins, outputs=outs, states=list(P.state_labels), name=f"{P.name}_eps")
+
+
+def scale_plant(P: ct.StateSpace, nmeas: int, ncon: int) -> tuple[ct.StateSpace, np.ndarray, np.ndarray, np.ndarray]:
+    """Balance the states and normalise u and y; returns (P̃, T, S_u, S_y).
+
+    P̃ has states x̃ = T⁻¹x (diagonal T from ``scipy.linalg.matrix_balance``),
+    inputs u = S_u ũ, outputs ỹ = S_y y.  The w -> z problem is unchanged;
+    a controller K̃ for P̃ is K = S_u K̃ S_y for P (:func:`unscale_controller`).
+    """
+    m = partition(P, nmeas, ncon)
+    _, (scale, _perm) = linalg.matrix_balance(m["A"], permute=False, separate=True)
+    T = np.diag(scale)
+    Ti = np.diag(1.0 / scale)
+    A, B, C = Ti @ np.asarray(P.A) @ T, Ti @ np.asarray(P.B), np.asarray(P.C) @ T
+    D = np.asarray(P.D, dtype=float).copy()
+    nw, nz = m["B1"].shape[1], m["C1"].shape[0]
+    B2, C2 = B[:, nw:], C[nz:]
+    su = np.array([1.0 / max(np.linalg.norm(B2[:, j]), 1e-300) for j in range(ncon)])
+    sy = np.array([1.0 / max(np.linalg.norm(C2[i]), 1e-300) for i in range(nmeas)])
+    Su, Sy = np.diag(su), np.diag(sy)
+    B[:, nw:] = B2 @ Su
+    D[:, nw:] = D[:, nw:] @ Su
+    C[nz:] = Sy @ C2
+    D[nz:] = Sy @ D[nz:]
+    return ct.ss(A, B, C, D, inputs=list(P.input_labels), outputs=list(P.output_labels)), T, Su, Sy
+
+
+def unscale_controller(K: ct.StateSpace, Su: np.ndarray, Sy: np.ndarray) -> ct.StateSpace:
+    """K = S_u K̃ S_y (see :func:`scale_plant`)."""
+    return ct.ss(np.asarray(K.A), np.asarray(K.B) @ Sy, Su @ np.asarray(K.C), Su @ np.asarray(K.D) @ Sy)
+
+
+# --------------------------------------------------------------------------
+# Riccati solution
+
+
+def _ric(H: np.ndarray) -> np.ndarray | None:
+    """Stabilising solution X of the Riccati equation of Hamiltonian H, or None.
+
+    None when H has eigenvalues on (or numerically at) the imaginary axis, when
+    the stable subspace is not a graph (U11 singular), or when X is not
+    symmetric to working precision.
+    """
+    n = H.shape[0] // 2
+    scale = max(np.linalg.norm(H, 1), 1e-300)
+    ev = np.linalg.eigvals(H)
+    if np.min(np.abs(ev.real)) <= 1e-9 * scale:
+        return None
+    T, U, sdim = linalg.schur(H, sort="lhp")
+    if sdim != n:
+        return None
+    U11, U21 = U[:n, :n], U[n:, :n]
+    if np.linalg.cond(U11) > 1e12:
+        return None
+    X = np.linalg.solve(U11.T, U21.T).T
+    if np.linalg.norm(X - X.T) > 1e-6 * max(np.linalg.norm(X), 1.0):
+        return None
+    return 0.5 * (X + X.T)
+
+
+@dataclass
+class FixedGammaResult:
+    feasible: bool
+    reason: str
+    K: ct.StateSpace | None = None
+    X: np.ndarray | None = None
+    Y: np.ndarray | None = None
+
+
+def riccati_controller(P: ct.StateSpace, nmeas: int, ncon: int, gamma: float) -> FixedGammaResult:
+    """The central H∞ controller for a fixed γ, or the reason γ is not admissible."""
+    m = partition(P, nmeas, ncon)
+    A, B1, B2, C1, C2, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D12", "D21"))
+    if np.any(m["D11"] != 0) or np.any(m["D22"] != 0):
+        raise AssumptionError("riccati_controller needs D11 = 0 and D22 = 0")
+    R1 = D12.T @ D12
+    R2 = D21 @ D21.T
+    try:
+        R1h = linalg.sqrtm(R1).real
+        R2h = linalg.sqrtm(R2).real
+        Su, Sy = np.linalg.inv(R1h), np.linalg.inv(R2h)
+    except (np.linalg.LinAlgError, ValueError):
+        raise AssumptionError("D12 or D21 is rank deficient; call check_assumptions first") from None
+    # normalised problem: u = Su ũ, ỹ = Sy y
+    B2n, D12n = B2 @ Su, D12 @ Su
+    C2n, D21n = Sy @ C2, Sy @ D21
+    n = A.shape[0]
+    g2 = gamma ** -2
+    Ax = A - B2n @ D12n.T @ C1
+    Hx = np.block([[Ax, g2 * B1 @ B1.T - B2n @ B2n.T],
+                   [-C1.T @ (np.eye(C1.shape[0]) - D12n @ D12n.T) @ C1, -Ax.T]])
+    Ay = A - B1 @ D21n.T @ C2n
+    Hy = np.block([[Ay.T, g2 * C1.T @ C1 - C2n.T @ C2n],
+                   [-B1 @ (np.eye(B1.shape[1]) - D21n.T @ D21n) @ B1.T, -Ay]])
+    X = _ric(Hx)
+    if X is None:
+        return FixedGammaResult(False, "X∞ Riccati equation has no stabilising solution")
+    Y = _ric(Hy)
+    if Y is None:
+        return FixedGammaResult(False, "Y∞ Riccati equation has no stabilising solution")
+    tol = 1e-9 * max(np.linalg.norm(X), np.linalg.norm(Y), 1.0)
+    if np.min(np.linalg.eigvalsh(X)) < -tol:
+        return FixedGammaResult(False, "X∞ is not positive semidefinite")
+    if np.min(np.linalg.eigvalsh(Y)) < -tol:
+        return FixedGammaResult(False, "Y∞ is not positive semidefinite")
+    rho = float(np.max(np.abs(np.linalg.eigvals(X @ Y))))
+    if rho >= gamma**2 * (1 - 1e-9):
+        return FixedGammaResult(False, f"spectral radius of X∞Y∞ ({rho:.6g}) >= γ² ({gamma**2:.6g})")
+    F = -(D12n.T @ C1 + B2n.T @ X)
+    L = -(B1 @ D21n.T + Y @ C2n.T)
+    Z = np.linalg.inv(np.eye(n) - g2 * Y @ X)
+    Ak = A + g2 * B1 @ B1.T @ X + B2n @ F + Z @ L @ (C2n + g2 * D21n @ B1.T @ X)
+    Bk = -Z @ L
+    Ck = F
+    # back to the unnormalised signals: u = Su ũ = Su Ck x̂, x̂' = ... + Bk ỹ = ... + Bk Sy y
+    K = ct.ss(Ak, Bk @ Sy, Su @ Ck, np.zeros((ncon, nmeas)))
+    return FixedGammaResult(True, "admissible", K=K, X=X, Y=Y)
+
+
+@dataclass
+class SynthesisResult:
+    """A verified controller and how it was found."""
+
+    K: ct.StateSpace
+    gamma: float                    # verified bound: ||F_l(P, K)||∞ <= gamma (1 + ACCEPT_RTOL)
+    achieved_norm: float            # ||F_l(P, K)||∞, two methods agreeing
+    method: str
+    verified: bool
+    closed_loop_poles: np.ndarray
+    history: list[dict[str, Any]] = field(default_factory=list)
+    info: dict[str, Any] = field(default_factory=dict)
+
+
+def verify_controller(P: ct.StateSpace, K: ct.StateSpace, gamma: float, *, what: str,
+                      region: Any = None) -> tuple[bool, float, np.ndarray, str]:
+    """Independent check: closed loop stable, norm (two methods) <= γ (1 + 1e-3), region met."""
+    CL = plant.close_loop(P, K)
+    p = norms.poles(CL)
+    if not norms.is_stable(CL):
+        return False, math.inf, p, f"closed loop unstable (max Re λ = {np.max(p.real):.4g})"
+    a = norms.hinf_norm(CL, method="hamiltonian", what=what).value
+    b = norms.hinf_norm(CL, method="grid", what=what).value
+    value = max(a, b)
+    if value > gamma * (1 + ACCEPT_RTOL):
+        return False, value, p, f"achieved norm {value:.6g} exceeds γ = {gamma:.6g}"
+    if math.isfinite(gamma) and not norms.certify_below(CL, gamma * (1 + ACCEPT_RTOL), what=what):
+        return False, value, p, f"no Hamiltonian certificate that the norm is below γ (1 + {ACCEPT_RTOL:g})"
+    if region is not None and not region.contains(p):
+        return False, value, p, "closed-loop poles outside the requested region"
+    return True, value, p, "verified"
+
+
+def hinf_riccati(P: ct.StateSpace, nmeas: int, ncon: int, *, rtol: float = 1e-4, gamma_max: float = 1e8,
+                 max_iter: int = 200, scale: bool = True) -> SynthesisResult:
+    """Bisection on γ over :func:`riccati_controller`, each accepted γ verified independently.
+
+    Checks the assumptions first (raises :class:`AssumptionError` naming the
+    violated one).  The search is bounded (``gamma_max``, ``max_iter``), so it
+    cannot loop for ever.
+    """
+    check_assumptions(P, nmeas, ncon, raise_on_failure=True)
+    Ps, T, Su, Sy = scale_plant(P, nmeas, ncon) if scale else (P, None, np.eye(ncon), np.eye(nmeas))
+    history: list[dict[str, Any]] = []
+
+    def attempt(g: float) -> FixedGammaResult:
+        r = riccati_controller(Ps, nmeas, ncon, g)
+        history.append({"gamma": g, "feasible": r.feasible, "reason": r.reason})
+        return r
+
+    # upper bound: double from a small value until admissible
+    hi = 1e-3
+    r_hi = attempt(hi)
+    while not r_hi.feasible:
+        hi *= 2.0
+        if hi > gamma_max or len(history) > max_iter:
+            raise SynthesisError(f"no admissible γ up to {gamma_max:g}: last reason: {r_hi.reason}")
+        r_hi = attempt(hi)
+    lo = hi / 2.0 if len(history) > 1 else 0.0
+    while hi - lo > rtol * hi and len(history) < max_iter:
+        mid = 0.5 * (lo + hi)
+        r = attempt(mid)
+        if r.feasible:
+            hi, r_hi = mid, r
+        else:
+            lo = mid
+    # accept only a verified γ: step up from the bisection's bound if the check fails
+    for _ in range(40):
+        K = unscale_controller(r_hi.K, Su, Sy)
+        ok, value, p, why = verify_controller(P, K, hi, what=f"{P.name or 'plant'} Riccati γ={hi:.6g}")
+        history.append({"gamma": hi, "verification": why, "achieved_norm": value})
+        if ok:
+            return SynthesisResult(K=K, gamma=hi, achieved_norm=value, method="riccati (own, bisection)",
+                                   verified=True, closed_loop_poles=p, history=history,
+                                   info={"gamma_lower": lo, "iterations": len(history)})
+        hi *= 1.0 + 10 * rtol
+        r_hi = attempt(hi)
+        while not r_hi.feasible:
+            hi *= 1.0 + 10 * rtol
+            r_hi = attempt(hi)
+    raise SynthesisError(f"no γ could be verified; last: {history[-1]}")
+
+
+# --------------------------------------------------------------------------
+# SLICOT through python-control, in a child process with a time limit
+
+
+def _hinfsyn_child(args: tuple, queue: "mp.Queue") -> None:
+    A, B, C, D, nmeas, ncon = args
+    try:
+        P = ct.ss(A, B, C, D)
+        K, CL, gam, rcond = ct.hinfsyn(P, nmeas, ncon)
+        queue.put(("ok", (np.asarray(K.A), np.asarray(K.B), np.asarray(K.C), np.asarray(K.D)), float(gam)))
+    except Exception as exc:  # the child reports; the parent decides
+        queue.put(("error", f"{type(exc).__name__}: {exc}", None))
+
+
+def slicot_hinfsyn(P: ct.StateSpace, nmeas: int, ncon: int, *, timeout_s: float = 30.0) -> dict[str, Any]:
+    """python-control's ``hinfsyn`` (SLICOT SB10AD) in a child process, killed after ``timeout_s``.
+
+    Returns ``{"status": "ok" | "error" | "timeout", ...}`` with, on success,
+    the controller, SB10AD's reported γ and the *verified* achieved norm; the
+    reported γ is not trusted (SB10AD only checks closed-loop stability during
+    its search).  Nothing here hangs the caller.
+    """
+    ctx = mp.get_context("fork")
+    q: mp.Queue = ctx.Queue()
+    args = (np.asarray(P.A), np.asarray(P.B), np.asarray(P.C), np.asarray(P.D), nmeas, ncon)
+    proc = ctx.Process(target=_hinfsyn_child, args=(args, q), daemon=True)
+    proc.start()
+    proc.join(timeout_s)
+    if proc.is_alive():
+        proc.kill()
+        proc.join()
+        return {"status": "timeout", "message": f"SB10AD did not return within {timeout_s:g} s (killed)"}
+    try:
+        status, payload, gam = q.get(timeout=5.0)
+    except Exception:
+        return {"status": "error", "message": f"child exited with code {proc.exitcode} and no result"}
+    if status != "ok":
+        return {"status": "error", "message": payload}
+    K = ct.ss(*payload)
+    CL = plant.close_loop(P, K)
+    stable = norms.is_stable(CL)
+    achieved = norms.hinf_norm(CL).value if stable else math.inf
+    return {"status": "ok", "K": K, "reported_gamma": gam, "closed_loop_stable": stable,
+            "achieved_norm": achieved,
+            "reported_gamma_is_bound": bool(stable and achieved <= gam * (1 + ACCEPT_RTOL))}
