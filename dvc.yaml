@@ -141,6 +141,45 @@ stages:
       - results/tab_5_synthesis.json: {cache: false}
       - results/tab_5_synthesis.md: {cache: false}
 
+  fig_5_4_to_5_9_mathematical:
+    cmd: python analysis/fig_5_4_to_5_9_mathematical.py
+    deps:
+      - analysis/fig_5_4_to_5_9_mathematical.py
+      - src/qcar
+      - results/tab_5_synthesis.json
+    params:
+      - rig
+      - fig_5_3_road_profiles
+    outs:
+      - figures/fig_5_4_to_5_9_mathematical.png: {cache: false}
+      - results/fig_5_4_to_5_9_mathematical.json: {cache: false}
+
+  fig_5_10_to_5_15_tuned:
+    cmd: python analysis/fig_5_10_to_5_15_tuned.py
+    deps:
+      - analysis/fig_5_10_to_5_15_tuned.py
+      - src/qcar
+      - results/tab_5_synthesis.json
+    params:
+      - rig
+      - fig_5_3_road_profiles
+    outs:
+      - figures/fig_5_10_to_5_15_tuned.png: {cache: false}
+      - results/fig_5_10_to_5_15_tuned.json: {cache: false}
+
+  fig_5_16_to_5_21_n4s4:
+    cmd: python analysis/fig_5_16_to_5_21_n4s4.py
+    deps:
+      - analysis/fig_5_16_to_5_21_n4s4.py
+      - src/qcar
+      - results/tab_5_synthesis.json
+    params:
+      - rig
+      - fig_5_3_road_profiles
+    outs:
+      - figures/fig_5_16_to_5_21_n4s4.png: {cache: false}
+      - results/fig_5_16_to_5_21_n4s4.json: {cache: false}
+
   claims:
     cmd: python analysis/claims.py
     deps:
@@ -158,6 +197,9 @@ stages:
       - results/fig_4_5_transient_response.json
       - results/fig_5_3_road_profiles.json
       - results/tab_5_synthesis.json
+      - results/fig_5_4_to_5_9_mathematical.json
+      - results/fig_5_10_to_5_15_tuned.json
+      - results/fig_5_16_to_5_21_n4s4.json
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}

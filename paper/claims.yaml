@@ -554,7 +554,9 @@ claims:
     unit: "-"
     kind: boolean
     thesis_ref: statements.mathematical_controller_exceeds_actuator_limits
-    planned_in: "issue 4 (closed-loop simulations, Figs. 5.6/5.9)"
+    stage: fig_5_4_to_5_9_mathematical
+    result: published_exceeds_continuous_force
+    note: "the published Appendix A loop is unstable, so the demanded force grows without bound (see published_peak_force)"
 
   - id: actuator.tuned_controller_within
     source: "§5.2.2 (contradicted by the Abstract)"
@@ -562,7 +564,9 @@ claims:
     unit: "-"
     kind: boolean
     thesis_ref: statements.tuned_controller_within_actuator_limits
-    planned_in: "issue 4 (closed-loop simulations, Figs. 5.12/5.15)"
+    stage: fig_5_10_to_5_15_tuned
+    result: published_within_continuous_force
+    note: "the Appendix B loop has an unstable pole (+0.231) that 20 s of road barely excites"
 
   - id: actuator.n4s4_controller_within
     source: "§5.2.3, Abstract"
@@ -570,7 +574,9 @@ claims:
     unit: "-"
     kind: boolean
     thesis_ref: statements.n4s4_controller_within_actuator_limits
-    planned_in: "issue 4 (closed-loop simulations, Figs. 5.18/5.21)"
+    stage: fig_5_16_to_5_21_n4s4
+    result: published_within_continuous_force
+    note: "the N4S4 model's input is in the identification data's units, which the thesis does not state; compared with 137 as if N"
 
   - id: road_profiles.amplitude
     source: "§5.2, Fig. 5.3"

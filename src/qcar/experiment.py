@@ -456,6 +456,7 @@ class MujocoBackend(_SimulatedSensors):
         deflection of that sample exceeded ``stroke_abort``.
         """
         r, exp = self.rig, self._exp
+        self.diverged_at = None
         m, d = r.model, r.data
         qpos, ctrl_arr, sensordata, raw = d.qpos, d.ctrl, d.sensordata, self._raw
         road, ff, nsub = exp.road_m, exp.force_N, self.nsub
@@ -474,6 +475,9 @@ class MujocoBackend(_SimulatedSensors):
                     y = float(self.sensors.measure(models.DEFLECTION, y, self._noise, k))
                 u += ctrl.update(y)
             commanded[k] = u
+            if not math.isfinite(u):
+                self.diverged_at = k
+                return k
             u = force_cap if u > force_cap else (-force_cap if u < -force_cap else u)
             if servo:
                 ctrl_arr[road_slot] = road[k]
@@ -584,14 +588,18 @@ def _limit_counts(exp: Experiment, sig: Mapping[str, np.ndarray], commanded: np.
 
 
 def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = None,
-        progress: Callable[[int], None] | None = None, block: int = 1000) -> recording.Recording:
+        progress: Callable[[int], None] | None = None, block: int = 1000,
+        keep_partial: bool = False) -> recording.Recording:
     """Run one experiment sample by sample (the path a real-time rig takes).
 
     Samples are kept in memory and, if ``writer`` is given, streamed to it in
     blocks of ``block`` samples; an exception (or Ctrl-C) flushes what was
-    measured and marks the recording aborted before re-raising.  Backends
-    with a ``run_block`` method (MuJoCo) run each block in one tight loop;
-    the samples are the same as through ``step``.
+    measured and marks the recording aborted before re-raising.  A
+    non-finite controller output (a diverging loop) stops the run like a
+    limit violation; with ``keep_partial`` a :class:`LimitExceeded` returns
+    the samples up to the stop (meta ``aborted`` gives the reason) instead of
+    raising.  Backends with a ``run_block`` method (MuJoCo) run each block in
+    one tight loop; the samples are the same as through ``step``.
     """
     n = exp.n_samples
     backend.reset(exp)
@@ -622,8 +630,11 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
             b = min(n, have + block)
             if fast:
                 done = backend.run_block(ctrl, commanded, have, b, limit_force, stroke_abort)  # type: ignore[attr-defined]
-                store(have, backend.block_signals(have, done))  # type: ignore[attr-defined]
+                if done > have:
+                    store(have, backend.block_signals(have, done))  # type: ignore[attr-defined]
                 start, have = have, done
+                if getattr(backend, "diverged_at", None) is not None:
+                    raise LimitExceeded(f"sample {done}: the force command is not finite (the loop diverged)")
                 if done < b:
                     stroke_exceeded(done - 1)
             else:
@@ -633,6 +644,8 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
                     if ctrl is not None:
                         u += ctrl.update(backend.feedback()[ctrl.input_name])
                     commanded[k] = u
+                    if not math.isfinite(u):
+                        raise LimitExceeded(f"sample {k}: the force command is not finite (the loop diverged)")
                     meas = backend.step(float(exp.road_m[k]), min(max(u, -limit_force), limit_force))
                     store(k, meas)
                     have = k + 1
@@ -645,12 +658,18 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
                 progress(have - start)
     except BaseException as exc:
         status, reason = "aborted", f"{type(exc).__name__}: {exc}"
-        raise
+        if not (keep_partial and isinstance(exc, LimitExceeded)):
+            raise
     finally:
         if writer is not None:
             if have > written and buf:
                 writer.append(exp.time_s[written:have], {c: buf[c][written:have] for c in writer.columns})
             writer.close(status, reason)
+    if status == "aborted":
+        buf = {k: v[:have] for k, v in buf.items()}
+        rec = _finish(exp, backend, buf, _limit_counts(exp, buf, commanded[:have]))
+        rec.meta["aborted"] = reason
+        return rec
     return _finish(exp, backend, buf, _limit_counts(exp, buf, commanded))
 
 

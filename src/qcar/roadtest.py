@@ -1,0 +1,214 @@
+"""The closed-loop road tests of §5.2-5.3 (Figs. 5.3-5.27): runs, actuator figures, the figure grid.
+
+A road test applies one of the two §5.2 road profiles to a plant, open loop
+and with a controller u = K y running at the sample rate, on the linear model
+(without saturation, to see the force a controller demands, and with it) and
+on the MuJoCo rig (saturation and stroke stops on).  The actuator figures are
+set against the XTB38 data of §4.1.1.
+
+Examples
+--------
+>>> from qcar import roadtest
+>>> sorted(roadtest.xtb38_limits())
+['continuous_force_N', 'max_velocity_m_s', 'peak_acceleration_m_s2', 'peak_force_N']
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import control as ct
+import numpy as np
+
+from . import catalog, experiment, models, plotting, rig, thesis
+
+
+def xtb38_limits() -> dict[str, float]:
+    """The lower ends of the XTB38 ranges of §4.1.1 (the thesis does not name the variant)."""
+    return {
+        "continuous_force_N": float(min(thesis.value("actuator_xtb38.continuous_force_N"))),
+        "peak_force_N": float(min(thesis.value("actuator_xtb38.peak_force_N"))),
+        "peak_acceleration_m_s2": float(thesis.value("actuator_xtb38.peak_acceleration_m_s2")),
+        "max_velocity_m_s": float(thesis.value("actuator_xtb38.max_velocity_m_s")),
+    }
+
+
+def roads(section: dict[str, Any]) -> list[tuple[np.ndarray, dict[str, Any]]]:
+    """The two §5.2 road profiles from the ``fig_5_3_road_profiles`` settings."""
+    return catalog.road_profiles(duration_s=section["duration_s"], sample_rate_Hz=section["sample_rate_Hz"],
+                                 seeds=tuple(section["seeds"]), band_rad_s=tuple(section["band_rad_s"]),
+                                 peak_m=section["peak_m"])
+
+
+def run(backend: experiment.LinearBackend | experiment.MujocoBackend, road: np.ndarray, fs: float,
+        K: ct.StateSpace | None, name: str) -> dict[str, np.ndarray]:
+    ctrl = None if K is None else experiment.DiscreteController.from_continuous(K, 1.0 / fs)
+    exp = catalog.road_test(road, sample_rate_Hz=fs, controller=ctrl, name=name)
+    # A published loop can diverge; the runner stops it at the first non-finite command, so
+    # the overflow on the way there is expected, not an error.
+    with np.errstate(over="ignore", invalid="ignore"):
+        rec = experiment.run(exp, backend, keep_partial=True)
+    out = dict(rec.signals)
+    if "aborted" in rec.meta:
+        out["aborted"] = rec.meta["aborted"]
+        out["aborted_at_s"] = len(rec) / fs
+    return out
+
+
+def metrics(sig: dict[str, np.ndarray], fs: float) -> dict[str, Any]:
+    """Peak and RMS of force, acceleration, deflection and its rate, against the XTB38 limits."""
+    lim = xtb38_limits()
+    if "aborted" in sig:
+        return {"finite": False, "aborted": sig["aborted"], "aborted_at_s": sig["aborted_at_s"],
+                "within_continuous_force": False, "within_peak_force": False, "within_velocity": False}
+    f = sig[models.FORCE]
+    defl = sig[models.DEFLECTION]
+    rate = np.gradient(defl, 1.0 / fs)
+    acc = sig.get(models.ACCELERATION)
+    finite = bool(np.all(np.isfinite(f)) and np.all(np.isfinite(defl)))
+    out = {
+        "finite": finite,
+        "force_peak_N": float(np.max(np.abs(f))), "force_rms_N": float(np.sqrt(np.mean(f**2))),
+        "deflection_peak_m": float(np.max(np.abs(defl))), "deflection_rms_m": float(np.sqrt(np.mean(defl**2))),
+        "deflection_rate_peak_m_s": float(np.max(np.abs(rate))),
+    }
+    if acc is not None:
+        out.update(acceleration_peak_m_s2=float(np.max(np.abs(acc))), acceleration_rms_m_s2=float(np.sqrt(np.mean(acc**2))))
+    out["within_continuous_force"] = bool(out["force_peak_N"] <= lim["continuous_force_N"])
+    out["within_peak_force"] = bool(out["force_peak_N"] <= lim["peak_force_N"])
+    out["within_velocity"] = bool(out["deflection_rate_peak_m_s"] <= lim["max_velocity_m_s"])
+    return out
+
+
+def plot_group(path, title: str, t: np.ndarray, panels: list[dict[str, Any]]) -> None:
+    """Rows: deflection, performance output, control signal; columns: the two roads.
+
+    Each panel dict has ``road`` (index), ``curves``: list of (label, color, style, signals).
+    Curves that leave the open loop's range (an unstable loop) are clipped and said so.
+    """
+    rows = [(models.DEFLECTION, "suspension deflection [m]"), (models.ACCELERATION, "performance output"),
+            (models.FORCE, "control signal u")]
+    fig, axes = plotting.figure(nrows=3, ncols=len(panels), figsize=(5.2 * len(panels), 8.0), sharex=True)
+    axes = np.atleast_2d(axes).reshape(3, len(panels))
+    for j, panel in enumerate(panels):
+        ref = {key: np.max(np.abs(panel["curves"][0][3][key])) for key, _ in rows if key in panel["curves"][0][3]}
+        for i, (key, ylabel) in enumerate(rows):
+            ax = axes[i, j]
+            span = 0.0
+            for label, color, style, sig in panel["curves"]:
+                if key not in sig or "aborted" in sig and np.size(sig[key]) < 2:
+                    continue
+                y = np.asarray(sig[key], dtype=float)
+                lim = 4.0 * max(ref.get(key, 0.0), 1e-12) if key != models.FORCE else None
+                shown = y if lim is None else np.clip(y, -lim, lim)
+                clipped = lim is not None and np.any(np.abs(y) > lim)
+                note = f" (diverged, stopped at {sig['aborted_at_s']:.2f} s)" if "aborted" in sig else ""
+                ax.plot(t[: y.size], shown, style, color=color, lw=0.9,
+                        label=label + (" (leaves the range: clipped)" if clipped else "") + note)
+                span = max(span, float(np.max(np.abs(shown))))
+            ax.set_ylabel(ylabel)
+            if i == 0:
+                ax.set_title(f"road {panel['road'] + 1}")
+            if i == 2:
+                ax.set_xlabel("time [s]")
+            ax.legend(loc="upper right", fontsize=6)
+    fig.suptitle(title)
+    plotting.save(fig, path)
+
+
+def rig_params_of(model: ct.StateSpace) -> models.QuarterCarParams:
+    """Physical parameters a printed eq. 4.24-structured model implies.
+
+    m_s from the force column (1/m_s), m_u from k_s/m_u, k_t from the road column;
+    Appendix A prints its B_u(4) as "-0", so 1/m_u is not read from B.
+    """
+    A, B = np.asarray(model.A), np.asarray(model.B)
+    m_s = 1.0 / B[2, 1]
+    k_s = -A[2, 0] * m_s
+    m_u = k_s / A[3, 0]
+    return models.QuarterCarParams(m_s=m_s, m_u=m_u, k_s=k_s, k_t=B[3, 0] * m_u, c=-A[2, 2] * m_s)
+
+
+def mujoco_backend(params: models.QuarterCarParams, rig_section: dict[str, Any]) -> experiment.MujocoBackend:
+    return experiment.MujocoBackend(rig.RigConfig.from_params(rig_section, params=params))
+
+
+def linear_backend(model: ct.StateSpace, force_limit_N: float = math.inf) -> experiment.LinearBackend:
+    return experiment.LinearBackend(model, force_limit_N=force_limit_N)
+
+
+def design_runs(key: str, K_ours: ct.StateSpace | None, road_section: dict[str, Any],
+                rig_section: dict[str, Any], force_limit_N: float) -> tuple[dict[str, Any], list[dict[str, Any]], np.ndarray]:
+    """Every road test of one thesis design: its published controller and ours, both roads.
+
+    Linear model: open loop, published K without saturation (the force it demands),
+    published K and ours with the force limit.  MuJoCo rig (for the designs with
+    physical states): the same with saturation and stroke stops.  Returns the
+    metrics, the figure panels and the time vector.
+    """
+    d = models.DESIGNS[key]
+    model = d.evaluation_plant()
+    K_pub = d.controller()
+    fs = float(road_section["sample_rate_Hz"])
+    profiles = roads(road_section)
+    physical = key in ("mathematical", "tuned")
+    values: dict[str, Any] = {"design": d.label, "source": d.source, "roads": []}
+    panels = []
+    t = np.arange(profiles[0][0].size) / fs
+    for i, (road, _) in enumerate(profiles):
+        free = linear_backend(model)
+        sat = linear_backend(model, force_limit_N)
+        runs = {
+            "open_loop": run(free, road, fs, None, "open"),
+            "published_unsaturated": run(free, road, fs, K_pub, "published"),
+            "published_saturated": run(sat, road, fs, K_pub, "published_sat"),
+        }
+        if K_ours is not None:
+            runs["ours_saturated"] = run(sat, road, fs, K_ours, "ours_sat")
+        if physical:
+            mj = mujoco_backend(rig_params_of(model), rig_section)
+            runs["mujoco_open_loop"] = run(mj, road, fs, None, "mj_open")
+            runs["mujoco_published"] = run(mj, road, fs, K_pub, "mj_published")
+            if K_ours is not None:
+                runs["mujoco_ours"] = run(mj, road, fs, K_ours, "mj_ours")
+        values["roads"].append({k: metrics(v, fs) for k, v in runs.items()})
+        curves = [("open loop (linear)", "black", "-", runs["open_loop"]),
+                  ("closed loop, published K (linear, no saturation)", "tab:red", "-", runs["published_unsaturated"])]
+        if K_ours is not None:
+            curves.append(("closed loop, re-synthesised K (linear, saturated)", "tab:green", "-", runs["ours_saturated"]))
+        if physical:
+            curves.append(("closed loop, published K (MuJoCo rig, saturated)", "tab:orange", "--", runs["mujoco_published"]))
+        panels.append({"road": i, "curves": curves})
+    return values, panels, t
+
+
+SYNTHESIS_STAGE = "tab_5_synthesis"
+
+
+def synthesised_controller(key: str) -> ct.StateSpace:
+    """The verified controller the tab_5_synthesis stage saved for a design (N4S4: the pole-region one)."""
+    from . import paths, results
+
+    v = results.read_json(paths.result(SYNTHESIS_STAGE))["values"][key]
+    m = v["region_design"]["controller"] if key == "n4s4" else v["controller"]
+    return ct.ss(np.array(m["A"]), np.array(m["B"]), np.array(m["C"]), np.array(m["D"]),
+                 inputs=[models.DEFLECTION], outputs=[models.FORCE], name=f"K_{key}_resynthesised")
+
+
+def stage(name: str, key: str, figures: str) -> dict[str, Any]:
+    """The body of each Figs. 5.x figure-group stage: runs, figure, results file."""
+    from . import paths, results
+
+    road_section = results.params("fig_5_3_road_profiles")
+    limit = xtb38_limits()["continuous_force_N"]
+    values, panels, t = design_runs(key, synthesised_controller(key), road_section, results.params("rig"), limit)
+    pub = [r["published_unsaturated"] for r in values["roads"]]
+    values["published_peak_force"] = {"value": max(r["force_peak_N"] for r in pub),
+                                      "note": "largest |u| the published controller demands on the linear model over both "
+                                              f"roads (no saturation); XTB38 continuous {limit:g} N"}
+    values["published_exceeds_continuous_force"] = bool(not all(r["within_continuous_force"] for r in pub))
+    values["published_within_continuous_force"] = bool(all(r["within_continuous_force"] for r in pub))
+    plot_group(paths.figure(name), f"Figs. {figures}, {values['design']}", t, panels)
+    results.write_json(paths.result(name), {"stage": name, "values": values})
+    return values
