@@ -133,7 +133,28 @@ def main() -> None:
           "actually achieves.\n\n"
           + results.markdown_table(["plant", "", "violated assumptions", "SB10AD as printed", "Riccati γ (ε)",
                                     "LMI γ (ε)", "SB10AD reported γ (ε)", "SB10AD achieved (ε)", "γ*"], rows) + "\n")
-    results.write_text(paths.result(NAME, ".md"), md)
+    lines = ["", "## Reading", ""]
+    for key, ref in (("mathematical", "hinf_norms.mathematical.closed_loop"), ("tuned", "hinf_norms.tuned.closed_loop")):
+        e = out[key]
+        sw = e["regularised"]
+        g_thesis = float(thesis.value(ref))
+        g_star = e["optimal_gamma"]["value"]
+        lines.append(
+            f"- {e['label']}: as ε falls from {sw[0]['eps']:g} to {sw[-1]['eps']:g}, the Riccati γ goes from "
+            f"{sw[0]['riccati_gamma']:.6g} to {sw[-1]['riccati_gamma']:.6g} and the controller's peak gain from "
+            f"{sw[0]['controller_peak_gain_riccati']:.4g} to {sw[-1]['controller_peak_gain_riccati']:.4g}; the singular "
+            f"problem's infimum is γ* = {g_star:.6g}, {100 * (g_thesis / g_star - 1):.2f} % below the thesis's "
+            f"{g_thesis:g}.  A γ-iteration (hinfsyn) on a regularised or bounded version of the same plant reports a γ "
+            "just above γ*, which is what §5.2 quotes as the closed-loop norm; the printed controller's own loop is "
+            "another matter (see tab_5_hinf_norms: it is unstable).")
+    rd = out["n4s4"]["region_design"]
+    lines.append(f"- N4S4: with the §5.2.3 region the LMI design reaches γ = {rd['gamma_lmi']:.4g} on the filtered plant "
+                 f"(achieved {rd['achieved']:.4g}), poles in the region: {rd['in_region']}; on the unfiltered model this "
+                 f"controller's loop has norm {rd['unfiltered_closed_loop_norm']:.4g} (thesis 18.6001 with its own weights).")
+    lines.append("- SB10AD (python-control's hinfsyn) fails on the plants as printed (D12, D21 rank tests) or does not "
+                 "return (filtered N4S4, killed after the time limit); on the regularised plants its reported γ is not "
+                 "a bound on what its controller achieves (columns above).")
+    results.write_text(paths.result(NAME, ".md"), md + "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

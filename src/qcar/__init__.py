@@ -18,6 +18,9 @@ recording: the on-disk recording format (CSV + JSON metadata, crash-safe)
 fit      : grey-box least-squares fit of the sine test (Table 4.1)
 transient: damping ratio and natural frequency read off a step response
 cli      : ``python -m qcar``: run any experiment on any backend
+synthesis: H∞ assumption checks, verified Riccati γ-iteration, regularisation, guarded SB10AD
+lmi      : H∞ synthesis by LMIs (cvxpy + Clarabel) with a pole region
+roadtest : the closed-loop road tests of §5.2-5.3 and the actuator figures
 claims   : the claims ledger (``paper/claims.yaml`` -> ``results/claims.json``)
 """
 
