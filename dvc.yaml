@@ -180,6 +180,21 @@ stages:
       - figures/fig_5_16_to_5_21_n4s4.png: {cache: false}
       - results/fig_5_16_to_5_21_n4s4.json: {cache: false}
 
+  fig_5_22_to_5_27_real_system:
+    cmd: python analysis/fig_5_22_to_5_27_real_system.py
+    deps:
+      - analysis/fig_5_22_to_5_27_real_system.py
+      - src/qcar
+      - results/fig_4_6_sine_test_rig.json
+    params:
+      - rig
+      - sensors
+      - fig_5_3_road_profiles
+      - fig_5_22_to_5_27_real_system
+    outs:
+      - figures/fig_5_22_to_5_27_real_system.png: {cache: false}
+      - results/fig_5_22_to_5_27_real_system.json: {cache: false}
+
   claims:
     cmd: python analysis/claims.py
     deps:
@@ -200,6 +215,7 @@ stages:
       - results/fig_5_4_to_5_9_mathematical.json
       - results/fig_5_10_to_5_15_tuned.json
       - results/fig_5_16_to_5_21_n4s4.json
+      - results/fig_5_22_to_5_27_real_system.json
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}

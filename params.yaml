@@ -101,3 +101,14 @@ tab_5_synthesis:
   slicot_eps: 0.01                  # where SB10AD's reported γ is checked
   lmi_bounds: [100.0, 1000.0]       # bounds on the LMI's new variables for the singular problem (scaled units)
   timeout_s: 10.0                   # SB10AD is killed after this (it loops on the filtered N4S4 plant)
+
+fig_5_22_to_5_27_real_system:
+  eps_u: 0.01                       # weight on u in z for the design on the fitted rig [per N]
+  eps_y: 0.001                      # sensor-noise weight in y [m] (1e-4 defeats the Riccati solver; the LMI still solves)
+  sweep_w_min_rad_s: 2.0
+  sweep_w_max_rad_s: 300.0          # the fitted rig's wheel-hop mode is at 110 rad/s
+  sweep_n: 24
+  sweep_n_fine: 25                  # around the coarse peak
+  sweep_amplitude_m: 0.002
+  sweep_settle_s: 4.0               # the fitted rig's slowest mode decays at ~5 1/s
+  seed: 522

@@ -182,7 +182,9 @@ claims:
     unit: "as measured on the rig"
     kind: hardware
     thesis_ref: hinf_norms.real_system.open_loop
-    planned_in: "issue 4 (MuJoCo surrogate) and issue 6 (hardware adapter)"
+    stage: fig_5_22_to_5_27_real_system
+    result: open_loop_measured
+    note: "surrogate shown: stepped-sine sweep on the MuJoCo rig fitted to Table 4.1, in m/s² per m (the thesis's units are those of its DAQ); hardware via issue 6"
 
   - id: hinf.real_system.closed_loop
     source: "§5.3"
@@ -190,7 +192,9 @@ claims:
     unit: "as measured on the rig"
     kind: hardware
     thesis_ref: hinf_norms.real_system.closed_loop
-    planned_in: "issue 4 (MuJoCo surrogate) and issue 6 (hardware adapter)"
+    stage: fig_5_22_to_5_27_real_system
+    result: closed_loop_measured
+    note: "surrogate shown: the same sweep with an H∞ controller designed for the fitted rig (the N4S4 controller's units are unknown); hardware via issue 6"
 
   # ---------------------------------------------------------------- §5.2.3 filter
   - id: filter.band

@@ -1,0 +1,96 @@
+"""Figs. 5.22-5.27 and §5.3: the "real system" experiments, on the MuJoCo rig as the stand-in.
+
+The thesis ran the N4S4 controller on the rig with both road profiles and
+quotes a closed-loop norm of 0.33 against 0.72 open loop.  Here the rig is the
+MuJoCo model with the parameters fitted to Table 4.1 (the thesis's own rig
+data; stage fig_4_6_sine_test_rig), sensors on, force limit and stroke stops
+on.  Two controllers run on it:
+
+* the published Appendix C controller, taken as if its signals were SI (the
+  N4S4 model's units are those of the identification data, not stated);
+* an H∞ controller designed here for the fitted rig's own model (road ->
+  body acceleration with the accelerometer's direct force term, y = deflection,
+  sensor-noise weight ε as params.yaml), by the verified Riccati γ-iteration.
+
+The norm is measured the way one would on the rig: a stepped-sine sweep of
+road -> body acceleration (qcar.sweep), open and closed loop, next to the
+model's exact norm.  Writes figures/fig_5_22_to_5_27_real_system.png and
+results/fig_5_22_to_5_27_real_system.json.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from qcar import (experiment, models, norms, paths, plant, results, rig, roadtest, sweep, synthesis,
+                  verify)
+
+NAME = "fig_5_22_to_5_27_real_system"
+FIT_STAGE = "fig_4_6_sine_test_rig"
+
+
+def main() -> None:
+    p = results.params(NAME)
+    s = results.params("sensors")
+    road_section = results.params("fig_5_3_road_profiles")
+    fs = float(road_section["sample_rate_Hz"])
+    params = models.QuarterCarParams(**results.read_json(paths.result(FIT_STAGE))["values"]["fit"]["params"])
+    cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
+    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
+    model = models.physical_model(params)
+    P = plant.generalized_plant(model)
+    design = synthesis.hinf_riccati(synthesis.regularize(P, 1, 1, p["eps_u"], p["eps_y"]), 1, 1)
+    K_ours = design.K
+    K_pub = models.appendix_c_controller()
+    checks = {"published_appendix_c": verify.verify_loop(P, K_pub, what="App. C K on the fitted rig model"),
+              "designed_here": verify.verify_loop(P, K_ours, what="designed K on the fitted rig model")}
+    values: dict = {"rig_parameters": vars(params), "design_gamma": design.gamma,
+                    "design_achieved_on_regularised_plant": design.achieved_norm,
+                    "model_open_loop_norm": verify.open_loop_norm(model)["value"],
+                    "loop_checks": {k: {kk: v[kk] for kk in ("stable", "hinf", "max_real_part", "order")}
+                                    for k, v in checks.items()}}
+    w = np.geomspace(p["sweep_w_min_rad_s"], p["sweep_w_max_rad_s"], p["sweep_n"])
+    dt = 1.0 / fs
+    controllers = {"open_loop": None, "designed_here": K_ours}
+    if checks["published_appendix_c"]["stable"]:
+        controllers["published_appendix_c"] = K_pub
+    measured = {}
+    for key, K in controllers.items():
+        backend = experiment.MujocoBackend(cfg, sensors=sensors)
+        ctrl = None if K is None else experiment.DiscreteController.from_continuous(K, dt)
+        m = sweep.refined_peak(backend, w, amplitude_m=p["sweep_amplitude_m"], sample_rate_Hz=fs, controller=ctrl,
+                               settle_s=p["sweep_settle_s"], seed=p["seed"], n_fine=p["sweep_n_fine"])
+        measured[key] = {"measured_norm": m["measured_norm"], "peak_frequency_rad_s": m["peak_frequency_rad_s"],
+                         "frequency_rad_s": m["frequency_rad_s"], "gain_abs": np.abs(m["gain"])}
+    exact_cl = checks["designed_here"]["hinf"]
+    values["sweep"] = measured
+    values["open_loop_measured"] = {"value": measured["open_loop"]["measured_norm"],
+                                    "note": "MuJoCo rig (fitted parameters), stepped-sine sweep, road -> body acceleration "
+                                            f"[m/s² per m]; model norm {values['model_open_loop_norm']:.4g}"}
+    values["closed_loop_measured"] = {"value": measured["designed_here"]["measured_norm"],
+                                      "note": "same sweep with the controller designed here; its model closed-loop norm "
+                                              f"is {exact_cl:.4g}; the published App. C controller on this rig: "
+                                              f"{'stable' if checks['published_appendix_c']['stable'] else 'unstable'} "
+                                              "(taken as SI)"}
+    profiles = roadtest.roads(road_section)
+    panels, road_metrics = [], []
+    for i, (road, _) in enumerate(profiles):
+        runs = {"open_loop": roadtest.run(experiment.MujocoBackend(cfg, sensors=sensors), road, fs, None, "open"),
+                "published_appendix_c": roadtest.run(experiment.MujocoBackend(cfg, sensors=sensors), road, fs, K_pub, "pub"),
+                "designed_here": roadtest.run(experiment.MujocoBackend(cfg, sensors=sensors), road, fs, K_ours, "ours")}
+        road_metrics.append({k: roadtest.metrics(v, fs) for k, v in runs.items()})
+        panels.append({"road": i, "curves": [
+            ("open loop (MuJoCo rig, fitted)", "black", "-", runs["open_loop"]),
+            ("closed loop, App. C K as if SI", "tab:red", "-", runs["published_appendix_c"]),
+            ("closed loop, K designed for the fitted rig", "tab:green", "-", runs["designed_here"])]})
+    values["roads"] = road_metrics
+    t = np.arange(profiles[0][0].size) / fs
+    roadtest.plot_group(paths.figure(NAME), "Figs. 5.22-5.27 re-run: the MuJoCo rig (fitted to Table 4.1) as the real system",
+                        t, panels)
+    results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
+    print({k: v["measured_norm"] for k, v in measured.items()}, "model open", values["model_open_loop_norm"],
+          "model closed", exact_cl)
+
+
+if __name__ == "__main__":
+    main()
