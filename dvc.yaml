@@ -195,6 +195,23 @@ stages:
       - figures/fig_5_22_to_5_27_real_system.png: {cache: false}
       - results/fig_5_22_to_5_27_real_system.json: {cache: false}
 
+  tab_6_2_controller_comparison:
+    cmd: python analysis/tab_6_2_controller_comparison.py
+    deps:
+      - analysis/tab_6_2_controller_comparison.py
+      - src/qcar
+      - results/fig_4_6_sine_test_rig.json
+      - results/fig_5_22_to_5_27_real_system.json
+    params:
+      - rig
+      - sensors
+      - fig_5_3_road_profiles
+      - fig_5_22_to_5_27_real_system
+      - tab_6_2_controller_comparison
+    outs:
+      - results/tab_6_2_controller_comparison.json: {cache: false}
+      - results/tab_6_2_controller_comparison.md: {cache: false}
+
   claims:
     cmd: python analysis/claims.py
     deps:
@@ -216,6 +233,7 @@ stages:
       - results/fig_5_10_to_5_15_tuned.json
       - results/fig_5_16_to_5_21_n4s4.json
       - results/fig_5_22_to_5_27_real_system.json
+      - results/tab_6_2_controller_comparison.json
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}

@@ -112,3 +112,9 @@ fig_5_22_to_5_27_real_system:
   sweep_amplitude_m: 0.002
   sweep_settle_s: 4.0               # the fitted rig's slowest mode decays at ~5 1/s
   seed: 522
+
+tab_6_2_controller_comparison:
+  a_ref_m_s2: 1.0                   # comfort normalisation (ISO 2631-1 weighted m/s²)
+  eps_u: 0.001                      # on top of the effort weight u / F_max
+  eps_y: 0.001                      # sensor-noise weight [m]
+  low_order_sacrifice_rel: 0.05     # "performance sacrifice kept low" read as: H∞ within 5 % of full order

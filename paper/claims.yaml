@@ -634,6 +634,15 @@ claims:
     stage: tab_5_synthesis
     result: n4s4.region_design.in_region
 
+  - id: future_work.low_order_sacrifice
+    source: "§6.2"
+    statement: "A low-order output-feedback controller costs little H∞ performance (here: static or first-order within 5 % of the full-order multi-objective design, on the rig fitted to Table 4.1)."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.low_order_small_sacrifice
+    stage: tab_6_2_controller_comparison
+    result: low_order_sacrifice
+
   # ---------------------------------------------------------------- the replication's own checks
   - id: replication.mjcf_linearization
     source: "replication (issue 3): MJCF rig vs the §4.2 state-space model"

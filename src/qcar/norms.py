@@ -306,6 +306,9 @@ def _polish(A, B, C, D, w0: float, rtol: float) -> tuple[float, float]:
     return _zoom(A, B, C, D, w0 * (1 - 1e-3), w0 * (1 + 1e-3) + 1e-12, rtol)
 
 
+MAX_REFINED_MAXIMA = 25
+
+
 def _grid(A, B, C, D, rtol: float, n_grid: int = 4000) -> tuple[float, float]:
     lam = np.linalg.eigvals(A) if A.size else np.zeros(0, dtype=complex)
     mags = np.abs(lam[np.abs(lam) > 0])
@@ -323,6 +326,9 @@ def _grid(A, B, C, D, rtol: float, n_grid: int = 4000) -> tuple[float, float]:
     # Refine every local maximum within a factor 2 of the best one.
     idx = [i for i in range(len(w)) if s[i] >= best_val / 2
            and (i == 0 or s[i] >= s[i - 1]) and (i == len(w) - 1 or s[i] >= s[i + 1])]
+    # A flat response (a static loop) makes every sample a local maximum: refine the
+    # highest few only, or the grid method takes thousands of zooms.
+    idx = sorted(idx, key=lambda i: -s[i])[:MAX_REFINED_MAXIMA]
     for i in idx:
         # Three samples either side: near-duplicate samples must not shrink the bracket.
         val, wk = _zoom(A, B, C, D, w[max(i - 3, 0)], w[min(i + 3, len(w) - 1)], rtol)

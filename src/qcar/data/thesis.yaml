@@ -223,3 +223,6 @@ statements:
   n4s4_controller_within_actuator_limits:
     value: true
     source: "§5.2.3: 'control input amplitudes do not override system actuator's psychical limits'"
+  low_order_small_sacrifice:
+    value: true
+    source: "§6.2: 'a low-order output feedback controller design may be considered. This way while the applicability level of the controller is getting higher, performance sacrifice is being kept low'"

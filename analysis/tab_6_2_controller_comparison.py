@@ -1,0 +1,121 @@
+"""§6.2 future work, done: low-order and multi-objective H∞ controllers against the full-order one.
+
+All on the rig stand-in of the fig_5_22_to_5_27_real_system stage (the MuJoCo
+rig with the parameters fitted to Table 4.1).  The multi-objective design
+weights comfort, rattle space and effort in one H∞ problem:
+
+    z = [W_k(s) ẍ_s / a_ref;  (x_s - x_u) / stroke;  u / F_max],   w = [x_r; ε v],   y = x_s - x_u + ε v,
+
+with W_k the ISO 2631-1 comfort weighting (qcar.iso2631), a_ref, the stroke
+and F_max from params.yaml and the rig.  Controllers: the full-order
+multi-objective design (Riccati, verified), the best static and first-order
+output feedback for the same z (qcar.loworder), and the comfort-only design of
+the real-system stage.  Each runs both road profiles on the MuJoCo rig with
+saturation and stroke stops on; the table gives the ISO 2631-1 weighted RMS
+acceleration, RMS and peak deflection and force, and each controller's H∞
+norm on the multi-objective z.
+
+Writes results/tab_6_2_controller_comparison.json and .md.
+"""
+
+from __future__ import annotations
+
+import math
+
+import control as ct
+import numpy as np
+
+from qcar import (experiment, iso2631, loworder, models, norms, paths, plant, results, rig, roadtest, synthesis)
+
+NAME = "tab_6_2_controller_comparison"
+FIT_STAGE = "fig_4_6_sine_test_rig"
+RS_STAGE = "fig_5_22_to_5_27_real_system"
+
+
+def weighted_plant(G: ct.StateSpace, a_ref: float, stroke: float, f_max: float) -> ct.StateSpace:
+    """[x_r; F] -> [W_k acc / a_ref; deflection / stroke; F / f_max; deflection] (z, z, z, y).
+
+    One copy of the rig's states followed by the W_k filter's: x = [x_G; x_W].
+    """
+    W = ct.ss(iso2631.wk())
+    A, B = np.asarray(G.A), np.asarray(G.B)
+    ia, idf = G.output_labels.index(models.ACCELERATION), G.output_labels.index(models.DEFLECTION)
+    Ca, Da = np.asarray(G.C)[ia:ia + 1], np.asarray(G.D)[ia:ia + 1]
+    Cd = np.asarray(G.C)[idf:idf + 1]
+    Aw, Bw, Cw, Dw = (np.asarray(m) for m in (W.A, W.B, W.C, W.D))
+    n, nw = A.shape[0], Aw.shape[0]
+    Abig = np.block([[A, np.zeros((n, nw))], [Bw @ Ca, Aw]])
+    Bbig = np.vstack([B, Bw @ Da])
+    C = np.vstack([np.hstack([Dw @ Ca, Cw]) / a_ref,
+                   np.hstack([Cd, np.zeros((1, nw))]) / stroke,
+                   np.zeros((1, n + nw)),
+                   np.hstack([Cd, np.zeros((1, nw))])])
+    D = np.vstack([Dw @ Da / a_ref, np.zeros((1, 2)), [[0.0, 1.0 / f_max]], np.zeros((1, 2))])
+    return ct.ss(Abig, Bbig, C, D, inputs=["w:road_displacement_m", "u:actuator_force_N"],
+                 outputs=["z:comfort", "z:rattle", "z:effort", "y:suspension_deflection_m"])
+
+
+def main() -> None:
+    p = results.params(NAME)
+    road_section = results.params("fig_5_3_road_profiles")
+    fs = float(road_section["sample_rate_Hz"])
+    params = models.QuarterCarParams(**results.read_json(paths.result(FIT_STAGE))["values"]["fit"]["params"])
+    cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
+    s = results.params("sensors")
+    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
+    G = models.physical_model(params)
+    P = weighted_plant(G, p["a_ref_m_s2"], cfg.stroke_m, cfg.force_limit_N)
+    Pe = synthesis.regularize(P, 1, 1, p["eps_u"], p["eps_y"])
+    full = synthesis.hinf_riccati(Pe, 1, 1)
+    static = loworder.static_gain(Pe)
+    first = loworder.first_order(Pe)
+    comfort_only = synthesis.hinf_riccati(synthesis.regularize(plant.generalized_plant(G), 1, 1,
+                                                               results.params(RS_STAGE)["eps_u"],
+                                                               results.params(RS_STAGE)["eps_y"]), 1, 1).K
+    ctrls = {"open_loop": None, "multi_objective_full_order": full.K, "static": static.K, "first_order": first.K,
+             "comfort_only_full_order": comfort_only}
+    rows, values = [], {"weights": {"a_ref_m_s2": p["a_ref_m_s2"], "stroke_m": cfg.stroke_m,
+                                    "force_limit_N": cfg.force_limit_N, "eps_u": p["eps_u"], "eps_y": p["eps_y"],
+                                    "wk_source": iso2631.SOURCE}, "controllers": {}}
+    profiles = roadtest.roads(road_section)
+    for key, K in ctrls.items():
+        if K is None:
+            hinf = verify_norm = norms.hinf_norm(plant.open_loop(Pe)).value
+            order = 0
+        else:
+            ok, verify_norm, _, why = synthesis.verify_controller(Pe, K, math.inf, what=key)
+            hinf, order = verify_norm, int(K.nstates)
+        per_road = []
+        for road, _ in profiles:
+            sig = roadtest.run(experiment.MujocoBackend(cfg, sensors=sensors), road, fs, K, key)
+            m = roadtest.metrics(sig, fs)
+            if "aborted" not in sig:
+                m["iso2631_weighted_rms_m_s2"] = iso2631.weighted_rms(sig[models.ACCELERATION], fs)
+            per_road.append(m)
+        values["controllers"][key] = {"order": order, "multi_objective_hinf": hinf, "roads": per_road}
+        r0 = per_road[0]
+        rows.append([key, order, hinf, r0.get("iso2631_weighted_rms_m_s2", math.nan), r0.get("deflection_rms_m", math.nan),
+                     r0.get("deflection_peak_m", math.nan), r0.get("force_rms_N", math.nan), r0.get("force_peak_N", math.nan)])
+        print(key, order, hinf, r0.get("iso2631_weighted_rms_m_s2"))
+    ol = values["controllers"]["open_loop"]["roads"]
+    mo = values["controllers"]["multi_objective_full_order"]["roads"]
+    values["multi_objective_improves_comfort"] = bool(all(m["iso2631_weighted_rms_m_s2"] < o["iso2631_weighted_rms_m_s2"]
+                                                         for m, o in zip(mo, ol)))
+    full_h = values["controllers"]["multi_objective_full_order"]["multi_objective_hinf"]
+    low_h = min(values["controllers"][k]["multi_objective_hinf"] for k in ("static", "first_order"))
+    values["low_order_sacrifice"] = {"value": bool(low_h <= full_h * (1 + p["low_order_sacrifice_rel"])),
+                                     "note": f"best low-order H∞ {low_h:.6g} against full order {full_h:.6g} "
+                                             f"(threshold {100 * p['low_order_sacrifice_rel']:g} %)"}
+    results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
+    md = ("# §6.2 future work: low-order and multi-objective controllers\n\nGenerated by "
+          "`analysis/tab_6_2_controller_comparison.py`.  MuJoCo rig fitted to Table 4.1, road profile 1, saturation "
+          "and stroke stops on.  H∞ norm: of the weighted multi-objective closed loop (comfort W_k / a_ref, rattle / "
+          "stroke, effort / F_max, ε-regularised).\n\n"
+          + results.markdown_table(["controller", "order", "H∞ (multi-objective z)", "ISO 2631 weighted RMS acc [m/s²]",
+                                    "RMS deflection [m]", "peak deflection [m]", "RMS force [N]", "peak force [N]"], rows)
+          + "\n")
+    results.write_text(paths.result(NAME, ".md"), md)
+
+
+if __name__ == "__main__":
+    main()
