@@ -48,3 +48,4 @@ def test_metrics_against_xtb38_limits():
     assert m["force_peak_N"] == pytest.approx(200, rel=1e-4)
     assert not m["within_continuous_force"] and m["within_peak_force"]
     assert m["deflection_rate_peak_m_s"] == pytest.approx(0.1, rel=1e-3) and m["within_velocity"]
+    assert m["deflection_acceleration_peak_m_s2"] == pytest.approx(1.0, rel=1e-2) and m["within_acceleration"]

@@ -57,14 +57,21 @@ def run(backend: experiment.LinearBackend | experiment.MujocoBackend, road: np.n
 
 
 def metrics(sig: dict[str, np.ndarray], fs: float) -> dict[str, Any]:
-    """Peak and RMS of force, acceleration, deflection and its rate, against the XTB38 limits."""
+    """Peak and RMS of force, acceleration, deflection and its rate and acceleration, against the XTB38 limits.
+
+    The motor's velocity and acceleration are those of its rod in the stator:
+    the first and second differences of the deflection (noise in the
+    deflection is amplified by them; the figures are upper estimates).
+    """
     lim = xtb38_limits()
     if "aborted" in sig:
         return {"finite": False, "aborted": sig["aborted"], "aborted_at_s": sig["aborted_at_s"],
-                "within_continuous_force": False, "within_peak_force": False, "within_velocity": False}
+                "within_continuous_force": False, "within_peak_force": False, "within_velocity": False,
+                "within_acceleration": False}
     f = sig[models.FORCE]
     defl = sig[models.DEFLECTION]
     rate = np.gradient(defl, 1.0 / fs)
+    rod_acc = np.gradient(rate, 1.0 / fs)   # the upper motor's rod relative to its stator
     acc = sig.get(models.ACCELERATION)
     finite = bool(np.all(np.isfinite(f)) and np.all(np.isfinite(defl)))
     out = {
@@ -72,12 +79,14 @@ def metrics(sig: dict[str, np.ndarray], fs: float) -> dict[str, Any]:
         "force_peak_N": float(np.max(np.abs(f))), "force_rms_N": float(np.sqrt(np.mean(f**2))),
         "deflection_peak_m": float(np.max(np.abs(defl))), "deflection_rms_m": float(np.sqrt(np.mean(defl**2))),
         "deflection_rate_peak_m_s": float(np.max(np.abs(rate))),
+        "deflection_acceleration_peak_m_s2": float(np.max(np.abs(rod_acc))),
     }
     if acc is not None:
         out.update(acceleration_peak_m_s2=float(np.max(np.abs(acc))), acceleration_rms_m_s2=float(np.sqrt(np.mean(acc**2))))
     out["within_continuous_force"] = bool(out["force_peak_N"] <= lim["continuous_force_N"])
     out["within_peak_force"] = bool(out["force_peak_N"] <= lim["peak_force_N"])
     out["within_velocity"] = bool(out["deflection_rate_peak_m_s"] <= lim["max_velocity_m_s"])
+    out["within_acceleration"] = bool(out["deflection_acceleration_peak_m_s2"] <= lim["peak_acceleration_m_s2"])
     return out
 
 
