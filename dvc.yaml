@@ -212,6 +212,21 @@ stages:
       - results/tab_6_2_controller_comparison.json: {cache: false}
       - results/tab_6_2_controller_comparison.md: {cache: false}
 
+  fig_4_3_to_4_15_model_comparison:
+    cmd: python analysis/fig_4_3_to_4_15_model_comparison.py
+    deps:
+      - analysis/fig_4_3_to_4_15_model_comparison.py
+      - src/qcar
+      - results/fig_4_6_sine_test_rig.json
+    params:
+      - rig
+      - sensors
+      - fig_4_3_to_4_15_model_comparison
+    outs:
+      - figures/fig_4_3_to_4_15_model_comparison.png: {cache: false}
+      - results/fig_4_3_to_4_15_model_comparison.json: {cache: false}
+      - results/fig_4_3_to_4_15_model_comparison.md: {cache: false}
+
   claims:
     cmd: python analysis/claims.py
     deps:
@@ -234,6 +249,7 @@ stages:
       - results/fig_5_16_to_5_21_n4s4.json
       - results/fig_5_22_to_5_27_real_system.json
       - results/tab_6_2_controller_comparison.json
+      - results/fig_4_3_to_4_15_model_comparison.json
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}

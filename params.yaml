@@ -118,3 +118,18 @@ tab_6_2_controller_comparison:
   eps_u: 0.001                      # on top of the effort weight u / F_max
   eps_y: 0.001                      # sensor-noise weight [m]
   low_order_sacrifice_rel: 0.05     # "performance sacrifice kept low" read as: H∞ within 5 % of full order
+
+fig_4_3_to_4_15_model_comparison:
+  duration_s: 120.0
+  sample_rate_Hz: 1000.0
+  seed_identification: 41
+  seed_validation: 42
+  n_sines: 40
+  band_rad_s: [1.0, 150.0]
+  road_peak_m: 0.005
+  force_peak_N: 30.0                # deflection ~1.3 cm on the fitted rig: clear of the 5 cm stroke stops
+  decimate: 2                       # 1 kHz -> 500 Hz: 100 Hz would leave the 24 Hz input content 2x oversampled, and no hold assumption fits it
+  order: 4
+  horizon: 15                       # with the 1e-3 projection cut-off; 10 and 15 both recover both modes
+  plot_from_s: 20.0
+  plot_span_s: 5.0

@@ -509,7 +509,9 @@ claims:
     unit: "m/s²"
     kind: hardware
     thesis_ref: table_4_2.mathematical.body_acceleration
-    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+    stage: fig_4_3_to_4_15_model_comparison
+    result: mathematical.acceleration
+    note: "surrogate shown: mean |error| on a validation record of the MuJoCo rig fitted to Table 4.1"
 
   - id: table_4_2.mathematical.deflection
     source: "Table 4.2"
@@ -517,7 +519,9 @@ claims:
     unit: "rig units (not stated)"
     kind: hardware
     thesis_ref: table_4_2.mathematical.suspension_deflection
-    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+    stage: fig_4_3_to_4_15_model_comparison
+    result: mathematical.deflection
+    note: "surrogate shown: mean |error| on a validation record of the MuJoCo rig fitted to Table 4.1"
 
   - id: table_4_2.tuned.acceleration
     source: "Table 4.2"
@@ -525,7 +529,9 @@ claims:
     unit: "m/s²"
     kind: hardware
     thesis_ref: table_4_2.tuned.body_acceleration
-    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+    stage: fig_4_3_to_4_15_model_comparison
+    result: tuned.acceleration
+    note: "surrogate shown: mean |error| on a validation record of the MuJoCo rig fitted to Table 4.1"
 
   - id: table_4_2.tuned.deflection
     source: "Table 4.2"
@@ -533,7 +539,9 @@ claims:
     unit: "rig units (not stated)"
     kind: hardware
     thesis_ref: table_4_2.tuned.suspension_deflection
-    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+    stage: fig_4_3_to_4_15_model_comparison
+    result: tuned.deflection
+    note: "surrogate shown: mean |error| on a validation record of the MuJoCo rig fitted to Table 4.1"
 
   - id: table_4_2.n4s4.acceleration
     source: "Table 4.2, §4.4"
@@ -541,7 +549,9 @@ claims:
     unit: "m/s²"
     kind: hardware
     thesis_ref: table_4_2.n4s4.body_acceleration
-    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+    stage: fig_4_3_to_4_15_model_comparison
+    result: n4s4_reidentified.acceleration
+    note: "surrogate shown: mean |error| on a validation record of the MuJoCo rig fitted to Table 4.1; the model is the N4S4 re-identified from the rig, not Appendix C (whose units are not SI)"
 
   - id: table_4_2.n4s4.deflection
     source: "Table 4.2, §4.4"
@@ -549,7 +559,9 @@ claims:
     unit: "rig units (not stated)"
     kind: hardware
     thesis_ref: table_4_2.n4s4.suspension_deflection
-    planned_in: "issue 5 (MuJoCo surrogate) and issue 6 (hardware)"
+    stage: fig_4_3_to_4_15_model_comparison
+    result: n4s4_reidentified.deflection
+    note: "surrogate shown: mean |error| on a validation record of the MuJoCo rig fitted to Table 4.1; the model is the N4S4 re-identified from the rig, not Appendix C (whose units are not SI)"
 
   # ---------------------------------------------------------------- later issues
   - id: actuator.mathematical_controller_exceeds
@@ -665,6 +677,27 @@ claims:
     result: time_domain.max_relative_error
     tolerance: {abs: 1.0e-6}
     tolerance_reason: "the replication's acceptance bound; the stage also checks the tighter bound N (ρh)^5/5! derived from the dynamics"
+
+  - id: replication.n4sid_poles
+    source: "replication (issue 5): N4SID on data with known truth"
+    statement: "The project's N4SID, run on the §4.4 sine-sum experiment on the MuJoCo rig (noise and quantisation on, decimated to 100 Hz), recovers the rig's four poles within 5 %."
+    unit: "-"
+    kind: scalar
+    thesis_result: n4sid.expected_pole_error
+    stage: fig_4_3_to_4_15_model_comparison
+    result: n4sid.max_relative_pole_error
+    tolerance: {abs: 0.05}
+    tolerance_reason: "noisy, quantised, finite data (params.yaml sensors): a few per cent is what a 4th-order subspace fit can resolve"
+
+  - id: table_4_2.ranking
+    source: "Table 4.2, §4.4"
+    statement: "The N4S4 model fits the rig better than the tuned model, and the tuned better than the mathematical one, for both outputs (mean absolute error)."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.table_4_2_ranking
+    stage: fig_4_3_to_4_15_model_comparison
+    result: ranking_as_table_4_2
+    note: "on the MuJoCo surrogate of the rig, with the N4S4 re-identified from it"
 
   - id: replication.riccati_lmi_agreement
     source: "replication (issue 4): two synthesis methods"

@@ -21,6 +21,10 @@ cli      : ``python -m qcar``: run any experiment on any backend
 synthesis: H∞ assumption checks, verified Riccati γ-iteration, regularisation, guarded SB10AD
 lmi      : H∞ synthesis by LMIs (cvxpy + Clarabel) with a pole region
 roadtest : the closed-loop road tests of §5.2-5.3 and the actuator figures
+sweep    : stepped-sine measurement of a (closed-loop) frequency response and norm
+iso2631  : ISO 2631-1 W_k comfort weighting and weighted RMS
+loworder : static and first-order H∞ output feedback by direct search
+ident    : subspace identification (N4SID / PO-MOESP) and Table 4.2's figures of merit
 claims   : the claims ledger (``paper/claims.yaml`` -> ``results/claims.json``)
 """
 

@@ -226,3 +226,6 @@ statements:
   low_order_small_sacrifice:
     value: true
     source: "§6.2: 'a low-order output feedback controller design may be considered. This way while the applicability level of the controller is getting higher, performance sacrifice is being kept low'"
+  table_4_2_ranking:
+    value: true
+    source: "Table 4.2 and §4.4: the errors fall from the mathematical to the tuned to the N4S4 model for both outputs"

@@ -1,0 +1,206 @@
+"""System identification: subspace N4SID, B/D/x0 by least squares, and the model-comparison figures of merit.
+
+Subspace step (Van Overschee & De Moor, *Subspace Identification for Linear
+Systems*, 1996, §4.3; Verhaegen, Automatica 30, 1994, PO-MOESP): block Hankel
+matrices of past and future inputs and outputs with ``horizon`` block rows;
+the LQ factorisation of [U_f; W_p; Y_f]; the block L32 (future outputs
+explained by past data with the future inputs removed) has the column space
+of the extended observability matrix, whose SVD gives Γ = U₁ S₁^½ of the
+chosen order (the oblique projection of N4SID has the same column space but
+needs the inverse of the nearly singular past-data block).  A and C follow
+from Γ's shift invariance.  B, D and the initial state then solve
+a linear least-squares problem in the output error (y is linear in them for
+fixed A, C), which is more robust than reading them off the projection.
+
+Pitfalls kept in mind: a K-tone sine sum excites 2K directions, so
+``horizon · n_inputs`` must stay well below 2K (checked); data are decimated
+before identification (1 kHz is far above the rig's dynamics).
+
+Examples
+--------
+>>> import numpy as np, control as ct
+>>> from qcar import ident
+>>> rng = np.random.default_rng(0)
+>>> G = ct.c2d(ct.ss(ct.tf([1.0], [1.0, 0.4, 4.0])), 0.05)
+>>> u = rng.normal(size=(2000, 1))
+>>> _, y = ct.forced_response(G, U=u[:, 0])[:2]
+>>> m = ident.n4sid(u, np.atleast_2d(y).T, order=2, horizon=10, dt=0.05)
+>>> bool(np.allclose(np.sort_complex(np.linalg.eigvals(m.A)), np.sort_complex(np.linalg.eigvals(G.A)), atol=1e-8))
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+from scipy import linalg, signal
+
+
+class IdentificationError(ValueError):
+    """Identification data or settings do not fit (the message names the field)."""
+
+
+def _hankel(x: np.ndarray, start: int, rows: int, cols: int) -> np.ndarray:
+    """Block Hankel matrix with ``rows`` block rows of x[start + i + j]."""
+    m = x.shape[1]
+    H = np.empty((rows * m, cols))
+    for i in range(rows):
+        H[i * m:(i + 1) * m] = x[start + i:start + i + cols].T
+    return H
+
+
+@dataclass
+class IdentifiedModel:
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    x0: np.ndarray
+    dt: float
+    singular_values: np.ndarray
+
+    def ss(self, inputs: list[str] | None = None, outputs: list[str] | None = None) -> ct.StateSpace:
+        kw = {}
+        if inputs:
+            kw["inputs"] = inputs
+        if outputs:
+            kw["outputs"] = outputs
+        return ct.ss(self.A, self.B, self.C, self.D, self.dt, **kw)
+
+    def continuous(self, inputs: list[str] | None = None, outputs: list[str] | None = None) -> ct.StateSpace:
+        """The continuous model whose zero-order-hold discretisation this is (matrix logarithm)."""
+        n = self.A.shape[0]
+        Ac = np.real(linalg.logm(self.A)) / self.dt
+        Bc = np.linalg.solve(self.A - np.eye(n), Ac @ self.B)
+        kw = {}
+        if inputs:
+            kw["inputs"] = inputs
+        if outputs:
+            kw["outputs"] = outputs
+        return ct.ss(Ac, Bc, self.C, self.D, **kw)
+
+
+def n4sid(u: np.ndarray, y: np.ndarray, *, order: int, horizon: int, dt: float, feedthrough: bool = True,
+          n_tones: int | None = None) -> IdentifiedModel:
+    """Identify a discrete state-space model of ``order`` from samples u (N×m), y (N×l).
+
+    ``n_tones``, if the input is a sum of sines, checks the excitation pitfall.
+    """
+    u = np.atleast_2d(np.asarray(u, dtype=float))
+    y = np.atleast_2d(np.asarray(y, dtype=float))
+    if u.shape[0] != y.shape[0]:
+        raise IdentificationError(f"u has {u.shape[0]} samples and y {y.shape[0]}")
+    N, m = u.shape
+    ell = y.shape[1]
+    i = int(horizon)
+    if i * ell <= order:
+        raise IdentificationError(f"horizon {i} × {ell} outputs must exceed the order {order}")
+    if n_tones is not None and i * m >= 2 * n_tones:
+        raise IdentificationError(f"horizon {i} × {m} inputs must stay below 2 × {n_tones} tones (the excitation)")
+    j = N - 2 * i + 1
+    if j < 10 * i * (m + ell):
+        raise IdentificationError(f"{N} samples are too few for horizon {i}")
+    # Unit-variance signals: unweighted N4SID otherwise sees only the largest channel
+    # (road in mm against force in tens of N); undone on B, C, D below.
+    su, sy = u.std(axis=0), y.std(axis=0)
+    if np.any(su == 0) or np.any(sy == 0):
+        raise IdentificationError("a constant input or output channel carries no information")
+    u_raw, y_raw = u, y
+    u, y = u / su, y / sy
+    Up, Uf = _hankel(u, 0, i, j), _hankel(u, i, i, j)
+    Yp, Yf = _hankel(y, 0, i, j), _hankel(y, i, i, j)
+    Wp = np.vstack([Up, Yp])
+    # LQ factorisation of [U_f; W_p; Y_f] (QR of the transpose).  The part of Y_f that W_p
+    # explains once U_f is removed, L32, spans the extended observability matrix; taking its
+    # SVD directly (the PO-MOESP form of the projection) avoids inverting the nearly singular
+    # block of lagged smooth inputs that the oblique projection would need.
+    H = np.vstack([Uf, Wp, Yf]) / np.sqrt(j)
+    Rq = np.linalg.qr(H.T, mode="r")
+    L = Rq.T
+    a, b = Uf.shape[0], Uf.shape[0] + Wp.shape[0]
+    L32 = L[b:, a:b]
+    U, s, _ = np.linalg.svd(L32, full_matrices=False)
+    Gam = U[:, :order] * np.sqrt(s[:order])
+    A = np.linalg.lstsq(Gam[:-ell], Gam[ell:], rcond=None)[0]
+    rho = float(np.max(np.abs(np.linalg.eigvals(A))))
+    if rho >= 1.0:
+        raise IdentificationError(f"the identified A is unstable (spectral radius {rho:.4g}); try another order or horizon")
+    C = Gam[:ell] * sy[:, None]
+    B, D, x0 = _bdx0(A, C, u_raw, y_raw, feedthrough)
+    return IdentifiedModel(A=A, B=B, C=C, D=D, x0=x0, dt=float(dt), singular_values=s[: 2 * order + 2])
+
+
+def _free_response(A: np.ndarray, C: np.ndarray, N: int) -> np.ndarray:
+    """C A^k for k = 0..N-1, shape (N, l, n)."""
+    n = A.shape[0]
+    out = np.empty((N, C.shape[0], n))
+    M = C.copy()
+    for k in range(N):
+        out[k] = M
+        M = M @ A
+    return out
+
+
+def _bdx0(A: np.ndarray, C: np.ndarray, u: np.ndarray, y: np.ndarray, feedthrough: bool):
+    """B, D, x0 minimising ||y - ŷ|| for fixed A, C (ŷ is linear in them)."""
+    N, m = u.shape
+    ell, n = C.shape
+    cols = []
+    # x0 columns: C A^k e_p
+    F = _free_response(A, C, N)
+    for p in range(n):
+        cols.append(F[:, :, p])
+    # B columns: response to u_q through state p, zero initial state: x+ = A x + e_p u_q, y = C x
+    for q in range(m):
+        for p in range(n):
+            Bpq = np.zeros((n, 1))
+            Bpq[p, 0] = 1.0
+            _, yy, _ = signal.dlsim((A, Bpq, C, np.zeros((ell, 1)), 1.0), u[:, q:q + 1])
+            cols.append(yy)
+    if feedthrough:
+        for q in range(m):
+            for r in range(ell):
+                col = np.zeros((N, ell))
+                col[:, r] = u[:, q]
+                cols.append(col)
+    Phi = np.column_stack([c.reshape(-1) for c in cols])
+    theta, *_ = np.linalg.lstsq(Phi, y.reshape(-1), rcond=None)
+    x0 = theta[:n]
+    B = theta[n:n + n * m].reshape(m, n).T
+    D = theta[n + n * m:].reshape(m, ell).T if feedthrough else np.zeros((ell, m))
+    return B, D, x0
+
+
+def simulate(sys: ct.StateSpace, u: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
+    """Outputs (N×l) of a discrete model for inputs u (N×m) from x0."""
+    x0 = np.zeros(sys.nstates) if x0 is None else x0
+    _, y, _ = signal.dlsim((np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C), np.asarray(sys.D), sys.dt),
+                           u, x0=x0)
+    return np.atleast_2d(y)
+
+
+def initial_state(sys: ct.StateSpace, u: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """x0 minimising ||y - ŷ|| for a fixed discrete model (MATLAB compare's 'estimate')."""
+    y_forced = simulate(sys, u)
+    F = _free_response(np.asarray(sys.A), np.asarray(sys.C), u.shape[0])
+    Phi = F.reshape(-1, sys.nstates)
+    x0, *_ = np.linalg.lstsq(Phi, (y - y_forced).reshape(-1), rcond=None)
+    return x0
+
+
+def average_abs_error(y: np.ndarray, yhat: np.ndarray) -> np.ndarray:
+    """Mean absolute error per output: the reading of §4.4's 'average errors ... calculating the absolute values'."""
+    return np.mean(np.abs(np.asarray(y) - np.asarray(yhat)), axis=0)
+
+
+def fit_percent(y: np.ndarray, yhat: np.ndarray) -> np.ndarray:
+    """MATLAB compare's normalised fit, 100 (1 - ||y - ŷ|| / ||y - ȳ||), per output."""
+    y, yhat = np.asarray(y), np.asarray(yhat)
+    return 100.0 * (1.0 - np.linalg.norm(y - yhat, axis=0) / np.linalg.norm(y - y.mean(axis=0), axis=0))
+
+
+def decimate(x: np.ndarray, q: int) -> np.ndarray:
+    """Anti-aliased, zero-phase decimation by q along axis 0 (FIR)."""
+    return signal.decimate(np.asarray(x, dtype=float), q, ftype="fir", zero_phase=True, axis=0)
