@@ -227,6 +227,20 @@ stages:
       - results/fig_4_3_to_4_15_model_comparison.json: {cache: false}
       - results/fig_4_3_to_4_15_model_comparison.md: {cache: false}
 
+  fig_3_1_nonparametric_frf:
+    cmd: python analysis/fig_3_1_nonparametric_frf.py
+    deps:
+      - analysis/fig_3_1_nonparametric_frf.py
+      - src/qcar
+      - results/fig_4_6_sine_test_rig.json
+    params:
+      - rig
+      - sensors
+      - fig_4_3_to_4_15_model_comparison
+    outs:
+      - figures/fig_3_1_nonparametric_frf.png: {cache: false}
+      - results/fig_3_1_nonparametric_frf.json: {cache: false}
+
   claims:
     cmd: python analysis/claims.py
     deps:

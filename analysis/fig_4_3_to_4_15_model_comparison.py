@@ -25,7 +25,7 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar import catalog, experiment, ident, models, paths, plotting, results, rig
+from qcar import catalog, experiment, ident, models, norms, paths, plotting, results, rig
 
 NAME = "fig_4_3_to_4_15_model_comparison"
 FIT_STAGE = "fig_4_6_sine_test_rig"
@@ -69,7 +69,13 @@ def main() -> None:
         "n4s4_reidentified": ("N4S4 re-identified here", None),
         "rig_model": ("Rig's own model (fitted parameters)", truth),
     }
+    Gid = m.continuous(INPUTS, OUTPUTS)
+    err_sys = ct.ss(truth.A, truth.B, truth.C, truth.D) - ct.ss(Gid.A, Gid.B, Gid.C, Gid.D)
+    err_norm = norms.hinf_norm(err_sys, what="identification error system").value
+    truth_norm = norms.hinf_norm(ct.ss(truth.A, truth.B, truth.C, truth.D), what="rig model").value
     values: dict = {"rig_parameters": vars(params), "sample_time_s": dt,
+                    "error_system_hinf": {"value": err_norm, "relative": err_norm / truth_norm,
+                                          "note": "||G_rig - G_identified||∞ over both inputs and outputs (continuous)"},
                     "n4sid": {"order": p["order"], "horizon": p["horizon"], "singular_values": m.singular_values,
                               "poles_identified": [[z.real, z.imag] for z in poles_id],
                               "poles_rig": [[z.real, z.imag] for z in poles_true],

@@ -58,12 +58,15 @@ def main() -> None:
         recs = experiment.run_many(runs, backend)
         elapsed = time.perf_counter() - t0
         tab = catalog.sine_test_table(recs)
+        steady = catalog.steady_state_table(recs)
         mean = np.array(tab["ratio_mean"])
         linear = fit.sine_test_ratios(params, w, duration_s=duration, sample_rate_Hz=p["sample_rate_Hz"])
         values[key] = {
             "params": vars(params),
             "ratio_mean": {"value": mean, "note": f"MuJoCo rig, {label}, mean of 5 noisy repeats"},
             "ratio_std": tab["ratio_std"],
+            "steady_state": {**steady, "model_gain": fit.transmissibility(params, w),
+                             "note": "phasor fit over the second half of each run; against the model's steady-state gain"},
             "linear_noise_free_ratio": linear,
             "rig_vs_linear_max_rel_difference": float(np.max(np.abs(mean - linear) / linear)),
             "fit_percent": frf.fit_percent(measured, mean),

@@ -65,3 +65,25 @@ def test_initial_state_and_figures_of_merit():
     assert ident.fit_percent(y, y)[0] == 100.0
     assert ident.fit_percent(y, np.full_like(y, y.mean()))[0] == pytest.approx(0.0, abs=1e-12)
     assert ident.average_abs_error(np.array([[1.0], [-1.0]]), np.zeros((2, 1)))[0] == 1.0
+
+
+def test_nonparametric_estimates_match_the_model_where_excited():
+    from qcar import frf, signals as sg
+    fs = 500.0
+    t = sg.time_vector(200.0, fs)
+    x, info = sg.sine_sum(t, seed=5, n_sines=30, band_rad_s=(2.0, 150.0))
+    G = ct.c2d(ct.ss(ct.tf([1.2e5 * 200 / 200, 1.2e5 * 2300 / 200], [1.0, 30.0, 1.2e4])), 1 / fs)
+    y = ident.simulate(G, x[:, None])[:, 0]
+    x, y = x[5000:], y[5000:]          # 10 s: the transient from rest (decay rate 15 1/s) is gone
+    tones = np.array(info["frequency_rad_s"])
+    Gt = np.array([G(np.exp(1j * w / fs)) for w in tones]).ravel()
+    np.testing.assert_allclose(ident.tone_frf(x, y, fs, tones), Gt, rtol=1e-3)
+    # Welch/coherence wants a broadband input (between a sine sum's tones it sees leakage only)
+    rng = np.random.default_rng(8)
+    x = rng.normal(size=t.size)
+    y = ident.simulate(G, x[:, None])[:, 0]
+    w, H, coh = ident.spectral_frf(x, y, fs, nperseg=4096)
+    sel = coh > 0.99
+    assert sel.sum() > 10
+    Gw = np.array([G(np.exp(1j * wi / fs)) for wi in w[sel]]).ravel()
+    assert np.median(np.abs(H[sel] / Gw - 1)) < 0.05

@@ -75,6 +75,31 @@ def sine_test_table(recordings: list[Any], signal: str = "body_displacement_m",
             "ratio_repeats": [by_w[w] for w in ws]}
 
 
+def steady_state_table(recordings: list[Any], settle_fraction: float = 0.5, signal: str = "body_displacement_m",
+                       road: str = "road_displacement_m") -> dict[str, list[float]]:
+    """What a careful experimenter adds to §4.3.2: the steady-state gain and phase at the excitation
+    frequency, from a least-squares phasor fit over whole periods after ``settle_fraction`` of each
+    run (transient removed), with the spread over repeats."""
+    from .sweep import fit_phasor
+
+    by_w: dict[float, list[complex]] = {}
+    for rec in recordings:
+        w = rec.meta["experiment"]["inputs"]["frequency_rad_s"]
+        t = rec.time_s
+        start = int(settle_fraction * t.size)
+        period = 2 * np.pi / w
+        n_per = int(np.floor((t[-1] - t[start]) / period))
+        stop = start + max(2, int(round(n_per * period / (t[1] - t[0]))))
+        g = fit_phasor(t[start:stop], rec.signals[signal][start:stop], w) / \
+            fit_phasor(t[start:stop], rec.signals[road][start:stop], w)
+        by_w.setdefault(w, []).append(g)
+    ws = list(by_w)
+    return {"frequency_rad_s": ws,
+            "gain_mean": [float(np.mean(np.abs(by_w[w]))) for w in ws],
+            "gain_std": [float(np.std(np.abs(by_w[w]), ddof=1)) if len(by_w[w]) > 1 else 0.0 for w in ws],
+            "phase_deg_mean": [float(np.degrees(np.mean(np.unwrap(np.angle(by_w[w]))))) for w in ws]}
+
+
 def step(*, amplitude_m: float, start_s: float, duration_s: float, sample_rate_Hz: float,
          hold_s: float | None = None, seed: int = 0, limits: Limits | None = None) -> Experiment:
     """§4.3.1: the passive rig (no upper-motor force) under a road step."""

@@ -204,3 +204,43 @@ def fit_percent(y: np.ndarray, yhat: np.ndarray) -> np.ndarray:
 def decimate(x: np.ndarray, q: int) -> np.ndarray:
     """Anti-aliased, zero-phase decimation by q along axis 0 (FIR)."""
     return signal.decimate(np.asarray(x, dtype=float), q, ftype="fir", zero_phase=True, axis=0)
+
+
+# --------------------------------------------------------------------------
+# Non-parametric estimates (MATLAB etfe / spa counterparts)
+
+
+def etfe(u: np.ndarray, y: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray]:
+    """Empirical transfer function estimate Y(ω)/U(ω) at the DFT frequencies [rad/s] (SISO columns).
+
+    Meaningful only where U(ω) carries power (the tones of a sine sum);
+    elsewhere it is noise over noise.
+    """
+    u, y = np.asarray(u, dtype=float), np.asarray(y, dtype=float)
+    U, Y = np.fft.rfft(u), np.fft.rfft(y)
+    w = 2 * np.pi * np.fft.rfftfreq(u.size, 1.0 / fs)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return w, Y / U
+
+
+def spectral_frf(u: np.ndarray, y: np.ndarray, fs: float, nperseg: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Welch (H1) estimate G = S_uy / S_uu and the coherence, at frequencies [rad/s] (SISO)."""
+    f, Suu = signal.welch(u, fs=fs, nperseg=nperseg)
+    _, Suy = signal.csd(u, y, fs=fs, nperseg=nperseg)
+    _, coh = signal.coherence(u, y, fs=fs, nperseg=nperseg)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return 2 * np.pi * f, Suy / Suu, coh
+
+
+def tone_frf(u: np.ndarray, y: np.ndarray, fs: float, tones_rad_s: np.ndarray) -> np.ndarray:
+    """Y/U at known excitation frequencies by least-squares phasors (a sine sum's tones need not sit on DFT bins)."""
+    t = np.arange(np.asarray(u).size) / fs
+    cols = []
+    for w in tones_rad_s:
+        cols += [np.cos(w * t), -np.sin(w * t)]
+    M = np.column_stack(cols + [np.ones_like(t)])
+    cu, *_ = np.linalg.lstsq(M, u, rcond=None)
+    cy, *_ = np.linalg.lstsq(M, y, rcond=None)
+    au = cu[0:-1:2] + 1j * cu[1:-1:2]
+    ay = cy[0:-1:2] + 1j * cy[1:-1:2]
+    return ay / au

@@ -1,0 +1,74 @@
+"""§3.1 non-parametric identification: frequency responses read off the §4.4 sine-sum experiment.
+
+The identification record of the model-comparison stage's settings (the
+MuJoCo rig fitted to Table 4.1, sensors on) is analysed without a model: at
+each excitation tone the ratio of the output and input phasors (least squares
+at the known tone frequencies; the counterpart of MATLAB's etfe on a
+multisine), for road -> acceleration and road -> deflection.  The force input
+is a second, independent sine sum, so each tone is read from one input at a
+time by including both inputs' tones in the regression (their frequencies
+differ).  The rig's own model, in its zero-order-hold form at the sample
+rate (what a sampled experiment measures), is the reference.
+
+Writes figures/fig_3_1_nonparametric_frf.png and results/fig_3_1_nonparametric_frf.json.
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from qcar import catalog, experiment, frf, ident, models, paths, plotting, results, rig
+
+NAME = "fig_3_1_nonparametric_frf"
+DATA = "fig_4_3_to_4_15_model_comparison"
+FIT_STAGE = "fig_4_6_sine_test_rig"
+
+
+def main() -> None:
+    p = results.params(DATA)
+    s = results.params("sensors")
+    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
+    params = models.QuarterCarParams(**results.read_json(paths.result(FIT_STAGE))["values"]["fit"]["params"])
+    cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
+    exp = catalog.sine_sum(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed_identification"],
+                           n_sines=p["n_sines"], band_rad_s=tuple(p["band_rad_s"]), road_peak_m=p["road_peak_m"],
+                           force_peak_N=p["force_peak_N"])
+    rec = experiment.run_many([exp], experiment.MujocoBackend(cfg, sensors=sensors))[0]
+    fs = p["sample_rate_Hz"]
+    skip = int(5.0 * fs)   # the transient from rest (slowest decay ~5 1/s) is left out
+    road_w = np.array(exp.meta["road"]["frequency_rad_s"])
+    force_w = np.array(exp.meta["force"]["frequency_rad_s"])
+    tones = np.concatenate([road_w, force_w])
+    G = models.physical_model(params)
+    values: dict = {"tones_road_rad_s": road_w, "tones_force_rad_s": force_w}
+    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 4.2))
+    dense = np.geomspace(1.0, 200.0, 600)
+    for ax, out in zip(axes, (models.ACCELERATION, models.DEFLECTION)):
+        u = rec.signals[models.ROAD][skip:]
+        y = rec.signals[out][skip:]
+        H = ident.tone_frf(u, y, fs, tones)[: road_w.size]
+        # the rig holds each command for a sample: compare with the ZOH equivalent, whose
+        # half-sample delay (ωT/2, up to 0.075 rad here) a continuous curve would miss
+        Gd = ct.c2d(ct.ss(G.A, G.B, G.C, G.D), 1.0 / fs, method="zoh")
+        i_out = list(G.output_labels).index(out)
+        exact = np.array([np.asarray(Gd(np.exp(1j * w / fs)))[i_out, 0] for w in road_w])
+        err = np.abs(H / exact - 1)
+        values[out] = {"tone_gain": np.abs(H), "model_gain": np.abs(exact), "median_rel_error": float(np.median(err)),
+                       "max_rel_error": float(np.max(err))}
+        ax.loglog(dense, np.abs(frf.response(G, dense, out, models.ROAD)), color="0.4", lw=1,
+                  label="the rig's own model (fitted parameters)")
+        ax.loglog(road_w, np.abs(H), "o", color=plotting.COLORS["n4s4"], ms=4,
+                  label=f"read off the sine-sum record (median error {100 * np.median(err):.2g} %)")
+        ax.set_xlabel("frequency ω [rad/s]")
+        ax.set_ylabel(f"|{out} / road|")
+        ax.legend(loc="lower left", fontsize=7)
+    axes[0].set_title("§3.1 non-parametric: road -> acceleration")
+    axes[1].set_title("road -> suspension deflection")
+    plotting.save(fig, paths.figure(NAME))
+    results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
+    print({k: v["median_rel_error"] for k, v in values.items() if isinstance(v, dict)})
+
+
+if __name__ == "__main__":
+    main()
