@@ -18,19 +18,17 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar import catalog, experiment, frf, ident, models, paths, plotting, results, rig
+from qcar import catalog, experiment, frf, ident, models, paths, plotting, results, standin
 
 NAME = "fig_3_1_nonparametric_frf"
 DATA = "fig_4_3_to_4_15_model_comparison"
-FIT_STAGE = "fig_4_6_sine_test_rig"
 
 
 def main() -> None:
     p = results.params(DATA)
-    s = results.params("sensors")
-    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
-    params = models.QuarterCarParams(**results.read_json(paths.result(FIT_STAGE))["values"]["fit"]["params"])
-    cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
+    sensors = standin.sensors()
+    params = standin.fitted_params()
+    cfg = standin.rig_config(params)
     exp = catalog.sine_sum(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed_identification"],
                            n_sines=p["n_sines"], band_rad_s=tuple(p["band_rad_s"]), road_peak_m=p["road_peak_m"],
                            force_peak_N=p["force_peak_N"])

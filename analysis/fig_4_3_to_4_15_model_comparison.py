@@ -25,10 +25,9 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar import catalog, experiment, ident, models, norms, paths, plotting, results, rig
+from qcar import catalog, experiment, ident, models, norms, paths, plotting, results, rig, standin
 
 NAME = "fig_4_3_to_4_15_model_comparison"
-FIT_STAGE = "fig_4_6_sine_test_rig"
 INPUTS = [models.ROAD, models.FORCE]
 OUTPUTS = [models.ACCELERATION, models.DEFLECTION]
 
@@ -47,10 +46,9 @@ def record(p: dict, cfg: rig.RigConfig, sensors: experiment.SensorModel, seed: i
 
 def main() -> None:
     p = results.params(NAME)
-    s = results.params("sensors")
-    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
-    params = models.QuarterCarParams(**results.read_json(paths.result(FIT_STAGE))["values"]["fit"]["params"])
-    cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
+    sensors = standin.sensors()
+    params = standin.fitted_params()
+    cfg = standin.rig_config(params)
     dt = p["decimate"] / p["sample_rate_Hz"]
     u_id, y_id, _, _ = record(p, cfg, sensors, p["seed_identification"])
     u_va, y_va, u_va_raw, y_va_raw = record(p, cfg, sensors, p["seed_validation"])

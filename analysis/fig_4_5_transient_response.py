@@ -14,21 +14,17 @@ results/fig_4_5_transient_response.json.
 
 from __future__ import annotations
 
-import numpy as np
 
-from qcar import catalog, experiment, models, paths, plotting, results, rig, transient
+from qcar import catalog, experiment, models, paths, plotting, results, standin, transient
 
 NAME = "fig_4_5_transient_response"
-FIT_STAGE = "fig_4_6_sine_test_rig"
 
 
 def main() -> None:
     p = results.params(NAME)
-    s = results.params("sensors")
-    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
-    fitted = results.read_json(paths.result(FIT_STAGE))["values"]["fit"]["params"]
+    sensors = standin.sensors()
     cases = {"tuned": ("§4.3.2 tuned parameters", models.QuarterCarParams.tuned()),
-             "fitted": ("fitted to Table 4.1", models.QuarterCarParams(**fitted))}
+             "fitted": ("fitted to Table 4.1", standin.fitted_params())}
     exp = catalog.step(amplitude_m=p["amplitude_m"], start_s=p["start_s"], duration_s=p["duration_s"],
                        sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed"])
     fig, ax = plotting.figure(figsize=(8, 4.2))
@@ -36,7 +32,7 @@ def main() -> None:
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}
     values: dict = {"step": exp.describe()["inputs"]}
     for key, (label, params) in cases.items():
-        cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
+        cfg = standin.rig_config(params)
         rec = experiment.run(exp, experiment.MujocoBackend(cfg, sensors=sensors))
         xs = rec.signals[models.BODY_DISPLACEMENT]
         m = transient.step_metrics(rec.time_s, xs, start_s=p["start_s"], final=p["amplitude_m"])

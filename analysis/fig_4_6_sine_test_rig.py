@@ -22,15 +22,10 @@ import time
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
-from qcar import catalog, experiment, fit, frf, models, paths, plotting, results, rig, thesis
+from qcar import catalog, experiment, fit, frf, models, paths, plotting, results, rig, standin, thesis
 
 NAME = "fig_4_6_sine_test_rig"
 FREE = ("k_s", "k_t", "c")
-
-
-def sensors() -> experiment.SensorModel:
-    s = results.params("sensors")
-    return experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
 
 
 def main() -> None:
@@ -53,7 +48,7 @@ def main() -> None:
     dense = np.geomspace(1.0, 100.0, 800)
     for key, (label, params) in cases.items():
         cfg = rig.RigConfig.from_params(rig_section, params=params)
-        backend = experiment.MujocoBackend(cfg, sensors=sensors())
+        backend = experiment.MujocoBackend(cfg, sensors=standin.sensors())
         t0 = time.perf_counter()
         recs = experiment.run_many(runs, backend)
         elapsed = time.perf_counter() - t0

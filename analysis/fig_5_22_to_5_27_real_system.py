@@ -22,21 +22,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import (experiment, models, norms, paths, plant, results, rig, roadtest, sweep, synthesis,
-                  verify)
+from qcar import experiment, models, paths, plant, results, roadtest, standin, sweep, synthesis, verify
 
 NAME = "fig_5_22_to_5_27_real_system"
-FIT_STAGE = "fig_4_6_sine_test_rig"
 
 
 def main() -> None:
     p = results.params(NAME)
-    s = results.params("sensors")
     road_section = results.params("fig_5_3_road_profiles")
     fs = float(road_section["sample_rate_Hz"])
-    params = models.QuarterCarParams(**results.read_json(paths.result(FIT_STAGE))["values"]["fit"]["params"])
-    cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
-    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
+    params = standin.fitted_params()
+    cfg = standin.rig_config(params)
+    sensors = standin.sensors()
     model = models.physical_model(params)
     P = plant.generalized_plant(model)
     design = synthesis.hinf_riccati(synthesis.regularize(P, 1, 1, p["eps_u"], p["eps_y"]), 1, 1)

@@ -25,10 +25,9 @@ import math
 import control as ct
 import numpy as np
 
-from qcar import (experiment, iso2631, loworder, models, norms, paths, plant, results, rig, roadtest, synthesis)
+from qcar import experiment, iso2631, loworder, models, norms, paths, plant, results, roadtest, standin, synthesis
 
 NAME = "tab_6_2_controller_comparison"
-FIT_STAGE = "fig_4_6_sine_test_rig"
 RS_STAGE = "fig_5_22_to_5_27_real_system"
 
 
@@ -59,10 +58,9 @@ def main() -> None:
     p = results.params(NAME)
     road_section = results.params("fig_5_3_road_profiles")
     fs = float(road_section["sample_rate_Hz"])
-    params = models.QuarterCarParams(**results.read_json(paths.result(FIT_STAGE))["values"]["fit"]["params"])
-    cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
-    s = results.params("sensors")
-    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
+    params = standin.fitted_params()
+    cfg = standin.rig_config(params)
+    sensors = standin.sensors()
     G = models.physical_model(params)
     P = weighted_plant(G, p["a_ref_m_s2"], cfg.stroke_m, cfg.force_limit_N)
     Pe = synthesis.regularize(P, 1, 1, p["eps_u"], p["eps_y"])

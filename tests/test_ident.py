@@ -6,7 +6,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import catalog, experiment, ident, models, signals
+from qcar import catalog, experiment, ident, models
 
 
 PARAMS = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)
@@ -68,7 +68,7 @@ def test_initial_state_and_figures_of_merit():
 
 
 def test_nonparametric_estimates_match_the_model_where_excited():
-    from qcar import frf, signals as sg
+    from qcar import signals as sg
     fs = 500.0
     t = sg.time_vector(200.0, fs)
     x, info = sg.sine_sum(t, seed=5, n_sines=30, band_rad_s=(2.0, 150.0))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar import experiment, models, roadtest, signals
+from qcar import models, roadtest, signals
 
 
 def test_diverging_published_loop_is_stopped_with_its_samples_kept():

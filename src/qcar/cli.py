@@ -23,7 +23,6 @@ import sys
 from pathlib import Path
 from typing import Any, Sequence
 
-import numpy as np
 import yaml
 
 from . import catalog, experiment, models, paths, recording, results, rig

@@ -287,10 +287,10 @@ def mjcf(cfg: RigConfig) -> str:
     add("")
     add("  <worldbody>")
     add('    <body name="frame" childclass="rig">')
-    add(f'      <geom name="base" type="box" size="0.22 0.22 0.01" pos="0 0 0.01" rgba="0.3 0.3 0.3 1"/>')
+    add('      <geom name="base" type="box" size="0.22 0.22 0.01" pos="0 0 0.01" rgba="0.3 0.3 0.3 1"/>')
     for i, (x, y) in enumerate(rods):
         add(f'      <geom name="guide_rod_{i}" class="frame" fromto="{x} {y} 0.02 {x} {y} {_f(rod_len)}"/>')
-    add(f'      <geom name="lower_motor_stator" class="motor" size="0.03 0.025" pos="0 0 0.045"/>')
+    add('      <geom name="lower_motor_stator" class="motor" size="0.03 0.025" pos="0 0 0.045"/>')
     add("    </body>")
     road_attr = 'mocap="true" ' if not servo else ""
     add(f'    <body name="{BODY_ROAD}" {road_attr}pos="0 0 {_f(Z_ROAD)}" childclass="rig">')
@@ -300,7 +300,7 @@ def mjcf(cfg: RigConfig) -> str:
         add(f'      <inertial pos="0 0 0" mass="{_f(m)}" diaginertia="0.01 0.01 0.02"/>')
     add(f'      <geom name="road_plate" class="plate" size="0.19 0.19 {_f(HALF_ROAD)}" rgba="0.35 0.35 0.38 1"/>')
     add(f'      <geom name="lower_motor_rod" class="frame" fromto="0 0 {-0.045} 0 0 0" size="0.012"/>')
-    add(f'      <site name="road_site" pos="0 0 0"/>')
+    add('      <site name="road_site" pos="0 0 0"/>')
     for i, (x, y) in enumerate(springs):
         add(f'      <site name="road_spring_{i}" pos="{x} {y} {_f(HALF_ROAD)}"/>')
     add("    </body>")
