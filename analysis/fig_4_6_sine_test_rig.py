@@ -40,8 +40,12 @@ def main() -> None:
     fitted = fit.fit_sine_test(w, measured, start=tuned, duration_s=duration, sample_rate_Hz=p["sample_rate_Hz"],
                                free=FREE, grid=tuple(p["fit_grid"]))
     cases = {"tuned": ("§4.3.2 tuned parameters", tuned), "fitted": ("fitted to Table 4.1", fitted.params)}
+    ident = fit.identifiability(fitted.params, w)
     values: dict = {"frequency_rad_s": w, "thesis_ratio": measured,
-                    "fit": dict(fitted.describe(), note="masses fixed at §4.3.2; k_s, k_t, c fitted on log ratios")}
+                    "fit": dict(fitted.describe(), note="masses fixed at §4.3.2; k_s, k_t, c fitted on log ratios"),
+                    "identifiability": dict(ident, note="Jacobian of log|x_s/x_r| at the Table 4.1 frequencies w.r.t. "
+                                            "log(m_s, m_u, k_s, k_t, c) at the fitted point; the smallest singular value "
+                                            "is the common scaling (exactly unidentifiable)")}
     runs = catalog.sine_test(amplitude_m=p["amplitude_m"], sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed"])
     fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 4.4))
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}

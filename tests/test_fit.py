@@ -60,3 +60,12 @@ def test_overdamped_step_has_no_overshoot():
     y = 1 - (1 + 4 * t) * np.exp(-4 * t)       # critically damped
     m = transient.step_metrics(t, y, start_s=0.0, final=1.0)
     assert m["overshoot"] == 0.0 and m["zeta_overshoot"] is None
+
+
+def test_identifiability_finds_the_common_scaling_exactly():
+    p = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)
+    r = fit.identifiability(p, np.geomspace(3, 81, 48))
+    assert r["relative_singular_values"][-1] < 1e-8
+    v = r["directions"][-1]
+    np.testing.assert_allclose(np.abs(v), np.full(5, 1 / np.sqrt(5)), atol=1e-6)   # all five scaled together
+    assert r["relative_singular_values"][-2] > 1e-4                                  # the other four are seen

@@ -142,3 +142,25 @@ def fit_sine_test(frequencies_rad_s: Sequence[float], ratio: Sequence[float], *,
         rms_log_residual_steady_state=float(np.sqrt(np.mean(resid_ss(best.x) ** 2))),
         predicted=np.exp(best.fun + y), n_starts=len(optima), distinct_optima=len(distinct),
     )
+
+
+def identifiability(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray, step: float = 1e-6) -> dict[str, Any]:
+    """What a transmissibility curve can tell about (m_s, m_u, k_s, k_t, c) near ``p``.
+
+    Singular values and right singular vectors of the Jacobian of log|x_s/x_r|
+    with respect to the log-parameters (central differences).  A zero singular
+    value is an unidentifiable direction: the common scaling of all five
+    parameters is one, exactly; small ones are combinations the data barely
+    constrain.
+    """
+    names = ("m_s", "m_u", "k_s", "k_t", "c")
+    base = np.log([getattr(p, n) for n in names])
+    w = np.asarray(frequencies_rad_s, dtype=float)
+
+    def f(theta: np.ndarray) -> np.ndarray:
+        return np.log(transmissibility(models.QuarterCarParams(**dict(zip(names, np.exp(theta)))), w))
+
+    J = np.column_stack([(f(base + step * e) - f(base - step * e)) / (2 * step) for e in np.eye(len(names))])
+    _, sv, Vt = np.linalg.svd(J, full_matrices=False)
+    return {"parameters": list(names), "singular_values": sv, "directions": Vt,
+            "relative_singular_values": sv / sv[0]}
