@@ -613,7 +613,7 @@ claims:
     stage: tab_5_synthesis
     result: mathematical.optimal_gamma
     tolerance: {rel: 0.01}
-    tolerance_reason: "hinfsyn's γ bisection stops within its relative tolerance TOLGAM, 0.01 by default in MATLAB's Robust Control Toolbox (the thesis does not state the setting)"
+    tolerance_reason: "hinfsyn's γ bisection stops within its relative tolerance TOLGAM, whose default is 0.01 in the Robust Control Toolbox documentation as we know it (not checked here against the 2015 release; the thesis does not state the setting)"
 
   - id: synthesis.tuned.optimal_gamma
     source: "§5.2.2, Appendix B"
