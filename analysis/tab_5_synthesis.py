@@ -56,8 +56,8 @@ def _ss_dict(K) -> dict:
 
 def main() -> None:
     p = results.params(NAME)
-    region = lmi.Region(alpha=-float(thesis.value("n4s4_design.pole_region_max_real_part")),
-                        radius=float(thesis.value("n4s4_design.pole_region_radius")))
+    region = verify.PoleRegion(max_real=float(thesis.value("n4s4_design.pole_region_max_real_part")),
+                               radius=float(thesis.value("n4s4_design.pole_region_radius")))
     out: dict = {}
     rows = []
     for key, (label, P, P_eval) in _plants().items():

@@ -9,7 +9,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import lmi, models, norms, plant, synthesis
+from qcar import lmi, models, norms, plant, synthesis, verify
 
 
 def _random_plant(rng: np.random.Generator, n: int = 3) -> ct.StateSpace:
@@ -105,7 +105,7 @@ def test_verification_rejects_a_destabilising_and_a_too_weak_controller():
 def test_lmi_pole_region_is_met_and_changes_the_design():
     P = synthesis.regularize(plant.generalized_plant(models.appendix_b()), 1, 1, 0.1, 0.1)
     free = lmi.hinf_lmi(P, 1, 1)
-    region = lmi.Region(alpha=2.0, radius=150.0)
+    region = verify.PoleRegion(max_real=-2.0, radius=150.0)
     assert not region.contains(free.closed_loop_poles)        # the slow body mode stays near -0.1
     placed = lmi.hinf_lmi(P, 1, 1, region=region)
     assert region.contains(placed.closed_loop_poles)

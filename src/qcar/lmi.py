@@ -43,7 +43,6 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import control as ct
@@ -52,33 +51,17 @@ import numpy as np
 
 from . import synthesis
 from .synthesis import SynthesisError, SynthesisResult
+from .verify import PoleRegion
 
 DELTA = 1e-7
 SOLVER = "CLARABEL"
-
-
-@dataclass(frozen=True)
-class Region:
-    """Closed-loop pole region {Re s < -alpha} ∩ {|s| < radius} (either may be None)."""
-
-    alpha: float | None = None
-    radius: float | None = None
-
-    def contains(self, poles: np.ndarray) -> bool:
-        p = np.asarray(poles)
-        ok = True
-        if self.alpha is not None:
-            ok &= bool(np.all(p.real < -self.alpha))
-        if self.radius is not None:
-            ok &= bool(np.all(np.abs(p) < self.radius))
-        return ok
 
 
 def _sym(M):
     return 0.5 * (M + M.T)
 
 
-def _solve_lmis(m: dict[str, np.ndarray], *, gamma: float | None, region: Region | None,
+def _solve_lmis(m: dict[str, np.ndarray], *, gamma: float | None, region: PoleRegion | None,
                 backoff_objective: bool, bound: float | None) -> dict[str, Any]:
     A, B1, B2, C1, C2, D11, D12, D21 = (m[k] for k in ("A", "B1", "B2", "C1", "C2", "D11", "D12", "D21"))
     n, nw, nu = A.shape[0], B1.shape[1], B2.shape[1]
@@ -109,9 +92,10 @@ def _solve_lmis(m: dict[str, np.ndarray], *, gamma: float | None, region: Region
         cons += [_sym(XX) >> t * np.eye(2 * n), t <= 1.0, X << 1e6 * In, Y << 1e6 * In]
     else:
         cons += [_sym(XX) >> DELTA * np.eye(2 * n)]
-    if region is not None and region.alpha is not None:
-        cons.append(_sym(AA + AA.T + 2 * region.alpha * XX) << -DELTA * np.eye(2 * n))
-    if region is not None and region.radius is not None:
+    if region is not None and math.isfinite(region.max_real):
+        # Re λ < -α with α = -max_real
+        cons.append(_sym(AA + AA.T - 2 * region.max_real * XX) << -DELTA * np.eye(2 * n))
+    if region is not None and math.isfinite(region.radius):
         r = region.radius
         cons.append(_sym(cp.bmat([[-r * XX, AA], [AA.T, -r * XX]])) << -DELTA * np.eye(4 * n))
     objective = cp.Maximize(t) if backoff_objective else cp.Minimize(g)
@@ -148,7 +132,7 @@ def _time_scale(m: dict[str, np.ndarray], w0: float) -> dict[str, np.ndarray]:
     return dict(m, A=m["A"] / w0, B1=m["B1"] / r, B2=m["B2"] / r, C1=m["C1"] / r, C2=m["C2"] / r)
 
 
-def hinf_lmi(P: ct.StateSpace, nmeas: int, ncon: int, *, region: Region | None = None,
+def hinf_lmi(P: ct.StateSpace, nmeas: int, ncon: int, *, region: PoleRegion | None = None,
              backoff: float = 1e-3, bound: float | None = None) -> SynthesisResult:
     """Minimum-γ H∞ controller by LMIs (optionally with a pole region), verified.
 
@@ -171,8 +155,7 @@ def hinf_lmi(P: ct.StateSpace, nmeas: int, ncon: int, *, region: Region | None =
     # time scaling: the plant's fastest mode at 1 rad/s (entries of App. A reach 1e3-1e6)
     w0 = max(float(np.max(np.abs(np.linalg.eigvals(ms["A"])))), 1e-6)
     ms = _time_scale(ms, w0)
-    reg = None if region is None else Region(alpha=None if region.alpha is None else region.alpha / w0,
-                                             radius=None if region.radius is None else region.radius / w0)
+    reg = None if region is None else PoleRegion(max_real=region.max_real / w0, radius=region.radius / w0)
     first = _solve_lmis(ms, gamma=None, region=reg, backoff_objective=False, bound=bound)
     g_min = first["gamma"] / sz
     second = _solve_lmis(ms, gamma=first["gamma"] * (1 + backoff), region=reg, backoff_objective=True, bound=bound)

@@ -27,10 +27,10 @@ class MethodDisagreementError(RuntimeError):
 
 @dataclass(frozen=True)
 class PoleRegion:
-    """Chilali-Gahinet region {λ : Re λ < max_real, |λ| < radius}."""
+    """Chilali-Gahinet region {λ : Re λ < max_real, |λ| < radius}; either bound may be left at ∞."""
 
-    max_real: float
-    radius: float
+    max_real: float = math.inf
+    radius: float = math.inf
 
     def contains(self, poles: np.ndarray) -> bool:
         p = np.asarray(poles)
