@@ -25,7 +25,7 @@ from typing import Any, Sequence
 
 import yaml
 
-from . import catalog, experiment, models, paths, recording, results, rig
+from . import catalog, experiment, models, paths, recording, results, rig, standin
 
 DEFAULTS = {
     "sine_test": "fig_4_6_sine_test_rig",
@@ -92,15 +92,14 @@ def make_backend(name: str, parameters: str) -> experiment.LinearBackend | exper
     if parameters == "tuned":
         params = models.QuarterCarParams.tuned()
     elif parameters == "fitted":
-        fitted = paths.result("fig_4_6_sine_test_rig")
-        if not fitted.exists():
-            raise CliError(f"--parameters fitted needs {fitted} (run `dvc repro fig_4_6_sine_test_rig`)")
-        params = models.QuarterCarParams(**results.read_json(fitted)["values"]["fit"]["params"])
+        try:
+            params = standin.fitted_params()
+        except FileNotFoundError as exc:
+            raise CliError(f"--parameters fitted: {exc}") from None
     else:
         raise CliError(f"--parameters must be 'tuned' or 'fitted', got {parameters!r}")
-    cfg = rig.RigConfig.from_params(results.params("rig"), params=params)
-    s = results.params("sensors")
-    sensors = experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
+    cfg = standin.rig_config(params)
+    sensors = standin.sensors()
     if name == "linear":
         return experiment.LinearBackend.from_params(params, cfg.force_limit_N, sensors=sensors)
     if name == "mujoco":

@@ -425,7 +425,6 @@ class MujocoBackend(_SimulatedSensors):
         self.rig = rig.Rig(cfg)
         self.sensors = sensors or SensorModel()
         self.nthread = nthread
-        self.outputs = [s for s in ALL_SIGNALS]
 
     def describe(self) -> dict[str, Any]:
         return {"backend": self.name, "rig": self.cfg.describe(), "mujoco": mujoco.__version__,

@@ -489,10 +489,6 @@ class Rig:
     def applied_force(self) -> float:
         return float(self.sensor(SENSOR_FORCE)[0])
 
-    def measured(self) -> dict[str, float]:
-        """Every recorded signal from the sensors, by :mod:`qcar.models` signal name."""
-        return signals_from_sensordata(self, self.data.sensordata[None, :])  # type: ignore[return-value]
-
 
 def signals_from_sensordata(r: Rig, sensordata: np.ndarray) -> dict[str, np.ndarray]:
     """Named signals from an array of sensor rows (..., nsensordata), gravity removed."""
