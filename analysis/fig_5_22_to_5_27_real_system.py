@@ -42,6 +42,7 @@ def main() -> None:
     checks = {"published_appendix_c": verify.verify_loop(P, K_pub, what="App. C K on the fitted rig model"),
               "designed_here": verify.verify_loop(P, K_ours, what="designed K on the fitted rig model")}
     values: dict = {"rig_parameters": vars(params), "design_gamma": design.gamma,
+                    "designed_controller": {"A": K_ours.A, "B": K_ours.B, "C": K_ours.C, "D": K_ours.D},
                     "design_achieved_on_regularised_plant": design.achieved_norm,
                     "model_open_loop_norm": verify.open_loop_norm(model)["value"],
                     "loop_checks": {k: {kk: v[kk] for kk in ("stable", "hinf", "max_real_part", "order")}

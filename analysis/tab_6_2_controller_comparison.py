@@ -67,9 +67,8 @@ def main() -> None:
     full = synthesis.hinf_riccati(Pe, 1, 1)
     static = loworder.static_gain(Pe)
     first = loworder.first_order(Pe)
-    comfort_only = synthesis.hinf_riccati(synthesis.regularize(plant.generalized_plant(G), 1, 1,
-                                                               results.params(RS_STAGE)["eps_u"],
-                                                               results.params(RS_STAGE)["eps_y"]), 1, 1).K
+    # the comfort-only design of the real-system stage, as that stage verified and saved it
+    comfort_only = roadtest.saved_controller(RS_STAGE, "designed_controller", "K_comfort_only")
     ctrls = {"open_loop": None, "multi_objective_full_order": full.K, "static": static.K, "first_order": first.K,
              "comfort_only_full_order": comfort_only}
     rows, values = [], {"weights": {"a_ref_m_s2": p["a_ref_m_s2"], "stroke_m": cfg.stroke_m,

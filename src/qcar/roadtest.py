@@ -195,14 +195,21 @@ def design_runs(key: str, K_ours: ct.StateSpace | None, road_section: dict[str, 
 SYNTHESIS_STAGE = "tab_5_synthesis"
 
 
-def synthesised_controller(key: str) -> ct.StateSpace:
-    """The verified controller the tab_5_synthesis stage saved for a design (N4S4: the pole-region one)."""
+def saved_controller(stage_name: str, path: str, name: str) -> ct.StateSpace:
+    """A verified controller {A, B, C, D} that a stage saved at ``path`` (dotted) in its results."""
     from . import paths, results
 
-    v = results.read_json(paths.result(SYNTHESIS_STAGE))["values"][key]
-    m = v["region_design"]["controller"] if key == "n4s4" else v["controller"]
+    m: Any = results.read_json(paths.result(stage_name))["values"]
+    for part in path.split("."):
+        m = m[part]
     return ct.ss(np.array(m["A"]), np.array(m["B"]), np.array(m["C"]), np.array(m["D"]),
-                 inputs=[models.DEFLECTION], outputs=[models.FORCE], name=f"K_{key}_resynthesised")
+                 inputs=[models.DEFLECTION], outputs=[models.FORCE], name=name)
+
+
+def synthesised_controller(key: str) -> ct.StateSpace:
+    """The verified controller the tab_5_synthesis stage saved for a design (N4S4: the pole-region one)."""
+    path = f"{key}.region_design.controller" if key == "n4s4" else f"{key}.controller"
+    return saved_controller(SYNTHESIS_STAGE, path, f"K_{key}_resynthesised")
 
 
 def stage(name: str, key: str, figures: str) -> dict[str, Any]:
