@@ -46,6 +46,7 @@ stages:
     deps:
       - analysis/fig_4_6_sine_test.py
       - src/qcar
+      - results/fig_4_6_sine_test_rig.json
     params:
       - fig_4_6_sine_test
     outs:
@@ -97,6 +98,7 @@ stages:
     deps:
       - analysis/fig_4_6_sine_test_rig.py
       - src/qcar
+      - data/recordings
     params:
       - rig
       - sensors
@@ -185,6 +187,7 @@ stages:
     deps:
       - analysis/fig_5_22_to_5_27_real_system.py
       - src/qcar
+      - data/recordings
       - results/fig_4_6_sine_test_rig.json
     params:
       - rig
@@ -193,6 +196,7 @@ stages:
       - fig_5_22_to_5_27_real_system
     outs:
       - figures/fig_5_22_to_5_27_real_system.png: {cache: false}
+      - figures/fig_5_22_to_5_27_rig_recordings.png: {cache: false}
       - results/fig_5_22_to_5_27_real_system.json: {cache: false}
 
   tab_6_2_controller_comparison:
@@ -218,12 +222,20 @@ stages:
       - analysis/fig_4_3_to_4_15_model_comparison.py
       - src/qcar
       - results/fig_4_6_sine_test_rig.json
+      - data/recordings
     params:
       - rig
       - sensors
       - fig_4_3_to_4_15_model_comparison
     outs:
-      - figures/fig_4_3_to_4_15_model_comparison.png: {cache: false}
+      - figures/fig_4_3_mathematical_deflection.png: {cache: false}
+      - figures/fig_4_4_mathematical_acceleration.png: {cache: false}
+      - figures/fig_4_8_tuned_deflection.png: {cache: false}
+      - figures/fig_4_9_tuned_acceleration.png: {cache: false}
+      - figures/fig_4_12_n4s4_deflection.png: {cache: false}
+      - figures/fig_4_13_n4s4_acceleration.png: {cache: false}
+      - figures/fig_4_14_all_acceleration.png: {cache: false}
+      - figures/fig_4_15_all_deflection.png: {cache: false}
       - results/fig_4_3_to_4_15_model_comparison.json: {cache: false}
       - results/fig_4_3_to_4_15_model_comparison.md: {cache: false}
 
@@ -233,6 +245,7 @@ stages:
       - analysis/fig_3_1_nonparametric_frf.py
       - src/qcar
       - results/fig_4_6_sine_test_rig.json
+      - data/recordings
     params:
       - rig
       - sensors
@@ -240,6 +253,85 @@ stages:
     outs:
       - figures/fig_3_1_nonparametric_frf.png: {cache: false}
       - results/fig_3_1_nonparametric_frf.json: {cache: false}
+
+  eq_2_13_to_4_40_formulas:
+    cmd: python analysis/eq_2_13_to_4_40_formulas.py
+    deps:
+      - analysis/eq_2_13_to_4_40_formulas.py
+      - src/qcar
+    params:
+      - eq_2_13_to_4_40_formulas
+    outs:
+      - results/eq_2_13_to_4_40_formulas.json: {cache: false}
+      - results/eq_2_13_to_4_40_formulas.md: {cache: false}
+
+  # The notebooks (jupytext .py sources) executed, with outputs, as .ipynb and
+  # HTML; they read the results and figures below rather than recompute them.
+  notebooks:
+    cmd: python analysis/notebooks.py
+    deps:
+      - analysis/notebooks.py
+      - src/qcar
+      - notebooks/01_modelling.py
+      - notebooks/02_identification.py
+      - notebooks/03_hinf_control.py
+      - notebooks/04_mujoco_rig.py
+      - mjcf/quarter_car.xml
+      - results/claims.json
+      - results/eq_2_13_to_4_40_formulas.json
+      - results/app_ab_model_consistency.json
+      - results/fig_4_5_transient_response.json
+      - results/fig_4_6_sine_test_rig.json
+      - results/fig_3_1_nonparametric_frf.json
+      - results/fig_4_3_to_4_15_model_comparison.json
+      - results/tab_5_hinf_norms.json
+      - results/tab_5_synthesis.json
+      - results/mjcf_quarter_car.json
+      - figures/fig_rig.png
+      - figures/fig_4_14_all_acceleration.png
+      - figures/fig_4_15_all_deflection.png
+      - figures/fig_5_10_to_5_15_tuned.png
+    params:
+      - rig
+      - sine_sum
+      - mjcf_quarter_car
+      - fig_4_7_bode_tuned
+      - fig_4_5_transient_response
+      - fig_4_6_sine_test_rig
+      - tab_5_synthesis
+      - eq_2_13_to_4_40_formulas
+    outs:
+      - notebooks/executed/01_modelling.ipynb: {cache: false}
+      - notebooks/executed/01_modelling.html: {cache: false}
+      - notebooks/executed/02_identification.ipynb: {cache: false}
+      - notebooks/executed/02_identification.html: {cache: false}
+      - notebooks/executed/03_hinf_control.ipynb: {cache: false}
+      - notebooks/executed/03_hinf_control.html: {cache: false}
+      - notebooks/executed/04_mujoco_rig.ipynb: {cache: false}
+      - notebooks/executed/04_mujoco_rig.html: {cache: false}
+
+  fig_4_6_identifiability:
+    cmd: python analysis/fig_4_6_identifiability.py
+    deps:
+      - analysis/fig_4_6_identifiability.py
+      - src/qcar
+      - results/fig_4_6_sine_test_rig.json
+    outs:
+      - figures/fig_4_6_identifiability.png: {cache: false}
+
+  n4sid_implementation_choice:
+    cmd: python analysis/n4sid_implementation_choice.py
+    deps:
+      - analysis/n4sid_implementation_choice.py
+      - src/qcar
+      - results/fig_4_6_sine_test_rig.json
+    params:
+      - sensors
+      - n4sid_implementation_choice
+      - fig_4_3_to_4_15_model_comparison
+    outs:
+      - results/n4sid_implementation_choice.json: {cache: false}
+      - results/n4sid_implementation_choice.md: {cache: false}
 
   claims:
     cmd: python analysis/claims.py
@@ -264,6 +356,64 @@ stages:
       - results/fig_5_22_to_5_27_real_system.json
       - results/tab_6_2_controller_comparison.json
       - results/fig_4_3_to_4_15_model_comparison.json
+      - results/eq_2_13_to_4_40_formulas.json
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}
+
+  # The replication report: the template's placeholders read these results and
+  # figures (tests/test_report.py checks that the list covers them).  A PDF is
+  # written beside the HTML only where a toolchain exists; it is not an output.
+  paper:
+    cmd: python analysis/paper.py
+    deps:
+      - analysis/paper.py
+      - src/qcar
+      - paper/replication.md
+      - requirements.lock
+      - results/claims.json
+      - results/app_ab_model_consistency.json
+      - results/app_c_filter.json
+      - results/eq_4_46_transfer_functions.json
+      - results/fig_3_1_nonparametric_frf.json
+      - results/fig_4_3_to_4_15_model_comparison.json
+      - results/fig_4_5_transient_response.json
+      - results/fig_4_6_sine_test.json
+      - results/fig_4_6_sine_test_rig.json
+      - results/fig_4_7_bode_tuned.json
+      - results/fig_5_3_road_profiles.json
+      - results/fig_5_4_to_5_9_mathematical.json
+      - results/fig_5_10_to_5_15_tuned.json
+      - results/fig_5_16_to_5_21_n4s4.json
+      - results/fig_5_22_to_5_27_real_system.json
+      - results/mjcf_quarter_car.json
+      - results/n4sid_implementation_choice.json
+      - results/tab_5_hinf_norms.json
+      - results/tab_5_synthesis.json
+      - results/tab_6_2_controller_comparison.json
+      - figures/fig_rig.png
+      - figures/fig_3_1_nonparametric_frf.png
+      - figures/fig_4_3_mathematical_deflection.png
+      - figures/fig_4_4_mathematical_acceleration.png
+      - figures/fig_4_5_transient_response.png
+      - figures/fig_4_6_sine_test.png
+      - figures/fig_4_6_sine_test_rig.png
+      - figures/fig_4_6_identifiability.png
+      - figures/fig_4_7_bode_tuned.png
+      - figures/fig_4_8_tuned_deflection.png
+      - figures/fig_4_9_tuned_acceleration.png
+      - figures/fig_4_12_n4s4_deflection.png
+      - figures/fig_4_13_n4s4_acceleration.png
+      - figures/fig_4_14_all_acceleration.png
+      - figures/fig_4_15_all_deflection.png
+      - figures/fig_5_3_road_profiles.png
+      - figures/fig_5_4_to_5_9_mathematical.png
+      - figures/fig_5_10_to_5_15_tuned.png
+      - figures/fig_5_16_to_5_21_n4s4.png
+      - figures/fig_5_22_to_5_27_real_system.png
+      - figures/fig_5_22_to_5_27_rig_recordings.png
+    params:
+      - rig
+      - fig_5_3_road_profiles
+    outs:
+      - paper/replication.html: {cache: false}

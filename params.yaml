@@ -131,5 +131,30 @@ fig_4_3_to_4_15_model_comparison:
   decimate: 2                       # 1 kHz -> 500 Hz: 100 Hz would leave the 24 Hz input content 2x oversampled, and no hold assumption fits it
   order: 4
   horizon: 15                       # with the 1e-3 projection cut-off; 10 and 15 both recover both modes
+  welch_segment_s: 20.0             # fig_3_1's Welch estimate: 0.31 rad/s resolution, 11 segments over the 115 s used
+  welch_min_coherence: 0.9
+  oe_max_nfev: 60                   # output-error refinement: Levenberg-Marquardt evaluations per parameter (cap)
   plot_from_s: 20.0
   plot_span_s: 5.0
+
+eq_2_13_to_4_40_formulas:
+  # A generic parameter set (m_s != m_u, k_s != k_t) for the derivation checks:
+  # with the §4.3.2 values k_s = k_t an index slip between them would go unseen.
+  generic: {m_s: 23.0, m_u: 7.0, k_s: 1900.0, k_t: 6100.0, c: 37.0}
+  finite_difference_step: 1.0e-3    # exact for the quadratic energies whatever the step
+  r_grid: [0.1, 0.5, 0.9, 1.0, 1.2, 1.5, 2.0, 3.0, 5.0]   # frequency ratios ω/ω_n for eq. 2.30/2.32
+  zetas: [0.0, 0.05, 0.2, 0.5, 1.0]                   # damping ratios for eq. 2.30/2.32 (0 excludes r = 1)
+  r_above: [1.5, 2.0, 3.0, 5.0]                       # r > √2: TR_d should grow with ζ (§2.1.5)
+
+n4sid_implementation_choice:        # nfoursid vs qcar.ident.n4sid on the rig's own model (known truth)
+  duration_s: 16.0                  # nfoursid's full SVD needs 8 (N-i+1)^2 bytes: 8000 samples -> 0.5 GB
+  sample_rate_Hz: 1000.0
+  decimate: 2
+  seed_identification: 41
+  seed_validation: 42
+  n_sines: 40
+  band_rad_s: [1.0, 150.0]
+  road_peak_m: 0.005
+  force_peak_N: 30.0
+  horizon: 15
+  order: 4

@@ -18,7 +18,7 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar import catalog, experiment, frf, ident, models, paths, plotting, results, standin
+from qcar import catalog, datasource, experiment, frf, ident, models, paths, plotting, results, standin
 
 NAME = "fig_3_1_nonparametric_frf"
 DATA = "fig_4_3_to_4_15_model_comparison"
@@ -32,14 +32,21 @@ def main() -> None:
     exp = catalog.sine_sum(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed_identification"],
                            n_sines=p["n_sines"], band_rad_s=tuple(p["band_rad_s"]), road_peak_m=p["road_peak_m"],
                            force_peak_N=p["force_peak_N"])
-    rec = experiment.run_many([exp], experiment.MujocoBackend(cfg, sensors=sensors))[0]
-    fs = p["sample_rate_Hz"]
+    source = datasource.measured(
+        "sine_sum", lambda: experiment.run_many([exp], experiment.MujocoBackend(cfg, sensors=sensors)))
+    rec = source.recordings[0]
+    meta = rec.meta["experiment"]["inputs"]
+    fs = float(rec.meta["experiment"]["sample_rate_Hz"])
     skip = int(5.0 * fs)   # the transient from rest (slowest decay ~5 1/s) is left out
-    road_w = np.array(exp.meta["road"]["frequency_rad_s"])
-    force_w = np.array(exp.meta["force"]["frequency_rad_s"])
+    road_w = np.array(meta["road"]["frequency_rad_s"])
+    force_w = np.array(meta["force"]["frequency_rad_s"])
     tones = np.concatenate([road_w, force_w])
     G = models.physical_model(params)
-    values: dict = {"tones_road_rad_s": road_w, "tones_force_rad_s": force_w}
+    values: dict = {"data": source.describe(), "tones_road_rad_s": road_w, "tones_force_rad_s": force_w}
+    # spa's counterpart: the two-input Welch H1 estimate, kept where the multiple coherence is high
+    u_both = np.column_stack([rec.signals[models.ROAD], rec.signals[models.FORCE]])[skip:]
+    y_both = np.column_stack([rec.signals[models.ACCELERATION], rec.signals[models.DEFLECTION]])[skip:]
+    w_sp, G_sp, coh_sp = ident.spectral_frf_mimo(u_both, y_both, fs, nperseg=int(p["welch_segment_s"] * fs))
     fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 4.2))
     dense = np.geomspace(1.0, 200.0, 600)
     for ax, out in zip(axes, (models.ACCELERATION, models.DEFLECTION)):
@@ -52,20 +59,31 @@ def main() -> None:
         i_out = list(G.output_labels).index(out)
         exact = np.array([np.asarray(Gd(np.exp(1j * w / fs)))[i_out, 0] for w in road_w])
         err = np.abs(H / exact - 1)
+        r = (models.ACCELERATION, models.DEFLECTION).index(out)
+        keep = (coh_sp[:, r] > p["welch_min_coherence"]) & (w_sp >= road_w.min()) & (w_sp <= road_w.max())
+        exact_sp = np.array([np.asarray(Gd(np.exp(1j * w / fs)))[i_out, 0] for w in w_sp[keep]])
+        err_sp = np.abs(G_sp[keep, r, 0] / exact_sp - 1)
         values[out] = {"tone_gain": np.abs(H), "model_gain": np.abs(exact), "median_rel_error": float(np.median(err)),
-                       "max_rel_error": float(np.max(err))}
+                       "max_rel_error": float(np.max(err)),
+                       "welch": {"n_frequencies_kept": int(keep.sum()), "median_rel_error": float(np.median(err_sp)),
+                                 "note": f"two-input Welch H1, {p['welch_segment_s']} s Hann segments, kept where the "
+                                         f"multiple coherence exceeds {p['welch_min_coherence']}"}}
         ax.loglog(dense, np.abs(frf.response(G, dense, out, models.ROAD)), color="0.4", lw=1,
                   label="the rig's own model (fitted parameters)")
+        ax.loglog(w_sp[keep], np.abs(G_sp[keep, r, 0]), ".", color=plotting.COLORS["variant"], ms=3,
+                  label=f"two-input Welch H1, coherence > {p['welch_min_coherence']} "
+                        f"(median error {100 * np.median(err_sp):.2g} %)")
         ax.loglog(road_w, np.abs(H), "o", color=plotting.COLORS["n4s4"], ms=4,
-                  label=f"read off the sine-sum record (median error {100 * np.median(err):.2g} %)")
+                  label=f"tone phasors (median error {100 * np.median(err):.2g} %)")
         ax.set_xlabel("frequency ω [rad/s]")
         ax.set_ylabel(f"|{out} / road|")
         ax.legend(loc="lower left", fontsize=7)
+    fig.suptitle(f"Data: {source.label}", fontsize=8)
     axes[0].set_title("§3.1 non-parametric: road -> acceleration")
     axes[1].set_title("road -> suspension deflection")
     plotting.save(fig, paths.figure(NAME))
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
-    print({k: v["median_rel_error"] for k, v in values.items() if isinstance(v, dict)})
+    print({k: (v["median_rel_error"], v["welch"]["median_rel_error"]) for k, v in values.items() if k in (models.ACCELERATION, models.DEFLECTION)})
 
 
 if __name__ == "__main__":

@@ -4,7 +4,10 @@ The measured ratio is ||x_s|| / ||x_r|| over 9 s runs (§4.3.2); for a linear
 model in steady state it equals |G(jω)| with G: x_r -> x_s, which is what is
 drawn here (the transient-aware re-run is the rig issue's).  The N4S4 model
 has no x_s output; its acceleration channel gives |x_s| = |z|/ω² in steady
-state, in whatever units its accelerometer channel had (not stated).
+state, in whatever units its accelerometer channel had (not stated).  The
+model fitted to Table 4.1 by the stage fig_4_6_sine_test_rig is drawn too:
+it was fitted to the 9 s ratio with its transient, so its steady-state curve
+here scores a little differently from that stage's fit.
 
 Writes figures/fig_4_6_sine_test.png and results/fig_4_6_sine_test.json.
 """
@@ -16,7 +19,7 @@ from typing import Callable
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
-from qcar import frf, models, paths, plotting, results, thesis
+from qcar import frf, models, paths, plotting, results, standin, thesis
 
 NAME = "fig_4_6_sine_test"
 
@@ -33,6 +36,8 @@ def curves() -> dict[str, tuple[str, Callable[[np.ndarray], np.ndarray]]]:
         "tuned": ("Tuned (App. B, c = 27)", body(models.appendix_b())),
         "tuned_section_4_3_2": ("Tuned (§4.3.2, c = 20)", body(models.physical_model(models.QuarterCarParams.tuned()))),
         "n4s4": ("N4S4 (App. C), |z|/ω²", lambda w: np.abs(frf.response(n4, w, models.ACCELERATION, models.ROAD)) / w**2),
+        # the least-squares fit to Table 4.1 (stage fig_4_6_sine_test_rig, fitted on the 9 s ratio itself)
+        "fitted": ("Fitted to Table 4.1 (k_s, k_t, c)", body(models.physical_model(standin.fitted_params()))),
     }
 
 
@@ -49,7 +54,8 @@ def main() -> None:
     values = {"measured": {"n_frequencies": len(w_meas), "resonance_rad_s": {"value": resonance[0],
               "note": f"largest interior local maximum of Table 4.1 ({resonance[1]:.4g} at {resonance[0]:g} rad/s)"}}}
     colors = {"mathematical": plotting.COLORS["mathematical"], "tuned": plotting.COLORS["tuned"],
-              "tuned_section_4_3_2": plotting.COLORS["variant"], "n4s4": plotting.COLORS["n4s4"]}
+              "tuned_section_4_3_2": plotting.COLORS["variant"], "n4s4": plotting.COLORS["n4s4"],
+              "fitted": plotting.COLORS["variant2"]}
     for key, (label, fn) in curves().items():
         pred = fn(w_meas)
         dense = fn(w)

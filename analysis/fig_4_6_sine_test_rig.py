@@ -22,7 +22,7 @@ import time
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
-from qcar import catalog, experiment, fit, frf, models, paths, plotting, results, rig, standin, thesis
+from qcar import catalog, datasource, experiment, fit, frf, models, paths, plotting, results, rig, standin, thesis
 
 NAME = "fig_4_6_sine_test_rig"
 FREE = ("k_s", "k_t", "c")
@@ -79,6 +79,17 @@ def main() -> None:
                         label=f"MuJoCo rig, {label}: fit {values[key]['fit_percent']:.0f} %, "
                               f"{values[key]['rms_log_error_dB']:.1f} dB rms")
             ax.plot(dense, fit.transmissibility(params, dense), color=colors[key], lw=1, alpha=0.6)
+    # a lab's own sine test (hardware backend, data/recordings/sine_test), drawn beside the thesis's
+    recorded = datasource.hardware_recordings("sine_test")
+    values["rig_recordings"] = None
+    if recorded:
+        tab = catalog.sine_test_table([rec for _, rec in recorded])
+        values["rig_recordings"] = {"n_runs": len(recorded), "frequency_rad_s": tab["frequency_rad_s"],
+                                    "ratio_mean": tab["ratio_mean"], "ratio_std": tab["ratio_std"]}
+        for ax in axes:
+            ax.errorbar(tab["frequency_rad_s"], tab["ratio_mean"], yerr=tab["ratio_std"], fmt="D", ms=3.5,
+                        color="tab:brown", capsize=2, label=f"your rig: {len(recorded)} recorded runs "
+                                                            "(data/recordings/sine_test)")
     for ax in axes:
         ax.plot(w, measured, "o", color=plotting.COLORS["measured"], ms=4, label="Table 4.1 (measured on the real rig)")
         ax.set_xlabel("frequency ω [rad/s]")

@@ -14,7 +14,11 @@ on.  Two controllers run on it:
 
 The norm is measured the way one would on the rig: a stepped-sine sweep of
 road -> body acceleration (qcar.sweep), open and closed loop, next to the
-model's exact norm.  Writes figures/fig_5_22_to_5_27_real_system.png and
+model's exact norm.  Road-test recordings a lab made on its own rig with
+the hardware backend (data/recordings/road_test, qcar.datasource) are scored
+with the same metrics and drawn in figures/fig_5_22_to_5_27_rig_recordings.png
+(which says so when there are none).  Writes
+figures/fig_5_22_to_5_27_real_system.png and
 results/fig_5_22_to_5_27_real_system.json.
 """
 
@@ -22,9 +26,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import experiment, models, paths, plant, results, roadtest, standin, sweep, synthesis, verify
+from qcar import datasource, experiment, models, plotting, paths, plant, results, roadtest, standin, sweep, synthesis, verify
 
 NAME = "fig_5_22_to_5_27_real_system"
+RECORDINGS_FIGURE = "fig_5_22_to_5_27_rig_recordings"
 
 
 def main() -> None:
@@ -85,9 +90,35 @@ def main() -> None:
     t = np.arange(profiles[0][0].size) / fs
     roadtest.plot_group(paths.figure(NAME), "Figs. 5.22-5.27 re-run: the MuJoCo rig (fitted to Table 4.1) as the real system",
                         t, panels)
+    recorded = datasource.hardware_recordings("road_test")
+    values["rig_recordings"] = [{"folder": str(folder.relative_to(paths.ROOT)) if folder.is_relative_to(paths.ROOT)
+                                 else str(folder), "controller": rec.meta.get("settings", {}).get("controller"),
+                                 "metrics": roadtest.metrics(rec.signals, float(rec.meta["experiment"]["sample_rate_Hz"]))}
+                                for folder, rec in recorded]
+    plot_recordings(recorded)
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
     print({k: v["measured_norm"] for k, v in measured.items()}, "model open", values["model_open_loop_norm"],
           "model closed", exact_cl)
+
+
+def plot_recordings(recorded: list) -> None:
+    """The lab's own road tests, one column each (a placeholder figure when there are none)."""
+    if not recorded:
+        fig, ax = plotting.figure(figsize=(6, 1.6))
+        ax.axis("off")
+        ax.text(0.5, 0.5, "No rig recordings in data/recordings/road_test:\nFigs. 5.22-5.27 use the MuJoCo stand-in "
+                "(fig_5_22_to_5_27_real_system.png)", ha="center", va="center", fontsize=9)
+        plotting.save(fig, paths.figure(RECORDINGS_FIGURE))
+        return
+    panels = [{"road": i, "curves": [(f"rig recording {folder.name} (controller "
+                                      f"{rec.meta.get('settings', {}).get('controller')})", "black", "-", rec.signals)]}
+              for i, (folder, rec) in enumerate(recorded)]
+    n = min(len(rec) for _, rec in recorded)
+    panels = [{"road": pn["road"], "curves": [(lab, c, ls, {k: v[:n] for k, v in sig.items()})
+                                               for lab, c, ls, sig in pn["curves"]]} for pn in panels]
+    t = recorded[0][1].time_s[:n]
+    roadtest.plot_group(paths.figure(RECORDINGS_FIGURE), "Road tests recorded on the lab's rig "
+                        "(data/recordings/road_test)", t, panels)
 
 
 if __name__ == "__main__":

@@ -680,7 +680,7 @@ claims:
 
   - id: replication.n4sid_poles
     source: "replication (issue 5): N4SID on data with known truth"
-    statement: "The project's N4SID, run on the §4.4 sine-sum experiment on the MuJoCo rig (noise and quantisation on, decimated to 100 Hz), recovers the rig's four poles within 5 %."
+    statement: "The project's N4SID, run on the §4.4 sine-sum experiment on the MuJoCo rig (noise and quantisation on, decimated to 500 Hz), recovers the rig's four poles within 5 %."
     unit: "-"
     kind: scalar
     thesis_result: n4sid.expected_pole_error
@@ -688,6 +688,17 @@ claims:
     result: n4sid.max_relative_pole_error
     tolerance: {abs: 0.05}
     tolerance_reason: "noisy, quantised, finite data (params.yaml sensors): a few per cent is what a 4th-order subspace fit can resolve"
+
+  - id: replication.output_error_poles
+    source: "replication (issue 5): output-error refinement after N4SID (what pem does in the thesis's toolbox)"
+    statement: "Refining the N4SID model by output error on the same identification record recovers the rig's four poles within 0.5 %."
+    unit: "-"
+    kind: scalar
+    thesis_result: output_error.expected_pole_error
+    stage: fig_4_3_to_4_15_model_comparison
+    result: output_error.max_relative_pole_error
+    tolerance: {abs: 0.005}
+    tolerance_reason: "with white measurement noise the output-error fit is the maximum-likelihood estimate; the known-truth test (tests/test_ident.py) bounds its pole error by 2e-3 at five times this stage's noise"
 
   - id: table_4_2.ranking
     source: "Table 4.2, §4.4"
@@ -709,3 +720,144 @@ claims:
     result: riccati_lmi_max_rel_difference
     tolerance: {abs: 0.01}
     tolerance_reason: "the acceptance bound of issue 4"
+
+  # ---------------------------------------------------------------- Chapter 2 and §4.2 formulas (issue 7)
+  - id: eq_2_13.damping_ratio
+    source: "§2.1.3, eq. 2.13 (vs eq. 2.9-2.11)"
+    statement: "Eq. 2.13, ζ_s = c_s/sqrt(m_s k_s), is the damping ratio of the body on its suspension (§4.3.2 values m_s = 20, k_s = 100, c = 20)."
+    unit: "-"
+    kind: scalar
+    thesis_result: damping_ratio.eq_2_13_tuned
+    stage: eq_2_13_to_4_40_formulas
+    result: damping_ratio.oscillator_eigen_zeta
+    tolerance: {rel: 1.0e-9}
+    tolerance_reason: "a closed-form formula and an eigenvalue solver agree to round-off"
+
+  - id: eq_2_27.appendix_a_first_natural_frequency
+    source: "§2.1.4, eq. 2.27, with Appendix A"
+    statement: "Eq. 2.27 gives the first natural frequency of the mathematical model (Appendix A ratios, where k_s != k_t)."
+    unit: "rad/s"
+    kind: scalar
+    thesis_result: natural_frequencies_appendix_a.eq_2_27_as_printed
+    stage: eq_2_13_to_4_40_formulas
+    result: natural_frequencies_appendix_a.eigen_wn1_rad_s
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "Appendix A's A is printed to 4 significant digits"
+
+  - id: eq_2_28.appendix_a_second_natural_frequency
+    source: "§2.1.4, eq. 2.28, with Appendix A"
+    statement: "Eq. 2.28 gives the second natural frequency of the mathematical model (Appendix A ratios, where k_s != k_t)."
+    unit: "rad/s"
+    kind: scalar
+    thesis_result: natural_frequencies_appendix_a.eq_2_28_as_printed
+    stage: eq_2_13_to_4_40_formulas
+    result: natural_frequencies_appendix_a.eigen_wn2_rad_s
+    tolerance: {rel: 1.0e-3}
+    tolerance_reason: "Appendix A's A is printed to 4 significant digits"
+
+  - id: eq_2_30.displacement_transmissibility
+    source: "§2.1.5, eq. 2.30-2.31"
+    statement: "Eq. 2.30 is the displacement transmissibility |x/y| of the base-excited single-degree-of-freedom oscillator."
+    unit: "-"
+    kind: vector
+    thesis_result: transmissibility.eq_2_30
+    stage: eq_2_13_to_4_40_formulas
+    result: transmissibility.model
+    tolerance: {rel: 1.0e-9}
+    tolerance_reason: "closed form against a state-space frequency response: round-off"
+
+  - id: eq_2_32.force_transmissibility
+    source: "§2.1.5, eq. 2.32"
+    statement: "Eq. 2.32, TR_f = TR_d r², is the force transmitted to the mass relative to k times the base amplitude."
+    unit: "-"
+    kind: vector
+    thesis_result: transmissibility.eq_2_32
+    stage: eq_2_13_to_4_40_formulas
+    result: transmissibility.model_force
+    tolerance: {rel: 1.0e-9}
+    tolerance_reason: "closed form against a state-space frequency response: round-off"
+
+  - id: eq_2_30.unity_at_sqrt2
+    source: "§2.1.5"
+    statement: "At r = √2 the displacement transmissibility is 1 (the thesis says so for ζ = 0; checked for every ζ of the grid)."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.transmissibility_unity_at_sqrt2
+    stage: eq_2_13_to_4_40_formulas
+    result: transmissibility.unity_at_sqrt2
+
+  - id: eq_2_30.grows_with_damping_above_sqrt2
+    source: "§2.1.5"
+    statement: "For r > √2 the transmissibility increases with the damping ratio."
+    unit: "-"
+    kind: boolean
+    thesis_ref: statements.transmissibility_grows_with_damping_above_sqrt2
+    stage: eq_2_13_to_4_40_formulas
+    result: transmissibility.grows_with_damping_above_sqrt2
+
+  - id: eq_4_24.from_lagrangian
+    source: "§4.2, eq. 4.1-4.3, 4.14, 4.19, 4.24"
+    statement: "The state space eq. 4.24 follows from the Lagrangian (energies eq. 4.2, 4.3, 4.14, 4.19 in eq. 4.1)."
+    unit: "[A; B] entries, SI"
+    kind: vector
+    thesis_result: derivations.eq_4_24_state_space
+    stage: eq_2_13_to_4_40_formulas
+    result: derivations.lagrangian
+    tolerance: {rel: 1.0e-9, abs: 1.0e-9}
+    tolerance_reason: "central differences of quadratic energies are exact up to round-off"
+    note: "generic parameters (params.yaml), so that k_s/k_t or m_s/m_u slips would show"
+
+  - id: eq_4_22.lagrange_equations
+    source: "§4.2, eq. 4.22-4.23"
+    statement: "The printed Lagrange equations of the active damped model, eq. 4.22-4.23, are the Euler-Lagrange equations of the stated energies."
+    unit: "[A; B] entries, SI"
+    kind: vector
+    thesis_result: derivations.eq_4_22
+    stage: eq_2_13_to_4_40_formulas
+    result: derivations.lagrangian
+    tolerance: {rel: 1.0e-9, abs: 1.0e-9}
+    tolerance_reason: "central differences of quadratic energies are exact up to round-off"
+
+  - id: eq_4_31.newton_first_form
+    source: "§4.2, eq. 4.31 and 4.33"
+    statement: "Eq. 4.31 and 4.33 are Newton's force balance (eq. 4.30, 4.32) written out."
+    unit: "[A; B] entries, SI"
+    kind: vector
+    thesis_result: derivations.eq_4_31
+    stage: eq_2_13_to_4_40_formulas
+    result: derivations.newton
+    tolerance: {rel: 1.0e-9, abs: 1.0e-9}
+    tolerance_reason: "Newton's force balance is linear: central differences are exact up to round-off"
+
+  - id: eq_4_34.newton_collected
+    source: "§4.2, eq. 4.34-4.35"
+    statement: "Eq. 4.34-4.35 are Newton's force balance collected term by term (and give eq. 4.36)."
+    unit: "[A; B] entries, SI"
+    kind: vector
+    thesis_result: derivations.eq_4_34
+    stage: eq_2_13_to_4_40_formulas
+    result: derivations.newton
+    tolerance: {rel: 1.0e-9, abs: 1.0e-9}
+    tolerance_reason: "Newton's force balance is linear: central differences are exact up to round-off"
+
+  - id: eq_4_36.newton_equals_lagrange
+    source: "§4.2, eq. 4.36: 'The same mathematical equations and state space representations can be found by using Newton equations'"
+    statement: "Newton's second law gives the same state space as the Lagrange method (eq. 4.36 = eq. 4.24)."
+    unit: "[A; B] entries, SI"
+    kind: vector
+    thesis_result: derivations.eq_4_24_state_space
+    stage: eq_2_13_to_4_40_formulas
+    result: derivations.newton
+    tolerance: {rel: 1.0e-9, abs: 1.0e-9}
+    tolerance_reason: "Newton's force balance is linear: central differences are exact up to round-off"
+
+  - id: eq_4_40.combined_output_row
+    source: "§4.2, eq. 4.40"
+    statement: "Eq. 4.40's row z_T is the output x_s'' + (x_s - x_u) of the damped model used for control (§4.3.2 parameters)."
+    unit: "C-row entries, SI"
+    kind: vector
+    thesis_result: eq_4_40.printed
+    stage: eq_2_13_to_4_40_formulas
+    result: eq_4_40.model_row
+    tolerance: {rel: 1.0e-9, abs: 1.0e-9}
+    tolerance_reason: "exact arithmetic on the §4.3.2 parameters"

@@ -87,3 +87,83 @@ def test_nonparametric_estimates_match_the_model_where_excited():
     assert sel.sum() > 10
     Gw = np.array([G(np.exp(1j * wi / fs)) for wi in w[sel]]).ravel()
     assert np.median(np.abs(H[sel] / Gw - 1)) < 0.05
+
+
+def test_modal_simulation_equals_the_state_recursion_including_a_defective_a():
+    from scipy import signal
+    rng = np.random.default_rng(11)
+    G = ct.c2d(ct.rss(5, 2, 3), 0.01)
+    u = rng.normal(size=(400, 3))
+    x0 = rng.normal(size=5)
+    ref = signal.dlsim((G.A, G.B, G.C, G.D, 1.0), u, x0=x0)[1]
+    np.testing.assert_allclose(ident.simulate(G, u, x0), ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+    # a Jordan block has no eigenvector basis: the fallback recursion must be taken and be right
+    A = np.array([[0.9, 1.0], [0.0, 0.9]])
+    B, C, D = np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]]), np.zeros((1, 1))
+    ref = signal.dlsim((A, B, C, D, 1.0), u[:, :1], x0=[1.0, 0.5])[1]
+    np.testing.assert_allclose(ident.simulate_matrices(A, B, C, D, u[:, :1], np.array([1.0, 0.5])), ref, atol=1e-12)
+
+
+def test_output_error_refinement_recovers_what_noise_costs_the_subspace_step():
+    """White output noise: N4SID's poles are biased by several %, the output-error (ML) fit is not."""
+    u, y = _data(2, 0.1)
+    m = ident.n4sid(u, y, order=4, horizon=15, dt=0.002, n_tones=40)
+    r = ident.oe_refine(m, u, y)
+    assert _pole_error(m) > 0.03          # the subspace estimate is visibly off at this noise
+    assert _pole_error(r) < 2e-3
+    assert r.info["cost_refined"] < 0.5 * r.info["cost_start"]
+    from qcar import frf
+    G = models.physical_model(PARAMS)
+    w = np.array([10.0, 30.0, 110.0])
+    names = ([models.ROAD, models.FORCE], [models.ACCELERATION, models.DEFLECTION])
+    # 2 %: the noise-free refinement is itself 0.8 % off at 10 rad/s (the decimated 1 kHz
+    # input is not a zero-order hold at 500 Hz, which continuous() assumes); noise adds < 0.3 %.
+    for out, inp in ((models.ACCELERATION, models.ROAD), (models.DEFLECTION, models.FORCE)):
+        exact = frf.response(G, w, out, inp)
+        got = frf.response(r.continuous(*names), w, out, inp)
+        np.testing.assert_allclose(np.abs(got), np.abs(exact), rtol=0.02)
+    # ... where the subspace estimate from the same data is off by more than 10 %
+    sub = frf.response(m.continuous(*names), w, models.DEFLECTION, models.FORCE)
+    assert np.max(np.abs(np.abs(sub) / np.abs(frf.response(G, w, models.DEFLECTION, models.FORCE)) - 1)) > 0.1
+
+
+def test_output_error_refinement_refuses_data_of_the_wrong_shape():
+    u, y = _data(1, 0.0)
+    m = ident.n4sid(u, y, order=4, horizon=15, dt=0.002, n_tones=40)
+    with pytest.raises(ident.IdentificationError, match="2 inputs"):
+        ident.oe_refine(m, u[:, :1], y)
+
+
+def test_two_input_welch_estimate_separates_simultaneous_inputs():
+    """Two independent noise inputs into a known 1-output system: H1 per input within the Welch variance."""
+    fs, n = 200.0, 200_000
+    rng = np.random.default_rng(9)
+    u = rng.normal(size=(n, 2))
+    G1 = ct.c2d(ct.ss(ct.tf([4.0], [1.0, 0.8, 4.0])), 1 / fs)
+    G2 = ct.c2d(ct.ss(ct.tf([1.0, 0.0], [1.0, 2.0])), 1 / fs)
+    y = ident.simulate(G1, u[:, :1]) + ident.simulate(G2, u[:, 1:]) + 1e-3 * rng.normal(size=(n, 1))
+    w, G, coh = ident.spectral_frf_mimo(u, y, fs, nperseg=4096)
+    band = (w > 1.0) & (w < 50)         # resolution 0.3 rad/s resolves the 2 rad/s, ζ = 0.2 mode
+    exact1 = np.array([complex(np.asarray(G1(np.exp(1j * x / fs))).squeeze()) for x in w[band]])
+    exact2 = np.array([complex(np.asarray(G2(np.exp(1j * x / fs))).squeeze()) for x in w[band]])
+    # ~97 averaged segments (Hann, 50 % overlap) at coherence > 0.99: relative error ~ 1 %
+    assert np.median(np.abs(G[band, 0, 0] / exact1 - 1)) < 0.03
+    assert np.median(np.abs(G[band, 0, 1] / exact2 - 1)) < 0.03
+    assert np.median(coh[band, 0]) > 0.99      # dips only at the resonance, where the window leaks
+    # the SISO ratio on input 1 alone sees input 2's response as noise
+    _, _, coh_siso = ident.spectral_frf(u[:, 0], y[:, 0], fs, nperseg=4096)
+    assert np.median(coh_siso[band]) < 0.9
+
+
+def test_nfoursid_wrapper_recovers_a_system_from_white_noise_input():
+    """The comparison stage's nfoursid wrapper is right where nfoursid's assumptions hold (white input)."""
+    Gc = ct.minreal(ct.ss(ct.tf([[[1], [1, 0]], [[2], [1]]], [[[1, 0.4, 4], [1, 2]], [[1, 1, 9], [1, 3]]])),
+                    verbose=False)
+    Gd = ct.c2d(Gc, 0.05)
+    u = np.random.default_rng(0).normal(size=(3000, 2))
+    y = ident.simulate(Gd, u)
+    for normalise in (False, True):
+        m = ident.nfoursid_model(u, y, horizon=10, order=Gd.nstates, dt=0.05, normalise=normalise)
+        np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(m.A)), np.sort_complex(np.linalg.eigvals(Gd.A)),
+                                   atol=1e-8)
+        np.testing.assert_allclose(ident.simulate(m.ss(), u, m.x0), y, atol=1e-8 * np.abs(y).max())

@@ -597,7 +597,10 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
     limit violation; with ``keep_partial`` a :class:`LimitExceeded` returns
     the samples up to the stop (meta ``aborted`` gives the reason) instead of
     raising.  Backends with a ``run_block`` method (MuJoCo) run each block in
-    one tight loop; the samples are the same as through ``step``.
+    one tight loop; the samples are the same as through ``step``.  A backend
+    with an ``after_sample(k, measured)`` method has it called after sample k
+    is stored (per-sample path); an exception from it stops the run with
+    sample k kept.
     """
     n = exp.n_samples
     backend.reset(exp)
@@ -609,6 +612,8 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
     limit_force = exp.limits.force_N if exp.limits else math.inf
     stroke_abort = exp.limits.stroke_m if (exp.limits is not None and exp.limits.abort) else None
     fast = hasattr(backend, "run_block")
+    # Optional backend hook, called with each stored sample (the hardware safety guard stops runs from it).
+    after_sample = getattr(backend, "after_sample", None)
     written = have = 0   # samples streamed to the writer / measured so far
     status, reason = "complete", None
 
@@ -649,6 +654,8 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
                     have = k + 1
                     if stroke_abort is not None and abs(meas.get(models.DEFLECTION, 0.0)) > stroke_abort:
                         stroke_exceeded(k)
+                    if after_sample is not None:
+                        after_sample(k, meas)  # may raise to stop the run; sample k is kept
             if writer is not None:
                 writer.append(exp.time_s[written:have], {c: buf[c][written:have] for c in writer.columns})
                 written = have

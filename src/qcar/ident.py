@@ -31,11 +31,16 @@ True
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import control as ct
 import numpy as np
-from scipy import linalg, signal
+from scipy import linalg, optimize, signal
+
+# Above this eigenvector condition number the modal simulation could lose digits
+# (a nearly defective A); the state recursion is used instead.
+MODAL_COND_MAX = 1e6
 
 
 class IdentificationError(ValueError):
@@ -60,6 +65,7 @@ class IdentifiedModel:
     x0: np.ndarray
     dt: float
     singular_values: np.ndarray
+    info: dict[str, Any] = field(default_factory=dict)
 
     def ss(self, inputs: list[str] | None = None, outputs: list[str] | None = None) -> ct.StateSpace:
         kw = {}
@@ -132,6 +138,32 @@ def n4sid(u: np.ndarray, y: np.ndarray, *, order: int, horizon: int, dt: float, 
     return IdentifiedModel(A=A, B=B, C=C, D=D, x0=x0, dt=float(dt), singular_values=s[: 2 * order + 2])
 
 
+def nfoursid_model(u: np.ndarray, y: np.ndarray, *, horizon: int, order: int, dt: float,
+                   normalise: bool = False) -> IdentifiedModel:
+    """The same identification by the ``nfoursid`` package (for comparison; the pipeline uses :func:`n4sid`).
+
+    ``normalise`` scales every channel to unit variance first (what
+    :func:`n4sid` does inside) and undoes it on B, C, D.  x0 is fitted by
+    least squares as for :func:`n4sid`.
+    """
+    import pandas as pd
+    from nfoursid.nfoursid import NFourSID
+
+    u = np.atleast_2d(np.asarray(u, dtype=float))
+    y = np.atleast_2d(np.asarray(y, dtype=float))
+    su = u.std(axis=0) if normalise else np.ones(u.shape[1])
+    sy = y.std(axis=0) if normalise else np.ones(y.shape[1])
+    cols_u, cols_y = [f"u{k}" for k in range(u.shape[1])], [f"y{k}" for k in range(y.shape[1])]
+    df = pd.DataFrame(np.column_stack([u / su, y / sy]), columns=cols_u + cols_y)
+    nf = NFourSID(df, output_columns=cols_y, input_columns=cols_u, num_block_rows=horizon)
+    nf.subspace_identification()
+    model, _ = nf.system_identification(rank=order)
+    A, B, C, D = model.a, model.b / su, model.c * sy[:, None], model.d * sy[:, None] / su
+    x0 = initial_state(ct.ss(A, B, C, D, dt), u, y)
+    return IdentifiedModel(A=A, B=B, C=C, D=D, x0=x0, dt=float(dt), singular_values=np.array([]),
+                           info={"method": "nfoursid " + ("(normalised signals)" if normalise else "(raw signals)")})
+
+
 def _free_response(A: np.ndarray, C: np.ndarray, N: int) -> np.ndarray:
     """C A^k for k = 0..N-1, shape (N, l, n)."""
     n = A.shape[0]
@@ -157,8 +189,7 @@ def _bdx0(A: np.ndarray, C: np.ndarray, u: np.ndarray, y: np.ndarray, feedthroug
         for p in range(n):
             Bpq = np.zeros((n, 1))
             Bpq[p, 0] = 1.0
-            _, yy, _ = signal.dlsim((A, Bpq, C, np.zeros((ell, 1)), 1.0), u[:, q:q + 1])
-            cols.append(yy)
+            cols.append(simulate_matrices(A, Bpq, C, np.zeros((ell, 1)), u[:, q:q + 1]))
     if feedthrough:
         for q in range(m):
             for r in range(ell):
@@ -173,12 +204,116 @@ def _bdx0(A: np.ndarray, C: np.ndarray, u: np.ndarray, y: np.ndarray, feedthroug
     return B, D, x0
 
 
+def simulate_matrices(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, u: np.ndarray,
+                      x0: np.ndarray | None = None) -> np.ndarray:
+    """Outputs (N×l) of x⁺ = A x + B u, y = C x + D u from x0, for inputs u (N×m).
+
+    In modal coordinates each mode is a first-order recursion that
+    ``scipy.signal.lfilter`` runs in C (about 50× faster than ``dlsim``'s
+    Python loop on 4 states); a nearly defective A (eigenvector condition
+    number above :data:`MODAL_COND_MAX`) takes the plain state recursion.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A = np.array([[0.9, 0.2], [-0.2, 0.9]]); B = np.array([[1.0], [0.0]])
+    >>> C = np.array([[1.0, 1.0]]); D = np.array([[0.5]])
+    >>> u = np.random.default_rng(0).normal(size=(50, 1))
+    >>> from scipy import signal
+    >>> ref = signal.dlsim((A, B, C, D, 1.0), u, x0=[1.0, -1.0])[1]
+    >>> bool(np.allclose(simulate_matrices(A, B, C, D, u, np.array([1.0, -1.0])), ref, atol=1e-12))
+    True
+    """
+    u = np.asarray(u, dtype=float).reshape(len(u), -1)
+    n = A.shape[0]
+    x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
+    lam, V = np.linalg.eig(A)
+    if n and np.linalg.cond(V) < MODAL_COND_MAX:
+        Vi = np.linalg.inv(V)
+        W = u @ (Vi @ B).T                      # modal input, N×n
+        z0 = Vi @ x0
+        Z = np.empty_like(W)
+        for j in range(n):
+            Z[:, j] = signal.lfilter([0.0, 1.0], [1.0, -lam[j]], W[:, j], zi=[z0[j]])[0]
+        y = np.real(Z @ (C @ V).T) + u @ D.T
+        return y
+    _, y, _ = signal.dlsim((A, B, C, D, 1.0), u, x0=x0)
+    return np.atleast_2d(y).reshape(len(u), -1)
+
+
 def simulate(sys: ct.StateSpace, u: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
     """Outputs (N×l) of a discrete model for inputs u (N×m) from x0."""
-    x0 = np.zeros(sys.nstates) if x0 is None else x0
-    _, y, _ = signal.dlsim((np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C), np.asarray(sys.D), sys.dt),
-                           u, x0=x0)
-    return np.atleast_2d(y)
+    return simulate_matrices(np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C), np.asarray(sys.D), u, x0)
+
+
+def oe_refine(model: IdentifiedModel, u: np.ndarray, y: np.ndarray, *, max_nfev: int = 60,
+              feedthrough: bool = True) -> IdentifiedModel:
+    """Output-error (prediction error with no noise model) refinement of a discrete model.
+
+    Minimises ||y - ŷ(θ)||² over all entries of A, B, C, D and x0 (the
+    "free" parameterisation MATLAB's ``pem``/``oe`` use, started from the
+    subspace estimate as there) by Levenberg-Marquardt, on unit-variance
+    signals so that both outputs weigh alike.  With white measurement noise
+    this is the maximum-likelihood estimate, which the subspace step is not.
+    The redundancy of the state basis (any similarity transform gives the
+    same outputs) is harmless for the damped Gauss-Newton steps.
+
+    The result is checked before it is returned: A must stay stable and the
+    output error recomputed by ``scipy.signal.dlsim`` (independent of the
+    modal simulator used inside) must not exceed the starting one; otherwise
+    :class:`IdentificationError`.  ``info`` holds both costs and the solver's
+    report.
+    """
+    u = np.atleast_2d(np.asarray(u, dtype=float))
+    y = np.atleast_2d(np.asarray(y, dtype=float))
+    if u.shape[0] != y.shape[0]:
+        raise IdentificationError(f"u has {u.shape[0]} samples and y {y.shape[0]}")
+    n, m, ell = model.A.shape[0], model.B.shape[1], model.C.shape[0]
+    if u.shape[1] != m or y.shape[1] != ell:
+        raise IdentificationError(f"model has {m} inputs and {ell} outputs, data {u.shape[1]} and {y.shape[1]}")
+    su, sy = u.std(axis=0), y.std(axis=0)
+    un, yn = u / su, y / sy
+    sizes = [n * n, n * m, ell * n, ell * m if feedthrough else 0, n]
+
+    def unpack(th: np.ndarray):
+        a, b, c, d, _ = np.cumsum(sizes)
+        A = th[:a].reshape(n, n)
+        B = th[a:b].reshape(n, m)
+        C = th[b:c].reshape(ell, n)
+        D = th[c:d].reshape(ell, m) if feedthrough else np.zeros((ell, m))
+        return A, B, C, D, th[d:]
+
+    def residual(th: np.ndarray) -> np.ndarray:
+        A, B, C, D, x0 = unpack(th)
+        # A trial step may leave A unstable and the simulation overflow; a large finite
+        # residual makes Levenberg-Marquardt reject the step and shorten it.
+        with np.errstate(all="ignore"):
+            r = (yn - simulate_matrices(A, B, C, D, un, x0)).ravel()
+        return np.nan_to_num(r, nan=1e6, posinf=1e6, neginf=-1e6)
+
+    # the model in normalised signals: B diag(su), diag(1/sy) C, diag(1/sy) D diag(su)
+    th0 = np.concatenate([model.A.ravel(), (model.B * su).ravel(), (model.C / sy[:, None]).ravel(),
+                          (model.D * su / sy[:, None]).ravel() if feedthrough else [], model.x0])
+    r0 = residual(th0)
+    sol = optimize.least_squares(residual, th0, method="lm", x_scale="jac", max_nfev=max_nfev * th0.size)
+    A, B, C, D, x0 = unpack(sol.x)
+    B, C, D = B / su, C * sy[:, None], D / su * sy[:, None]
+    rho = float(np.max(np.abs(np.linalg.eigvals(A))))
+    if rho >= 1.0:
+        raise IdentificationError(f"output-error refinement left A unstable (spectral radius {rho:.4g})")
+
+    def cost(A_, B_, C_, D_, x0_) -> float:
+        yhat = np.atleast_2d(signal.dlsim((A_, B_, C_, D_, 1.0), u, x0=x0_)[1])
+        return float(np.sum(((y - yhat) / sy) ** 2))
+
+    before = cost(model.A, model.B, model.C, model.D, model.x0)
+    after = cost(A, B, C, D, x0)
+    if not after <= before * (1 + 1e-9):
+        raise IdentificationError(f"output-error refinement raised the checked cost from {before:.6g} to {after:.6g}")
+    info = dict(model.info, method="output error (Levenberg-Marquardt, free parameterisation)",
+                cost_start=before, cost_refined=after, cost_internal_start=float(r0 @ r0),
+                nfev=int(sol.nfev), status=int(sol.status), message=str(sol.message))
+    return IdentifiedModel(A=A, B=B, C=C, D=D, x0=x0, dt=model.dt, singular_values=model.singular_values, info=info)
 
 
 def initial_state(sys: ct.StateSpace, u: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -244,3 +379,41 @@ def tone_frf(u: np.ndarray, y: np.ndarray, fs: float, tones_rad_s: np.ndarray) -
     au = cu[0:-1:2] + 1j * cu[1:-1:2]
     ay = cy[0:-1:2] + 1j * cy[1:-1:2]
     return ay / au
+
+
+def spectral_frf_mimo(u: np.ndarray, y: np.ndarray, fs: float, nperseg: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Welch H1 estimate G(ω) = S_yu S_uu⁻¹ for several simultaneous inputs, and the multiple coherence.
+
+    The counterpart of MATLAB's ``spa``/``spafdr`` for the two-input sine-sum
+    experiment: a SISO ratio S_yu/S_uu would count the other input's
+    response as noise.  Returns frequencies [rad/s], G (F×l×m) and the
+    multiple coherence of each output (F×l), which is near 1 where the
+    inputs excite and the output noise is small; elsewhere S_uu is singular
+    and G is set to NaN.
+    """
+    u = np.atleast_2d(np.asarray(u, dtype=float).T).T
+    y = np.atleast_2d(np.asarray(y, dtype=float).T).T
+    m, ell = u.shape[1], y.shape[1]
+    f, _ = signal.welch(u[:, 0], fs=fs, nperseg=nperseg)
+    F = f.size
+    Suu = np.empty((F, m, m), complex)
+    Syu = np.empty((F, ell, m), complex)
+    Syy = np.empty((F, ell))
+    for a in range(m):
+        for b in range(m):
+            # csd(x, y) estimates E[conj(X) Y]; S_uu[a, b] = E[U_a conj(U_b)]
+            Suu[:, a, b] = signal.csd(u[:, b], u[:, a], fs=fs, nperseg=nperseg)[1]
+    for r in range(ell):
+        Syy[:, r] = signal.welch(y[:, r], fs=fs, nperseg=nperseg)[1]
+        for a in range(m):
+            Syu[:, r, a] = signal.csd(u[:, a], y[:, r], fs=fs, nperseg=nperseg)[1]
+    G = np.full((F, ell, m), np.nan + 0j)
+    coh = np.zeros((F, ell))
+    scale = np.trace(Suu, axis1=1, axis2=2).real
+    ok = np.linalg.cond(Suu) < 1e8
+    ok &= scale > 1e-12 * scale.max()
+    G[ok] = Syu[ok] @ np.linalg.inv(Suu[ok])
+    for r in range(ell):
+        explained = np.einsum("fa,fab,fb->f", G[ok, r, :], Suu[ok], G[ok, r, :].conj()).real
+        coh[ok, r] = explained / Syy[ok, r]
+    return 2 * np.pi * f, G, coh

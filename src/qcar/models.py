@@ -346,3 +346,29 @@ def undamped_natural_frequencies(p: QuarterCarParams) -> tuple[float, float]:
     A, _ = _state_matrices(p, dissipation=False)
     w = np.sort(np.abs(np.linalg.eigvals(A).imag))[::2]
     return float(w[0]), float(w[1])
+
+
+# --------------------------------------------------------------------------
+# Chapter 2: the single-degree-of-freedom oscillator
+
+BASE = "base_displacement_m"
+MASS_DISPLACEMENT = "mass_displacement_m"
+
+
+def single_dof(m: float, k: float, c: float) -> ct.StateSpace:
+    """The oscillator of §2.1.3-2.1.5: ``m x'' + c (x' - y') + k (x - y) = f``.
+
+    Inputs ``[BASE, FORCE]`` (base displacement y, force f on the mass),
+    output ``MASS_DISPLACEMENT`` x.  The base velocity is kept out of the
+    input by the state ``w = x' - (c/m) y``, so ``x/y = (c s + k)/(m s² + c s + k)``
+    (the transmissibility of eq. 2.30) and ``x/f = 1/(m s² + c s + k)`` (eq. 2.21).
+
+    >>> G = single_dof(m=2.0, k=8.0, c=1.0)
+    >>> round(abs(complex(G(2j)[0, 1])), 6)        # at ω_n = 2 rad/s: 1/(c ω_n)
+    0.5
+    """
+    A = np.array([[0.0, 1.0], [-k / m, -c / m]])
+    B = np.array([[c / m, 0.0], [k / m - (c / m) ** 2, 1.0 / m]])
+    return ct.ss(A, B, np.array([[1.0, 0.0]]), np.zeros((1, 2)),
+                 inputs=[BASE, FORCE], outputs=[MASS_DISPLACEMENT], states=["x_m", "w_m_s"],
+                 name="single_dof")

@@ -19,6 +19,8 @@ ROOT = PACKAGE.parent.parent
 ANALYSIS = ROOT / "analysis"
 RESULTS = ROOT / "results"
 FIGURES = ROOT / "figures"
+NOTEBOOKS = ROOT / "notebooks"                 # jupytext sources (*.py)
+NOTEBOOKS_EXECUTED = NOTEBOOKS / "executed"    # executed .ipynb and .html, written by the notebooks stage
 PAPER = ROOT / "paper"
 CLAIMS_YAML = PAPER / "claims.yaml"
 CLAIMS_JSON = RESULTS / "claims.json"
@@ -26,6 +28,9 @@ CLAIMS_MD = RESULTS / "claims.md"
 PARAMS = ROOT / "params.yaml"
 DVC_YAML = ROOT / "dvc.yaml"
 README = ROOT / "README.md"
+# Recordings a lab made on its own rig with the hardware backend, picked up by
+# the stages that compare models with "real system" data (qcar.datasource).
+RECORDINGS = ROOT / "data" / "recordings"
 
 # The thesis text is not part of the project (users do not have it); when a
 # checkout sits beside the steering folder, tests cross-check the

@@ -229,3 +229,53 @@ statements:
   table_4_2_ranking:
     value: true
     source: "Table 4.2 and §4.4: the errors fall from the mathematical to the tuned to the N4S4 model for both outputs"
+  transmissibility_unity_at_sqrt2:
+    value: true
+    source: "§2.1.5, after eq. 2.32: 'In case there is no dissipation force and ζ = 0, the transmissibility ratio is 1 and r is equal to √2. When r = √2 (and TR_d = 1), the transmitted force is equal to input force'"
+  transmissibility_grows_with_damping_above_sqrt2:
+    value: true
+    source: "§2.1.5, after eq. 2.32: 'for r > √2, TR_d < 1 the force transmissibility increases as the damping ratio increases'"
+
+# Figure captions, as printed under each figure in the body text (the list of
+# figures abbreviates some).  Keys are fig_<chapter>_<number>; the report shows
+# them beside the regenerated figures.
+captions:
+  source: "captions under the figures in the body text (Chapters 4-5)"
+  fig_4_1: {value: "The system in the laboratory", source: "Figure 4.1 caption"}
+  fig_4_2: {value: "Drawn scheme and states of the system", source: "Figure 4.2 caption"}
+  fig_4_3: {value: "Suspension deflection output comparison (blue – mathematical model output, black – real system data)", source: "Figure 4.3 caption"}
+  fig_4_4: {value: "Upper mass acceleration output comparison of the mathematical model (blue – mathematical model output, black – real system data)", source: "Figure 4.4 caption"}
+  fig_4_5: {value: "Transient response", source: "Figure 4.5 caption"}
+  fig_4_6: {value: "Drawn graph of the sine test results", source: "Figure 4.6 caption"}
+  fig_4_7: {value: "Bode diagram of the tuned mathematical model that includes the dissipation effects", source: "Figure 4.7 caption"}
+  fig_4_8: {value: "Suspension deflection output comparison (red – tuned mathematical model, black – real system data)", source: "Figure 4.8 caption"}
+  fig_4_9: {value: "Upper mass acceleration output comparison (red – tuned mathematical model, black – real system data)", source: "Figure 4.9 caption"}
+  fig_4_12: {value: "Suspension deflection output comparison (green – N4S4 model, black – real system)", source: "Figure 4.12 caption"}
+  fig_4_13: {value: "Upper mass acceleration output comparison (green – N4S4 model, black – real system)", source: "Figure 4.13 caption"}
+  fig_4_14: {value: "Upper mass acceleration output comparison (blue – mathematical model, red – tuned mathematical model, green – N4S4 model, black – real system data)", source: "Figure 4.14 caption"}
+  fig_4_15: {value: "Suspension deflection output comparison (blue – mathematical model, red – tuned mathematical model, green – N4S4 model, black – real system data)", source: "Figure 4.15 caption"}
+  fig_5_3: {value: "Inputs that are used in the simulations (cyan – first input, magenta – second input)", source: "Figure 5.3 caption"}
+  fig_5_4: {value: "Mathematical model, first input – upper mass deflection output (black – open loop, red – closed loop)", source: "Figure 5.4 caption"}
+  fig_5_5: {value: "Mathematical model, first input – Performance output (black – open loop, red – closed loop)", source: "Figure 5.5 caption"}
+  fig_5_6: {value: "Control signal of the first simulation of the mathematical model", source: "Figure 5.6 caption"}
+  fig_5_7: {value: "Mathematical model, second input – upper mass deflection output (black – open loop, red – closed loop)", source: "Figure 5.7 caption"}
+  fig_5_8: {value: "Mathematical model, second input – Performance output (black – open loop, red – closed loop)", source: "Figure 5.8 caption"}
+  fig_5_9: {value: "Control signal of the second simulation of the mathematical model", source: "Figure 5.9 caption"}
+  fig_5_10: {value: "Tuned mathematical model, first input – upper mass deflection output (black – open loop, red – closed loop)", source: "Figure 5.10 caption"}
+  fig_5_11: {value: "Tuned mathematical model, first input – performance output (black – open loop, red – closed loop)", source: "Figure 5.11 caption"}
+  fig_5_12: {value: "Control signal of the first simulation of the tuned model", source: "Figure 5.12 caption"}
+  fig_5_13: {value: "Tuned mathematical model, second input – upper mass deflection output (black – open loop, red – closed loop)", source: "Figure 5.13 caption"}
+  fig_5_14: {value: "Tuned mathematical model, second input – performance output (black – open loop, red – closed loop)", source: "Figure 5.14 caption"}
+  fig_5_15: {value: "Control signal of the second simulation of the tuned model", source: "Figure 5.15 caption"}
+  fig_5_16: {value: "N4S4 model, first input – upper mass deflection output (black – open loop, red – closed loop)", source: "Figure 5.16 caption"}
+  fig_5_17: {value: "N4S4 model, first input – performance output (black – open loop, red – closed loop)", source: "Figure 5.17 caption"}
+  fig_5_18: {value: "Control signal of the first simulation of the N4S4 model", source: "Figure 5.18 caption"}
+  fig_5_19: {value: "N4S4 model, second input – upper mass deflection output (black – open loop, red – closed loop)", source: "Figure 5.19 caption"}
+  fig_5_20: {value: "N4S4 model, second input – performance output (black – open loop, red – closed loop)", source: "Figure 5.20 caption"}
+  fig_5_21: {value: "Control signal of the second simulation of the N4S4 model", source: "Figure 5.21 caption"}
+  fig_5_22: {value: "Real system, first input – upper mass deflection output (black – open loop, red – closed loop)", source: "Figure 5.22 caption"}
+  fig_5_23: {value: "Real system, second input – performance output (black – open loop, red – closed loop)", source: "Figure 5.23 caption"}
+  fig_5_24: {value: "Control signal of the first experiment on the real system", source: "Figure 5.24 caption"}
+  fig_5_25: {value: "Real system, first input – upper mass deflection output (black – open loop, red – closed loop)", source: "Figure 5.25 caption"}
+  fig_5_26: {value: "Real system, second input – performance output (black – open loop, red – closed loop)", source: "Figure 5.26 caption"}
+  fig_5_27: {value: "Control signal of the second experiment on the real system", source: "Figure 5.27 caption"}

@@ -1,0 +1,114 @@
+"""Which N4SID to use: the `nfoursid` package against the project's own, on a system with known truth.
+
+The truth is the rig's own linear model (parameters fitted to Table 4.1),
+simulated exactly (zero-order hold, qcar.experiment.LinearBackend) under the
+§4.4 two-input sine-sum experiment, noise-free and with the rig's sensor
+noise and quantisation, decimated as the model-comparison stage does.  Both
+implementations get the same records, horizon and order; nfoursid is run on
+the raw signals (as its documentation shows) and on unit-variance signals (the
+normalisation the project's implementation does inside), so that the
+comparison is of the algorithms.  Scored on the recovered continuous poles,
+the H∞ norm of the error system and the fit % on a separate validation record.
+
+nfoursid forms the state sequence through a full SVD of an (i·l)×(N−i+1)
+matrix, whose right factor alone takes 8 (N−i+1)² bytes: the record length
+here is kept short enough for it (``n4sid_implementation_choice.duration_s``),
+and that memory is reported from the formula, not measured (measurements vary
+between runs; benchmarks/ident.py measures time and peak memory).
+
+Writes results/n4sid_implementation_choice.json and .md.
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from qcar import catalog, experiment, ident, models, norms, paths, results, standin
+
+NAME = "n4sid_implementation_choice"
+INPUTS = [models.ROAD, models.FORCE]
+OUTPUTS = [models.ACCELERATION, models.DEFLECTION]
+
+
+def record(p: dict, truth: models.QuarterCarParams, sensors: experiment.SensorModel | None, seed: int):
+    exp = catalog.sine_sum(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"], seed=seed,
+                           n_sines=p["n_sines"], band_rad_s=tuple(p["band_rad_s"]), road_peak_m=p["road_peak_m"],
+                           force_peak_N=p["force_peak_N"])
+    backend = experiment.LinearBackend.from_params(truth, force_limit_N=np.inf, sensors=sensors)
+    rec = experiment.run_many([exp], backend)[0]
+    u = np.column_stack([rec.signals[s] for s in INPUTS])
+    y = np.column_stack([rec.signals[s] for s in OUTPUTS])
+    return ident.decimate(u, p["decimate"]), ident.decimate(y, p["decimate"])
+
+
+def score(model: ident.IdentifiedModel, truth_ss: ct.StateSpace, u_va: np.ndarray, y_va: np.ndarray) -> dict:
+    poles = np.linalg.eigvals(np.asarray(truth_ss.A))
+    if np.max(np.abs(np.linalg.eigvals(model.A))) >= 1.0:
+        return {"stable": False, "max_relative_pole_error": None, "error_system_hinf_relative": None,
+                "validation_fit_percent": None}
+    Gc = model.continuous()
+    got = np.linalg.eigvals(np.asarray(Gc.A))
+    pole_err = float(max(np.min(np.abs(got - z)) / abs(z) for z in poles))
+    err = norms.hinf_norm(truth_ss - ct.ss(Gc.A, Gc.B, Gc.C, Gc.D), what="error system").value
+    ref = norms.hinf_norm(truth_ss, what="truth").value
+    sysd = model.ss()
+    yhat = ident.simulate(sysd, u_va, ident.initial_state(sysd, u_va, y_va))
+    return {"stable": True, "max_relative_pole_error": pole_err, "error_system_hinf_relative": err / ref,
+            "validation_fit_percent": ident.fit_percent(y_va, yhat)}
+
+
+def main() -> None:
+    p = results.params(NAME)
+    truth = standin.fitted_params()
+    G = models.physical_model(truth)
+    truth_ss = ct.ss(G.A, G.B, G.C, G.D)
+    dt = p["decimate"] / p["sample_rate_Hz"]
+    cases = {"noise_free": None, "rig_sensors": standin.sensors()}
+    values: dict = {"truth_parameters": vars(truth), "sample_time_s": dt, "horizon": p["horizon"], "order": p["order"]}
+    rows = []
+    for case, sensors in cases.items():
+        u_id, y_id = record(p, truth, sensors, p["seed_identification"])
+        u_va, y_va = record(p, truth, sensors, p["seed_validation"])
+        j = u_id.shape[0] - p["horizon"] + 1
+        fits = {
+            "qcar_n4sid": ident.n4sid(u_id, y_id, order=p["order"], horizon=p["horizon"], dt=dt, n_tones=p["n_sines"]),
+            "nfoursid_raw": ident.nfoursid_model(u_id, y_id, horizon=p["horizon"], order=p["order"], dt=dt, normalise=False),
+            "nfoursid_normalised": ident.nfoursid_model(u_id, y_id, horizon=p["horizon"], order=p["order"], dt=dt, normalise=True),
+        }
+        values[case] = {"n_samples": int(u_id.shape[0]),
+                        "nfoursid_svd_right_factor_bytes": 8 * j * j,
+                        "qcar_lq_bytes": 8 * (2 * p["horizon"] * 4) ** 2}
+        for key, mod in fits.items():
+            sc = score(mod, truth_ss, u_va, y_va)
+            values[case][key] = sc
+            fmt = (lambda v: "unstable" if v is None else f"{v:.3g}")
+            fit = sc["validation_fit_percent"]
+            rows.append([case, key, fmt(sc["max_relative_pole_error"]), fmt(sc["error_system_hinf_relative"]),
+                         "–" if fit is None else f"{fit[0]:.2f} / {fit[1]:.2f}"])
+    best = {c: min((k for k in ("qcar_n4sid", "nfoursid_raw", "nfoursid_normalised") if values[c][k]["stable"]),
+                   key=lambda k: values[c][k]["error_system_hinf_relative"]) for c in cases}
+    values["best_by_error_system"] = best
+    results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
+    mb = values["rig_sensors"]["nfoursid_svd_right_factor_bytes"] / 2**20
+    full = results.params("fig_4_3_to_4_15_model_comparison")
+    n_full = int(full["duration_s"] * full["sample_rate_Hz"] / full["decimate"])
+    md = ("# N4SID: nfoursid against the project's implementation\n\nGenerated by "
+          "`analysis/n4sid_implementation_choice.py`. Truth: the rig's linear model (Table 4.1 fit), exact "
+          f"zero-order-hold simulation of the §4.4 sine sum, {p['duration_s']:g} s decimated to {1 / dt:g} Hz; "
+          f"horizon {p['horizon']}, order {p['order']}; scored on a separate validation record.\n\n"
+          + results.markdown_table(["data", "implementation", "max rel. pole error", "‖G − Ĝ‖∞ / ‖G‖∞",
+                                    "validation fit % (acc. / defl.)"], rows)
+          + f"\n\nBest by the error system: {best}. nfoursid's full SVD holds a {mb:.0f} MiB right factor for this "
+          f"record alone and grows with the square of its length (the model-comparison stage's 120 s record "
+          f"would need {8 * (n_full - full['horizon'] + 1) ** 2 / 2**30:.0f} GiB); the project's LQ form needs "
+          "memory linear in the record length. nfoursid recovers a 6-state system exactly from white-noise input "
+          "(tests/test_ident.py), so the wrapper is right; on the sine sum its pseudo-inverse of the nearly singular "
+          "past-data block (smooth, lagged inputs) ruins the state estimate, the pitfall the project's PO-MOESP "
+          "form avoids. The pipeline therefore uses `qcar.ident.n4sid`.\n")
+    results.write_text(paths.result(NAME, ".md"), md)
+    print(md)
+
+
+if __name__ == "__main__":
+    main()

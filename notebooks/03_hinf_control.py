@@ -1,0 +1,182 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 3 · H∞ output-feedback control (Chapter 5)
+#
+# The thesis designs, for each of its three models, an output-feedback controller $u = K y$ that
+# measures the suspension deflection $y = x_s - x_u$ and minimises the H∞ norm from the road $w = x_r$ to
+# the body acceleration $z = \ddot x_s$ (MATLAB `hinfsyn(P, 1, 1)`), and prints the controllers in
+# Appendices A–C with the norms "reduced from … to …".  This notebook sets up the generalised plant,
+# checks the standard assumptions, recomputes the printed norms, closes the loop with the printed
+# controllers, and runs the γ-iteration by Riccati equations and by LMIs on the regularised problem.
+# The road tests of §5.2–5.3 are long simulations; they are read from the pipeline.
+
+# %%
+import math
+import warnings
+
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Image, Markdown, display
+
+from qcar import lmi, models, norms, notebooks, paths, plant, results, synthesis, thesis
+
+FAST = notebooks.setup()
+hn = results.read_json(paths.result("tab_5_hinf_norms"))["values"]
+syn = results.read_json(paths.result("tab_5_synthesis"))["values"]
+
+# %% [markdown]
+# ## 5.1 The H∞ norm
+#
+# For a stable system $G$, $\lVert G\rVert_\infty = \sup_\omega \bar\sigma\big(G(j\omega)\big)$, the worst-case
+# gain over all frequencies (and the induced $L_2$ gain).  `qcar.norms.hinf_norm` computes it by the
+# Hamiltonian bisection of Boyd–Balakrishnan–Bruinsma–Steinbuch ($\gamma > \lVert G\rVert_\infty$ iff the
+# Hamiltonian $H_\gamma$ has no imaginary eigenvalue) and checks it against a dense frequency grid.  It
+# refuses an unstable system: the peak of $|G(j\omega)|$ (the $L_\infty$ norm, what `norm(sys, inf)`
+# returns regardless) is then not a gain at all.
+#
+# Open loop, road → body acceleration, for the three printed models:
+
+# %%
+rows = []
+for key, d in models.DESIGNS.items():
+    G = d.evaluation_plant()
+    Gzw = G[list(G.output_labels).index(models.ACCELERATION), list(G.input_labels).index(models.ROAD)]
+    n = norms.hinf_norm(Gzw)
+    rows.append([d.label, thesis.value(f"hinf_norms.{key}.open_loop"), n.value, n.peak_frequency_rad_s])
+display(Markdown(results.markdown_table(["model", "thesis", "recomputed", "peak at [rad/s]"], rows)))
+for key in models.DESIGNS:
+    print(f"{key}: {hn[key]['open_loop']['note']}")
+
+# %% [markdown]
+# ## 5.1.2 The generalised plant and the standard assumptions
+#
+# $$P:\ \begin{bmatrix} w\\ u\end{bmatrix} \mapsto \begin{bmatrix} z\\ y\end{bmatrix}, \qquad
+#   P = \left[\begin{array}{c|cc} A & B_1 & B_2\\ \hline C_1 & D_{11} & D_{12}\\ C_2 & D_{21} & D_{22}\end{array}\right],
+#   \qquad T_{zw} = \mathcal F_l(P, K) = P_{11} + P_{12}K(I - P_{22}K)^{-1}P_{21}.$$
+#
+# The Riccati (Glover–Doyle) solution needs $(A, B_2)$ stabilisable, $(C_2, A)$ detectable, $D_{12}$ of
+# full column rank, $D_{21}$ of full row rank, and no imaginary-axis zeros of $P_{12}$, $P_{21}$.  The
+# printed plants have $D_{12} = 0$ (Appendices set $D = 0$) and $D_{21} = 0$ (a noise-free
+# measurement): the problem is *singular*.
+
+# %%
+P = plant.generalized_plant(models.appendix_b())
+print("P inputs :", P.input_labels, "\nP outputs:", P.output_labels)
+chk = synthesis.check_assumptions(P, nmeas=1, ncon=1)
+for k, v in chk.items():
+    print(f"  {k:28s} {v}")
+
+# %% [markdown]
+# ## The printed controllers
+#
+# Closing the loop with the controllers of Appendices A–C (positive feedback $u = Ky$, as MATLAB's
+# `lft`) tells whether the printed norms belong to stable closed loops.  The N4S4 controller was
+# designed on the plant with the 4–8 Hz filter on $z$ (Appendix C); the filter does not enter the
+# loop, so closing it on the unfiltered model gives the road → acceleration norm the thesis quotes.
+
+# %%
+rows = []
+for key, d in models.DESIGNS.items():
+    CL = plant.close_loop(plant.generalized_plant(d.evaluation_plant()), d.controller())
+    stable = norms.is_stable(CL)
+    peak = norms.peak_gain(CL[0, 0]).value
+    rows.append([d.label, thesis.value(f"hinf_norms.{key}.closed_loop"), peak,
+                 "yes" if stable else "no", float(np.max(norms.poles(CL).real))])
+display(Markdown(results.markdown_table(
+    ["design", "thesis: closed loop", "recomputed peak |T_zw|", "stable", "max Re λ"], rows)))
+
+# %% [markdown]
+# Where a printed loop is unstable (printed matrices are rounded to four digits, and the singular
+# problem makes the controller sensitive to that), its frequency-response peak is an $L_\infty$ number
+# that bounds no signal, whatever its closeness to the printed value; the ledger below records both
+# readings.
+# The frequency responses of the tuned design are drawn below, together with a controller designed
+# here.
+
+# %% [markdown]
+# ## γ-iteration: Riccati and LMI
+#
+# For a fixed $\gamma$ a controller with $\lVert T_{zw}\rVert_\infty < \gamma$ exists iff the two Riccati
+# equations
+#
+# $$X_\infty:\ \begin{bmatrix} A & \gamma^{-2}B_1B_1^\top - B_2B_2^\top\\ -C_1^\top C_1 & -A^\top\end{bmatrix},\qquad
+#   Y_\infty:\ \begin{bmatrix} A^\top & \gamma^{-2}C_1^\top C_1 - C_2^\top C_2\\ -B_1B_1^\top & -A\end{bmatrix}$$
+#
+# have stabilising solutions $X_\infty, Y_\infty \succeq 0$ with $\rho(X_\infty Y_\infty) < \gamma^2$ (written here
+# for the normalised case); bisection on $\gamma$ gives the optimum (`qcar.synthesis.hinf_riccati`, which
+# verifies every accepted controller independently).  The LMI formulation (Gahinet–Apkarian,
+# Scherer–Gahinet–Chilali; `qcar.lmi.hinf_lmi`) needs no rank conditions and also admits pole-region
+# constraints, which the N4S4 design of §5.2.3 asks for.
+#
+# To make the problem regular we add small weights: $z_\varepsilon = [z;\ \varepsilon u]$ and
+# $y = y + \varepsilon v$ with a fictitious sensor noise $v$.
+
+# %%
+d = models.DESIGNS["tuned"]
+P_t = plant.generalized_plant(d.plant())
+eps = results.params("tab_5_synthesis")["slicot_eps"]
+Pe = synthesis.regularize(P_t, 1, 1, eps, eps)
+ric = synthesis.hinf_riccati(Pe, 1, 1)
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")        # the solver's accuracy warning: hinf_lmi verifies the controller itself
+    lm = lmi.hinf_lmi(Pe, 1, 1)
+print(f"ε = {eps:g}: Riccati γ = {ric.gamma:.6g} (achieved {ric.achieved_norm:.6g}), LMI γ = {lm.info['gamma_lmi']:.6g} "
+      f"(achieved {lm.achieved_norm:.6g})")
+K = ric.K
+cl_ric = plant.close_loop(P_t, K)
+print("closed loop with the Riccati controller stable:", norms.is_stable(cl_ric),
+      "  ||T_zw||∞ =", round(norms.hinf_norm(cl_ric[0, 0]).value, 6))
+w = np.geomspace(0.1, 1000.0, 400 if FAST else 2000)
+fig, ax = plt.subplots()
+ax.loglog(w, np.abs(np.asarray(P_t[0, 0](1j * w))), "k", label="open loop (Appendix B)")
+ax.loglog(w, np.abs(np.asarray(plant.close_loop(P_t, d.controller())[0, 0](1j * w))), "tab:red",
+          label="printed controller (unstable loop: an L∞ curve)")
+ax.loglog(w, np.abs(np.asarray(cl_ric[0, 0](1j * w))), "tab:blue", label=f"Riccati design, ε = {eps:g} (stable)")
+ax.set(xlabel="ω [rad/s]", ylabel="|T_zw(jω)|  [(m/s²)/m]", title="Tuned model: road → body acceleration")
+ax.legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
+# The pipeline runs this for every model and every ε, the singular problem by LMI with bounded
+# variables, and SLICOT's `SB10AD` (what `hinfsyn` calls) for comparison:
+
+# %%
+for key in ("mathematical", "tuned", "n4s4", "physical_section_4_3_2"):
+    s = syn[key]
+    print(f"{s['label']:34s} optimal γ = {notebooks.val(s['optimal_gamma']):.6g};  SB10AD on the printed plant: "
+          f"{s['slicot_as_printed']['status']}")
+print("Riccati vs LMI, largest relative difference over the regularised problems:",
+      round(notebooks.val(syn["riccati_lmi_max_rel_difference"]), 6))
+
+# %% [markdown]
+# ## Road tests (§5.2–5.3)
+#
+# Two random road profiles (sums of twenty sines, 4–5 cm) drive each closed loop; the thesis
+# reports the actuator force staying within (or exceeding) the XTB38 limits.  The pipeline simulates
+# the printed controllers on the linear models and on the MuJoCo rig; for the "real system" the
+# stand-in rig fitted to Table 4.1 replaces the lab rig.
+
+# %%
+path = paths.figure("fig_5_10_to_5_15_tuned")
+if path.exists():
+    display(Image(filename=str(path), width=720))
+print("the real-system stand-in (Figs. 5.22-5.27):", paths.figure("fig_5_22_to_5_27_real_system").relative_to(paths.ROOT))
+
+# %% [markdown]
+# ## What agrees with the thesis, and what does not
+
+# %%
+display(Markdown(notebooks.claims_table(["hinf.", "synthesis.", "actuator.", "n4s4.", "road_profiles", "filter.",
+                                         "replication.riccati", "future_work"])))

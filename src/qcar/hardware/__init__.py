@@ -1,0 +1,15 @@
+"""Run the experiments of :mod:`qcar.catalog` on a real rig, safely, and on its loopback emulator.
+
+Modules, one concept each:
+
+``protocol``     the versioned wire protocol (``PROTOCOL.md`` is its specification)
+``transport``    the datagram link (UDP on loopback by default; in-memory for tests)
+``config``       the rig configuration file (addresses, sample rate, safety, emulator)
+``safety``       limits with margin, ramps, watchdog settings, dry run, emergency stop
+``controllers``  controller files, validated before use
+``backend``      :class:`~qcar.hardware.backend.HardwareBackend`, the Backend protocol over a transport
+``faults``       deterministic fault injection for the emulator
+``emulator``     the target side of the protocol with the MuJoCo rig behind it
+
+See ``README.md`` in this folder ("Running on your rig").
+"""

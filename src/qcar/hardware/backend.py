@@ -1,0 +1,493 @@
+"""The hardware backend: the experiment API's Backend protocol over the rig protocol.
+
+:class:`HardwareBackend` turns ``reset``/``feedback``/``step`` into HELLO,
+one COMMAND per sample and the MEASUREMENT stream of PROTOCOL.md; the target
+is the clock master and the host answers each tick.  :func:`run_experiment`
+is the whole safe path: checks and dry run (nothing sent), handshake, the
+run streamed to a recording, then ramp-out and STOP whatever happened.
+
+Timing and equality with the direct MuJoCo run
+----------------------------------------------
+``feedback()`` at sample k is the tick-k deflection (sampled at t_k, before
+command k).  ``step()`` sends command k and returns sample k as the target
+took it right after command k took effect (MEASUREMENT k+1's ``prev`` group;
+``prev2`` of k+2 if k+1 was lost).  That is the convention of
+:mod:`qcar.experiment` (positions at t_k, the accelerometer's direct term of
+command k), so against the emulator without faults every recorded sample is
+bit-identical to :class:`qcar.experiment.MujocoBackend` given the same
+commands (float64 travels unchanged).
+
+Robustness
+----------
+Only packets of the current session, of the expected type and with a
+sequence number above the last accepted one are used; the others are counted
+(``describe()["counts"]``, so they land in the recording's metadata):
+``malformed`` (any :class:`~qcar.hardware.protocol.ProtocolError`),
+``stale_session``, ``duplicate``, ``out_of_order``, ``unexpected_type``.  A
+sample whose packets k+1 and k+2 were both lost is recorded as NaN and
+counted in ``lost_samples``; a command for a tick the target has already
+passed is not sent (``skipped_commands``; the target held the previous one).
+"""
+
+from __future__ import annotations
+
+import math
+import queue
+import secrets
+import threading
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from .. import experiment, models, recording
+from . import controllers, protocol as P
+from .config import RigAdapterConfig
+from .realtime import loop_settings
+from .safety import EmergencyStop, EmergencyStopped, Guard, SafetyStop, dry_run, ramp_out
+from .transport import Transport, UdpTransport
+
+SIGNALS = (models.ROAD, models.DEFLECTION, models.ACCELERATION, models.FORCE, models.BODY_DISPLACEMENT,
+           models.UNSPRUNG_DISPLACEMENT)   # protocol.SAMPLE_FIELDS order
+HANDSHAKE_TRIES = 3
+STOP_ACK_TIMEOUT_S = 0.2
+# Flag bits as plain ints for the per-sample path (enum flag arithmetic costs microseconds a call).
+_PREV, _PREV2 = int(P.Valid.PREV), int(P.Valid.PREV2)
+_LATE, _FAULTS = int(P.Status.COMMAND_LATE), int(P.Status.faults())
+
+
+class HardwareError(RuntimeError):
+    """The rig link or the target failed (the message says how); the run stops and is marked aborted."""
+
+
+class HandshakeError(HardwareError):
+    """No or a refusing HELLO_ACK, or a target that does not fit the experiment."""
+
+
+class WatchdogTripped(HardwareError):
+    """No valid measurement within the watchdog time: zero force and STOP were sent."""
+
+
+class RigFault(HardwareError):
+    """The target reported a fault (drive, limit switch, its own e-stop or watchdog) or stopped the session."""
+
+
+def _now_ns() -> int:
+    return time.monotonic_ns()
+
+
+class HardwareBackend:
+    """The Backend protocol over a :class:`~qcar.hardware.transport.Transport`; see the module docstring.
+
+    Parameters
+    ----------
+    transport : Transport
+        Link to the target (its peer address is the only one accepted).
+    sample_rate_Hz : float
+        The target's tick rate; experiments at another rate are refused.
+    watchdog_s : float
+        No valid measurement for this long: zero force, STOP, :class:`WatchdogTripped`.
+    force_limit_N : float
+        The effective upper-force limit, told to the target in HELLO.
+    handshake_timeout_s : float
+    estop : EmergencyStop, optional
+        Checked while waiting for each measurement.
+    """
+
+    name = "hardware"
+
+    def __init__(self, transport: Transport, *, sample_rate_Hz: float, watchdog_s: float, force_limit_N: float,
+                 handshake_timeout_s: float = 1.0, estop: EmergencyStop | None = None, rig_name: str = "") -> None:
+        self.transport = transport
+        self.sample_rate_Hz, self.watchdog_s = float(sample_rate_Hz), float(watchdog_s)
+        self.force_limit_N, self.handshake_timeout_s = float(force_limit_N), float(handshake_timeout_s)
+        self.estop, self.rig_name = estop, rig_name
+        self.session: int | None = None
+        self.ack: P.HelloAck | None = None
+        self.counts = dict.fromkeys(("malformed", "stale_session", "duplicate", "out_of_order", "unexpected_type",
+                                     "lost_samples", "recovered_from_prev2", "skipped_commands",
+                                     "late_commands_reported", "commands_sent"), 0)
+        self.link_down = False
+        self.shutdown: dict[str, Any] = {}
+        self._turnaround_ns: list[int] = []
+
+    # ------------------------------------------------------------------ receiving
+    def _send(self, msg: P.Message, seq: int = 0) -> None:
+        self.transport.send(P.encode(msg, session=self.session or 0, sequence=seq, timestamp_ns=_now_ns()))
+
+    def _accept(self, data: bytes) -> bool:
+        """Process one datagram; True if it was a new measurement."""
+        try:
+            head, msg = P.decode(data)
+        except P.ProtocolError:
+            self.counts["malformed"] += 1
+            return False
+        if head.session != self.session:
+            self.counts["stale_session"] += 1
+            return False
+        if head.type == P.PacketType.STOP:
+            self.link_down = True  # the target has ended the session: nothing more will be applied
+            raise RigFault(f"the target stopped the session: {msg.text!r} (reason {P.StopReason(msg.reason).name})")  # type: ignore[union-attr]
+        if head.type != P.PacketType.MEASUREMENT:
+            self.counts["unexpected_type"] += 1
+            return False
+        if head.sequence == self._tick:
+            self.counts["duplicate"] += 1
+            return False
+        if head.sequence < self._tick:
+            self.counts["out_of_order"] += 1
+            return False
+        m: P.Measurement = msg  # type: ignore[assignment]
+        self._tick, self._latest, self._tick_recv_ns = head.sequence, m, _now_ns()
+        self._last_valid_ns = self._tick_recv_ns
+        if m.valid & _PREV:
+            self._groups[head.sequence - 1] = m.group("prev")
+        if m.valid & _PREV2 and head.sequence - 2 >= self._k and head.sequence - 2 not in self._groups:
+            self._groups[head.sequence - 2] = m.group("prev2")
+            self.counts["recovered_from_prev2"] += 1
+        if m.status & _LATE:
+            self.counts["late_commands_reported"] += 1
+        if m.status & _FAULTS:
+            fault = P.Status(m.status) & P.Status.faults()
+            if fault & P.Status.WATCHDOG_TRIPPED:
+                self.link_down = True
+            raise RigFault(f"tick {head.sequence}: the target reports {fault!r}")
+        return True
+
+    def _wait(self, until: Callable[[], bool], what: str, timeout_s: float | None = None) -> None:
+        """Receive until ``until()`` holds; the watchdog (or ``timeout_s``) bounds each wait."""
+        while not until():
+            if self.estop is not None:
+                self.estop.check()
+            limit_ns = self._last_valid_ns + int((timeout_s or self.watchdog_s) * 1e9)
+            remaining = (limit_ns - _now_ns()) / 1e9
+            if remaining <= 0:
+                self._trip(what, timeout_s or self.watchdog_s)
+            data = self.transport.recv(min(remaining, 0.01))
+            if data is not None:
+                self._accept(data)
+
+    def _drain(self) -> None:
+        """Take every datagram already waiting, so the tick is current before a command is chosen."""
+        while (data := self.transport.recv(0.0)) is not None:
+            self._accept(data)
+
+    def _trip(self, what: str, after_s: float) -> None:
+        # Zero force with ESTOP (obeyed whatever its sequence), then STOP; UDP may lose one, so three of each.
+        for _ in range(3):
+            self._send(P.Command(upper_force_N=0.0, road_position_m=self._last_cmd[0],
+                                 flags=int(P.CommandFlag.ESTOP)), seq=max(self._tick + 1, 0))
+            self._send(P.Stop(reason=int(P.StopReason.WATCHDOG), text="host watchdog"))
+        self.link_down = True
+        self.shutdown = {"how": "watchdog: zero force (ESTOP) and STOP sent", "sent_ns": _now_ns()}
+        raise WatchdogTripped(f"no valid measurement for {after_s} s while waiting for {what} "
+                              f"(last tick {self._tick}); zero force and STOP sent")
+
+    # ------------------------------------------------------------------ Backend protocol
+    def reset(self, exp: experiment.Experiment) -> None:
+        if not math.isclose(exp.sample_rate_Hz, self.sample_rate_Hz, rel_tol=1e-12):
+            raise HandshakeError(f"experiment {exp.name!r}: sample_rate_Hz {exp.sample_rate_Hz} differs from the "
+                                 f"rig's {self.sample_rate_Hz} (rig config sample_rate_Hz)")
+        self.session = secrets.randbits(32) or 1
+        self.ack = None
+        self._tick, self._k, self._commanded = -1, 0, -1
+        self._groups: dict[int, tuple[float, ...]] = {}
+        self._latest: P.Measurement | None = None
+        self._last_cmd = (0.0, 0.0)
+        self._turnaround_ns = []
+        self.link_down = False
+        self.shutdown = {}
+        hello = P.Hello(sample_rate_Hz=float(exp.sample_rate_Hz), n_samples=exp.n_samples, seed=int(exp.seed) % 2**64,
+                        host_watchdog_s=self.watchdog_s, upper_force_limit_N=self.force_limit_N,
+                        experiment_id=exp.name.encode("utf-8")[:P.NAME_BYTES].decode("utf-8", "ignore"))
+        deadline = _now_ns() + int(self.handshake_timeout_s * 1e9)
+        for _ in range(HANDSHAKE_TRIES):
+            self._send(hello)
+            until = min(deadline, _now_ns() + int(self.handshake_timeout_s / HANDSHAKE_TRIES * 1e9))
+            while self.ack is None or self._ack_session != self.session:
+                remaining = (until - _now_ns()) / 1e9
+                if remaining <= 0:
+                    break
+                data = self.transport.recv(remaining)
+                if data is None:
+                    break
+                self._handshake_packet(data)
+            if self.ack is not None and self._ack_session == self.session:
+                break
+        else:
+            raise HandshakeError(f"no HELLO_ACK from the rig within {self.handshake_timeout_s} s "
+                                 f"(handshake_timeout_s; {HANDSHAKE_TRIES} HELLOs sent)")
+        ack = self.ack
+        if ack.status != 0:
+            raise HandshakeError(f"the target {ack.target_name!r} refused the session (status {ack.status})")
+        if not math.isclose(ack.sample_rate_Hz, exp.sample_rate_Hz, rel_tol=1e-12):
+            raise HandshakeError(f"the target ticks at {ack.sample_rate_Hz} Hz, the experiment needs {exp.sample_rate_Hz}")
+        self._last_valid_ns = _now_ns()
+        self._wait(lambda: self._tick >= 0, "the first measurement", timeout_s=max(self.watchdog_s, 0.5))
+
+    def _handshake_packet(self, data: bytes) -> None:
+        try:
+            head, msg = P.decode(data)
+        except P.ProtocolError:
+            self.counts["malformed"] += 1
+            return
+        if head.session != self.session:
+            self.counts["stale_session"] += 1
+        elif head.type == P.PacketType.HELLO_ACK:
+            self.ack, self._ack_session = msg, head.session  # type: ignore[assignment]
+        elif head.type == P.PacketType.STOP:
+            raise HandshakeError(f"the target refused the session: {msg.text!r}")  # type: ignore[union-attr]
+        else:
+            self.counts["unexpected_type"] += 1
+
+    _ack_session: int | None = None
+
+    def feedback(self) -> dict[str, float]:
+        self._drain()
+        k = self._k
+        if self._tick > k and k in self._groups:
+            return {models.DEFLECTION: self._groups[k][1]}   # tick k was lost; sample k's reading of t_k
+        # Normally the tick-k reading; if tick k and sample k are both missing, the newest reading there is
+        # (the command it leads to is not sent anyway: the target has passed tick k).
+        return {models.DEFLECTION: self._latest.tick_deflection_m}  # type: ignore[union-attr]
+
+    def step(self, road_m: float, force_N: float) -> dict[str, float]:
+        k = self._k
+        self._drain()
+        if self._tick == k:
+            self._send(P.Command(road_position_m=road_m, upper_force_N=force_N, flags=int(P.CommandFlag.ENABLE)), seq=k)
+            self._commanded = k
+            self._turnaround_ns.append(_now_ns() - self._tick_recv_ns)
+            self.counts["commands_sent"] += 1
+        else:
+            self.counts["skipped_commands"] += 1  # the target passed tick k and held the previous command
+        self._last_cmd = (road_m, force_N)
+        self._wait(lambda: k in self._groups or self._tick >= k + 2, f"sample {k}")
+        group = self._groups.pop(k, None)
+        for j in [j for j in self._groups if j < k]:
+            del self._groups[j]
+        self._k = k + 1
+        if group is None:
+            self.counts["lost_samples"] += 1
+            group = (math.nan,) * len(SIGNALS)
+        out = dict(zip(SIGNALS, group))
+        # A rig without x_s / x_u sensors keeps the columns (the recording format does not depend on the
+        # rig) but records NaN; describe()["rig"]["capabilities"] says why.
+        caps = self.ack.capabilities if self.ack else 0
+        if not caps & P.Capability.BODY_POSITION:
+            out[models.BODY_DISPLACEMENT] = math.nan
+        if not caps & P.Capability.UNSPRUNG_POSITION:
+            out[models.UNSPRUNG_DISPLACEMENT] = math.nan
+        return out
+
+    # ------------------------------------------------------------------ ending
+    def finish(self, ramp_s: float, reason: P.StopReason = P.StopReason.COMPLETE, text: str = "done") -> dict[str, Any]:
+        """Ramp the last command to zero over ``ramp_s`` (one command per tick), then STOP.
+
+        Nothing is ramped if the link is already down (watchdog, target STOP):
+        zero force and STOP were sent then.  Returns what was done (for the metadata).
+        """
+        if self.session is None or self.link_down:
+            return self.shutdown
+        if self._tick < 0:  # the handshake did not complete: no command was ever sent
+            self._send(P.Stop(reason=int(reason), text=text[:P.NAME_BYTES]))
+            self.shutdown = {"how": "STOP sent (no session was running)", "sent_ns": _now_ns()}
+            return self.shutdown
+        n_tail = max(1, int(math.ceil(ramp_s * self.sample_rate_Hz)))
+        road0, force0 = self._last_cmd
+        sent = 0
+        # The ramp-out is the answer to an emergency stop: the (still raised) e-stop flag must not cut it short.
+        estop, self.estop = self.estop, None
+        try:
+            for w in ramp_out(n_tail):
+                # One command per tick: answer the current tick unless it has been answered already.
+                self._drain()
+                if self._tick <= self._commanded:
+                    target = self._commanded + 1
+                    self._wait(lambda: self._tick >= target, "a ramp-out tick")
+                self._send(P.Command(road_position_m=road0 * w, upper_force_N=force0 * w,
+                                     flags=int(P.CommandFlag.ENABLE | P.CommandFlag.RAMP)), seq=self._tick)
+                self._commanded = self._tick
+                sent += 1
+        except (HardwareError, EmergencyStopped) as exc:
+            self.shutdown = {"how": f"ramp-out interrupted after {sent} of {n_tail} commands: {exc}", "sent_ns": _now_ns()}
+            if not self.link_down:
+                self._send(P.Command(upper_force_N=0.0, road_position_m=road0, flags=int(P.CommandFlag.ESTOP)),
+                           seq=self._tick + 1)
+                self._send(P.Stop(reason=int(reason), text=text[:P.NAME_BYTES]))
+            return self.shutdown
+        finally:
+            self.estop = estop
+        self._send(P.Stop(reason=int(reason), text=text[:P.NAME_BYTES]))
+        acked = False
+        deadline = _now_ns() + int(STOP_ACK_TIMEOUT_S * 1e9)
+        while not acked and (remaining := (deadline - _now_ns()) / 1e9) > 0:
+            data = self.transport.recv(remaining)
+            if data is None:
+                break
+            try:
+                head, msg = P.decode(data)
+            except P.ProtocolError:
+                self.counts["malformed"] += 1
+                continue
+            acked = head.type == P.PacketType.STOP and head.session == self.session
+        self.shutdown = {"how": f"ramp-out over {n_tail} samples ({ramp_s} s) from road {road0!r} m, "
+                                f"force {force0!r} N, then STOP ({P.StopReason(reason).name})",
+                         "stop_acknowledged": acked, "sent_ns": _now_ns()}
+        return self.shutdown
+
+    def describe(self) -> dict[str, Any]:
+        ack = self.ack
+        t = np.asarray(self._turnaround_ns, dtype=float) / 1e3
+        return {
+            "backend": self.name, "protocol_version": P.VERSION, "session": self.session,
+            "rig": {"name": self.rig_name,
+                    "target_name": ack.target_name if ack else None,
+                    "capabilities": [c.name for c in P.Capability if ack and ack.capabilities & c],
+                    "target_limits": None if ack is None else {
+                        "upper_force_limit_N": ack.upper_force_limit_N, "upper_stroke_m": ack.upper_stroke_m,
+                        "road_stroke_m": ack.road_stroke_m, "target_watchdog_s": ack.target_watchdog_s}},
+            "sample_rate_Hz": self.sample_rate_Hz, "watchdog_s": self.watchdog_s,
+            "transport": self.transport.describe(), "counts": dict(self.counts),
+            "timing": {"acceleration": ("sampled right after command k took effect (experiment convention)"
+                                        if ack and ack.capabilities & P.Capability.POST_COMMAND_SAMPLE else
+                                        "sampled at t_k before command k: direct term of command k-1 "
+                                        "(one-sample offset, PROTOCOL.md Timing)"),
+                       "host_turnaround_us_p50_p99_max": ([float(np.percentile(t, 50)), float(np.percentile(t, 99)),
+                                                           float(t.max())] if t.size else None)},
+            "shutdown": self.shutdown,
+        }
+
+
+class _HardwareWriter(recording.Writer):
+    """A recording writer for the real-time loop: disk I/O in a thread, final metadata from the backend.
+
+    ``append`` only queues a copy of the block; a worker thread formats,
+    writes and fsyncs it (``Writer.flush_every``), so a slow disk cannot stall
+    the loop past the target's watchdog.  ``close`` drains the queue first,
+    so the recording holds every sample handed over; a write error is raised
+    on the next ``append`` or ``close``.  The final meta.json carries the
+    backend's end-of-run account (counters, shutdown).
+    """
+
+    def __init__(self, *args: Any, describe: Callable[[], dict[str, Any]], **kw: Any) -> None:
+        super().__init__(*args, **kw)
+        self._describe = describe
+        self._queue: queue.Queue[tuple[np.ndarray, dict[str, np.ndarray]] | None] = queue.Queue()
+        self._error: BaseException | None = None
+        self._worker = threading.Thread(target=self._work, name="qcar-recording-writer", daemon=True)
+        self._worker.start()
+
+    def _work(self) -> None:
+        while (item := self._queue.get()) is not None:
+            if self._error is None:
+                try:
+                    super().append(*item)
+                except BaseException as exc:  # kept for the loop's thread to raise
+                    self._error = exc
+
+    def _raise_pending(self) -> None:
+        if self._error is not None:
+            err, self._error = self._error, None
+            raise err
+
+    def append(self, time_s: np.ndarray, signals: dict[str, np.ndarray]) -> None:  # type: ignore[override]
+        self._raise_pending()
+        self._queue.put((np.array(time_s, dtype=float), {c: np.array(signals[c], dtype=float) for c in self.columns}))
+
+    def close(self, status: str = "complete", reason: str | None = None, **extra: Any) -> None:
+        if self._worker.is_alive():
+            self._queue.put(None)
+            self._worker.join()
+        if self._error is not None and status == "complete":
+            status, reason = "aborted", f"recording write failed: {self._error!r}"
+        super().close(status, reason, backend=self._describe(), **extra)
+        self._raise_pending()
+
+    def amend(self, **extra: Any) -> None:
+        """Add fields to a closed recording's meta.json (atomically), keeping status and reason."""
+        self.meta.update(extra)
+        recording._dump_meta(self._meta_path, self.meta)
+
+
+def preflight(exp: experiment.Experiment, cfg: RigAdapterConfig) -> dict[str, Any]:
+    """Every check that needs no rig: sample rate, controller (dimensions, closed-loop stability), dry run.
+
+    Raises (:class:`HandshakeError`, :class:`~qcar.hardware.controllers.ControllerFileError`,
+    :class:`~qcar.hardware.safety.DryRunRefused`) before anything is sent.
+    """
+    if not math.isclose(exp.sample_rate_Hz, cfg.sample_rate_Hz, rel_tol=1e-12):
+        raise HandshakeError(f"experiment {exp.name!r}: sample_rate_Hz {exp.sample_rate_Hz} differs from the rig "
+                             f"config's sample_rate_Hz {cfg.sample_rate_Hz}")
+    params = cfg.nominal_params()
+    out: dict[str, Any] = {}
+    if exp.controller is not None:
+        out["controller_check"] = controllers.validate(exp.controller, params, where=f"experiment {exp.name!r} controller")
+    out["dry_run"] = dry_run(exp, cfg.safety, params)
+    return out
+
+
+def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Path,
+                   transport: Transport | None = None,
+                   progress: Callable[[int, dict[str, int]], None] | None = None,
+                   estop: EmergencyStop | None = None, extra_meta: dict[str, Any] | None = None,
+                   block: int = 100) -> recording.Recording:
+    """Preflight, then the run on the rig streamed to a new recording ``folder``, then ramp-out and STOP.
+
+    Whatever ends the run (completion, a safety stop, Ctrl-C, the watchdog,
+    a rig fault), every sample received is in the recording and its
+    meta.json says how it ended (``status``, ``reason``, ``backend.shutdown``).
+    ``progress(n, counts)`` is called every ``block`` samples with the
+    packet counters (the CLI's live summary).
+    """
+    checks = preflight(exp, cfg)
+    if Path(folder).exists():
+        raise recording.RecordingError(f"{folder}: a recording (or file) already exists there; "
+                                       "recordings are never overwritten")
+    own = transport is None
+    if own:
+        transport = UdpTransport(cfg.host_bind, peer=cfg.rig_address, allow_remote=cfg.allow_remote)
+    hw = HardwareBackend(transport, sample_rate_Hz=cfg.sample_rate_Hz, watchdog_s=cfg.safety.watchdog_s,
+                         force_limit_N=cfg.safety.effective("upper_force_N"),
+                         handshake_timeout_s=cfg.handshake_timeout_s, estop=estop, rig_name=cfg.rig_name)
+    guard = Guard(hw, cfg.safety, estop=estop)
+    meta = {"experiment": exp.describe(), "backend": guard.describe(), "rig_config": cfg.describe(), **checks,
+            **(extra_meta or {})}
+    try:
+        # Column order of the MuJoCo backend's recordings (the protocol's sample-group order).
+        writer = _HardwareWriter(folder, [c for c in SIGNALS if c in exp.record], meta, describe=guard.describe)
+    except BaseException:
+        if own:
+            transport.close()
+        raise
+    ramp, reason, text = cfg.safety.ramp_out_s, P.StopReason.COMPLETE, "done"
+    settings = loop_settings()
+    settings.__enter__()   # GC paused, GIL hand-off 0.5 ms (see qcar.hardware.realtime) until the STOP is sent
+    try:
+        rec = experiment.run(exp, guard, writer=writer, block=block,
+                             progress=None if progress is None else (lambda n: progress(n, hw.counts)))
+    except BaseException as exc:
+        if isinstance(exc, EmergencyStopped):
+            ramp, reason, text = cfg.safety.estop_ramp_s, P.StopReason.EMERGENCY_STOP, "emergency stop"
+        else:
+            ramp, reason, text = cfg.safety.estop_ramp_s, P.StopReason.HOST_ABORT, "host abort"
+        if not writer.closed:   # experiment.run() resets the backend (the handshake) before it guards the writer
+            writer.close("aborted", f"{type(exc).__name__}: {exc}")
+        raise
+    finally:
+        try:
+            hw.finish(ramp, reason, text)
+        finally:
+            settings.__exit__(None, None, None)
+            writer.amend(backend=guard.describe())
+            if own:
+                transport.close()
+    extras = {k: v for k, v in rec.meta.items() if k not in ("experiment", "backend")}
+    writer.amend(**extras)
+    rec.meta.update(checks, backend=guard.describe())
+    return rec
+
+
+__all__ = ["HardwareBackend", "HardwareError", "HandshakeError", "WatchdogTripped", "RigFault", "SafetyStop",
+           "preflight", "run_experiment"]

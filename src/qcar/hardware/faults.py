@@ -1,0 +1,128 @@
+"""Deterministic fault injection for the emulator (what a lossy link or a sick target does).
+
+Every tick k draws the same five uniform numbers from one seeded generator,
+whatever faults are switched on, so a fault pattern depends on ``seed`` and
+the sample index only (never on timing) and can be compared with the
+emulator's log afterwards.
+
+Examples
+--------
+>>> from qcar.hardware.faults import FaultConfig, FaultPlan
+>>> a = FaultPlan(FaultConfig(seed=1, loss_rate=0.5))
+>>> b = FaultPlan(FaultConfig(seed=1, loss_rate=0.5, duplicate_rate=0.1))
+>>> [a.at(k).drop for k in range(8)] == [b.at(k).drop for k in range(8)]   # other faults do not shift the draws
+True
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Mapping
+
+import numpy as np
+
+from .. import experiment, models
+
+
+class FaultConfigError(ValueError):
+    """A fault setting is out of range (the message names it)."""
+
+
+@dataclass(frozen=True)
+class FaultConfig:
+    """Faults the emulator injects; all off by default.
+
+    Rates are probabilities per sample; times are seconds of wall clock.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of every random decision.
+    loss_rate : float
+        MEASUREMENT packets dropped (target → host).
+    command_loss_rate : float
+        COMMAND packets dropped on arrival (host → target).
+    duplicate_rate : float
+        MEASUREMENT packets sent twice.
+    reorder_rate : float
+        MEASUREMENT packets held back and sent after the next one.
+    delay_s : float
+        Extra latency of every MEASUREMENT packet.
+    stall_at_sample, stall_s : int or None, float
+        The target freezes (no ticks, no physics) for ``stall_s`` before tick ``stall_at_sample``.
+    dead_after_samples : int or None
+        From this tick on the target sends nothing and ignores everything
+        (a cut cable); its own watchdog then zeroes the force.
+    spike_rate, spike_signal, spike_size : float, str, float
+        Additive spikes of ``spike_size`` (SI units) on ``spike_signal``.
+    """
+
+    seed: int = 0
+    loss_rate: float = 0.0
+    command_loss_rate: float = 0.0
+    duplicate_rate: float = 0.0
+    reorder_rate: float = 0.0
+    delay_s: float = 0.0
+    stall_at_sample: int | None = None
+    stall_s: float = 0.0
+    dead_after_samples: int | None = None
+    spike_rate: float = 0.0
+    spike_signal: str = models.ACCELERATION
+    spike_size: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("loss_rate", "command_loss_rate", "duplicate_rate", "reorder_rate", "spike_rate"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or not 0.0 <= v <= 1.0:
+                raise FaultConfigError(f"FaultConfig.{name}: expected a probability in [0, 1], got {v!r}")
+        for name in ("delay_s", "stall_s"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+                raise FaultConfigError(f"FaultConfig.{name}: expected a finite number of seconds >= 0, got {v!r}")
+        for name in ("stall_at_sample", "dead_after_samples"):
+            v = getattr(self, name)
+            if v is not None and (not isinstance(v, int) or v < 0):
+                raise FaultConfigError(f"FaultConfig.{name}: expected a sample index >= 0 or null, got {v!r}")
+        if self.spike_signal not in experiment.ALL_SIGNALS:
+            raise FaultConfigError(f"FaultConfig.spike_signal: expected one of {experiment.ALL_SIGNALS}, "
+                                   f"got {self.spike_signal!r}")
+        if not math.isfinite(self.spike_size):
+            raise FaultConfigError(f"FaultConfig.spike_size: expected a finite number, got {self.spike_size!r}")
+
+    @classmethod
+    def from_mapping(cls, d: Mapping[str, Any]) -> "FaultConfig":
+        unknown = sorted(set(d) - {f.name for f in fields(cls)})
+        if unknown:
+            raise FaultConfigError(f"faults: unknown field(s) {unknown}; known: {[f.name for f in fields(cls)]}")
+        return cls(**d)
+
+    def describe(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class TickFaults:
+    drop: bool
+    duplicate: bool
+    reorder: bool
+    spike: bool
+    drop_command: bool
+
+
+class FaultPlan:
+    """The per-tick decisions of a :class:`FaultConfig`, drawn in sample order."""
+
+    def __init__(self, cfg: FaultConfig) -> None:
+        self.cfg = cfg
+        self._rng = np.random.default_rng(cfg.seed)
+        self._drawn: list[TickFaults] = []
+
+    def at(self, k: int) -> TickFaults:
+        while len(self._drawn) <= k:
+            u = self._rng.random(5)
+            c = self.cfg
+            self._drawn.append(TickFaults(drop=bool(u[0] < c.loss_rate), duplicate=bool(u[1] < c.duplicate_rate),
+                                          reorder=bool(u[2] < c.reorder_rate), spike=bool(u[3] < c.spike_rate),
+                                          drop_command=bool(u[4] < c.command_loss_rate)))
+        return self._drawn[k]

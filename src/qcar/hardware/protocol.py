@@ -1,0 +1,349 @@
+"""The rig wire protocol, version 1: one little-endian datagram per message.
+
+The normative description, with byte tables and test vectors, is
+``PROTOCOL.md`` next to this file; this module is its reference
+implementation and the tests assert the two agree.
+
+Every packet is ``header (24 bytes) | payload | CRC32 (4 bytes)``:
+
+======  ====  =================  ==================================================
+offset  size  field              meaning
+======  ====  =================  ==================================================
+0       4     magic              ``b"QCAR"``
+4       1     version            :data:`VERSION` (1)
+5       1     type               :class:`PacketType`
+6       2     payload_length     bytes of payload (fixed per type)
+8       4     session            chosen by the host in HELLO, echoed on every packet
+12      4     sequence           sample index k for COMMAND/MEASUREMENT, else 0
+16      8     timestamp_ns       sender's monotonic clock [ns] (target: sampling instant)
+24      n     payload            per type, below
+24+n    4     crc32              zlib/IEEE CRC-32 of bytes 0 .. 24+n-1
+======  ====  =================  ==================================================
+
+Examples
+--------
+>>> from qcar.hardware import protocol as p
+>>> data = p.encode(p.Command(road_position_m=0.001, upper_force_N=2.5, flags=p.CommandFlag.ENABLE),
+...                 session=7, sequence=3, timestamp_ns=1000)
+>>> len(data), p.decode(data)[1].upper_force_N
+(56, 2.5)
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import struct
+import zlib
+from dataclasses import dataclass, fields
+from typing import ClassVar, Union
+
+MAGIC = b"QCAR"
+VERSION = 1
+HEADER = struct.Struct("<4sBBHIIQ")
+CRC = struct.Struct("<I")
+NAME_BYTES = 32          # fixed-size UTF-8 text fields, NUL padded
+MAX_DATAGRAM = 512       # every version-1 packet is smaller; receivers may reject larger
+
+
+class ProtocolError(ValueError):
+    """A datagram is not a valid version-1 packet; ``field`` names what is wrong."""
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(f"{field}: {message}")
+        self.field = field
+
+
+class PacketType(enum.IntEnum):
+    HELLO = 1
+    HELLO_ACK = 2
+    COMMAND = 3
+    MEASUREMENT = 4
+    STOP = 5
+
+
+class CommandFlag(enum.IntFlag):
+    """COMMAND.flags bits."""
+
+    ENABLE = 1 << 0        # drives enabled; without it the target applies zero force and holds the road
+    RAMP = 1 << 1          # informational: this command is part of a ramp-in/ramp-out
+    ESTOP = 1 << 2         # emergency stop requested by the host: zero force at once, then wait for STOP
+    ROAD_FORCE = 1 << 3    # the road motor is force-controlled (road_force_N), not position-controlled
+
+
+class Status(enum.IntFlag):
+    """MEASUREMENT.status bits (target state at the sampling instant)."""
+
+    DRIVE_FAULT = 1 << 0
+    LIMIT_SWITCH = 1 << 1
+    ESTOP = 1 << 2             # the target's own emergency stop (button) is pressed
+    WATCHDOG_TRIPPED = 1 << 3  # no valid command within the target watchdog time: force is zero
+    COMMAND_LATE = 1 << 4      # command k-1 did not arrive before t_k: the previous one was held
+    FORCE_CLAMPED = 1 << 5     # the target clamped command k-1 to its own force limit
+
+    @classmethod
+    def faults(cls) -> "Status":
+        """Bits after which the host must stop the run."""
+        return cls.DRIVE_FAULT | cls.LIMIT_SWITCH | cls.ESTOP | cls.WATCHDOG_TRIPPED
+
+
+class Valid(enum.IntFlag):
+    """MEASUREMENT.valid bits: which optional fields hold data (others are sent as 0.0)."""
+
+    BODY_POSITION = 1 << 0       # x_s fields are measured
+    UNSPRUNG_POSITION = 1 << 1   # x_u fields are measured
+    PREV = 1 << 2                # sample group k-1 is present (k >= 1)
+    PREV2 = 1 << 3               # sample group k-2 is present (k >= 2)
+
+
+class Capability(enum.IntFlag):
+    """HELLO_ACK.capabilities bits."""
+
+    POST_COMMAND_SAMPLE = 1 << 0   # sample groups are taken right after the command took effect
+    BODY_POSITION = 1 << 1
+    UNSPRUNG_POSITION = 1 << 2
+    ROAD_FORCE = 1 << 3            # the road motor accepts force commands
+
+
+class StopReason(enum.IntEnum):
+    COMPLETE = 0
+    HOST_ABORT = 1
+    EMERGENCY_STOP = 2
+    WATCHDOG = 3
+    FAULT = 4
+    REFUSED = 5
+
+
+def _text(value: str, field: str) -> bytes:
+    raw = value.encode("utf-8")
+    if len(raw) > NAME_BYTES:
+        raise ProtocolError(field, f"at most {NAME_BYTES} UTF-8 bytes, got {len(raw)}")
+    return raw.ljust(NAME_BYTES, b"\0")
+
+
+def _untext(raw: bytes, field: str) -> str:
+    try:
+        return raw.rstrip(b"\0").decode("utf-8")
+    except UnicodeDecodeError:
+        raise ProtocolError(field, "not valid UTF-8") from None
+
+
+@dataclass(frozen=True)
+class _Message:
+    """Base of the payload classes: a struct format and field order per type."""
+
+    TYPE: ClassVar[PacketType]
+    FORMAT: ClassVar[struct.Struct]
+    TEXT: ClassVar[tuple[str, ...]] = ()
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """Field names in wire order (cached: this runs twice per sample)."""
+        cached = cls.__dict__.get("_names")
+        if cached is None:
+            cached = tuple(f.name for f in fields(cls))
+            setattr(cls, "_names", cached)
+        return cached
+
+    def pack(self) -> bytes:
+        values = []
+        for name in self.names():
+            v = getattr(self, name)
+            if name in self.TEXT:
+                v = _text(v, name)
+            elif isinstance(v, float) and not math.isfinite(v):
+                raise ProtocolError(name, f"must be finite, got {v!r}")
+            values.append(v)
+        try:
+            return self.FORMAT.pack(*values)
+        except struct.error as exc:
+            raise ProtocolError(self.TYPE.name, f"cannot pack ({exc})") from None
+
+    @classmethod
+    def unpack(cls, payload: bytes) -> "_Message":
+        raw = cls.FORMAT.unpack(payload)
+        if not cls.TEXT and all(map(math.isfinite, raw)):   # the per-sample fast path
+            return cls(*raw)
+        values = dict(zip(cls.names(), raw))
+        for name, v in values.items():
+            if name in cls.TEXT:
+                values[name] = _untext(v, name)
+            elif isinstance(v, float) and not math.isfinite(v):
+                raise ProtocolError(name, f"must be finite, got {v!r}")
+        return cls(**values)
+
+
+@dataclass(frozen=True)
+class Hello(_Message):
+    """Host → target: start a session (the session id is in the header)."""
+
+    TYPE = PacketType.HELLO
+    FORMAT = struct.Struct("<dIQddI32s")
+    TEXT = ("experiment_id",)
+    sample_rate_Hz: float = 1000.0
+    n_samples: int = 0              # samples of the experiment proper (ramp-out commands may follow)
+    seed: int = 0                   # seed of simulated sensor noise (emulators only; a rig ignores it)
+    host_watchdog_s: float = 0.05   # informational: the host stops after this long without a measurement
+    upper_force_limit_N: float = 0.0  # the host's effective limit; the target clamps to min(own, this)
+    flags: int = 0                  # CommandFlag.ROAD_FORCE if the road motor will be force-commanded
+    experiment_id: str = ""
+
+
+@dataclass(frozen=True)
+class HelloAck(_Message):
+    """Target → host: accept (status 0) or refuse a session, and state the target's limits."""
+
+    TYPE = PacketType.HELLO_ACK
+    FORMAT = struct.Struct("<IIddddd32s")
+    TEXT = ("target_name",)
+    status: int = 0                 # 0 accepted, else a StopReason (REFUSED) code
+    capabilities: int = 0
+    sample_rate_Hz: float = 1000.0
+    upper_force_limit_N: float = 0.0
+    upper_stroke_m: float = 0.0
+    road_stroke_m: float = 0.0
+    target_watchdog_s: float = 0.0
+    target_name: str = ""
+
+
+@dataclass(frozen=True)
+class Command(_Message):
+    """Host → target, once per sample k (sequence = k): hold these over [t_k, t_{k+1})."""
+
+    TYPE = PacketType.COMMAND
+    FORMAT = struct.Struct("<dddI")
+    road_position_m: float = 0.0
+    road_force_N: float = 0.0
+    upper_force_N: float = 0.0
+    flags: int = 0
+
+
+SAMPLE_FIELDS = ("road_position_m", "deflection_m", "body_acceleration_m_s2", "applied_force_N",
+                 "body_position_m", "unsprung_position_m")
+_GROUP_NAMES = {g: tuple(f"{g}_{name}" for name in SAMPLE_FIELDS) for g in ("prev", "prev2")}
+
+
+@dataclass(frozen=True)
+class Measurement(_Message):
+    """Target → host at every tick k (sequence = k).
+
+    ``tick_*``: the position sensors at t_k, before command k is applied (the
+    host's feedback).  ``prev_*``: sample k-1 as the recording holds it,
+    sampled right after command k-1 took effect (``Capability.POST_COMMAND_SAMPLE``),
+    with the force applied over [t_{k-1}, t_k).  ``prev2_*``: sample k-2 again,
+    so one lost packet loses no recorded sample.
+    """
+
+    TYPE = PacketType.MEASUREMENT
+    FORMAT = struct.Struct("<4d6d6dII")
+    tick_road_position_m: float = 0.0
+    tick_deflection_m: float = 0.0
+    tick_body_position_m: float = 0.0
+    tick_unsprung_position_m: float = 0.0
+    prev_road_position_m: float = 0.0
+    prev_deflection_m: float = 0.0
+    prev_body_acceleration_m_s2: float = 0.0
+    prev_applied_force_N: float = 0.0
+    prev_body_position_m: float = 0.0
+    prev_unsprung_position_m: float = 0.0
+    prev2_road_position_m: float = 0.0
+    prev2_deflection_m: float = 0.0
+    prev2_body_acceleration_m_s2: float = 0.0
+    prev2_applied_force_N: float = 0.0
+    prev2_body_position_m: float = 0.0
+    prev2_unsprung_position_m: float = 0.0
+    status: int = 0
+    valid: int = 0
+
+    def group(self, which: str) -> tuple[float, ...]:
+        """The six sample-group values ``which`` ("prev" or "prev2") in :data:`SAMPLE_FIELDS` order."""
+        return tuple(getattr(self, name) for name in _GROUP_NAMES[which])
+
+
+@dataclass(frozen=True)
+class Stop(_Message):
+    """Either direction: end the session (the target ramps nothing: it zeroes force and answers STOP)."""
+
+    TYPE = PacketType.STOP
+    FORMAT = struct.Struct("<I32s")
+    TEXT = ("text",)
+    reason: int = 0
+    text: str = ""
+
+
+Message = Union[Hello, HelloAck, Command, Measurement, Stop]
+MESSAGES: dict[PacketType, type] = {m.TYPE: m for m in (Hello, HelloAck, Command, Measurement, Stop)}
+
+
+@dataclass(frozen=True)
+class Header:
+    type: PacketType
+    session: int
+    sequence: int
+    timestamp_ns: int
+
+
+def packet_size(kind: PacketType) -> int:
+    return HEADER.size + MESSAGES[kind].FORMAT.size + CRC.size
+
+
+def encode(msg: Message, *, session: int, sequence: int, timestamp_ns: int) -> bytes:
+    """One datagram for ``msg``; raises :class:`ProtocolError` on a non-finite or oversized field."""
+    payload = msg.pack()
+    for name, v, bits in (("session", session, 32), ("sequence", sequence, 32), ("timestamp_ns", timestamp_ns, 64)):
+        if not isinstance(v, int) or not 0 <= v < 2 ** bits:
+            raise ProtocolError(name, f"must be an integer in [0, 2**{bits}), got {v!r}")
+    head = HEADER.pack(MAGIC, VERSION, int(msg.TYPE), len(payload), session, sequence, timestamp_ns)
+    body = head + payload
+    return body + CRC.pack(zlib.crc32(body))
+
+
+def decode(data: bytes) -> tuple[Header, Message]:
+    """Parse one datagram; every check names the field it failed on (see :class:`ProtocolError`)."""
+    if len(data) < HEADER.size + CRC.size:
+        raise ProtocolError("length", f"{len(data)} bytes is shorter than header + CRC ({HEADER.size + CRC.size})")
+    if len(data) > MAX_DATAGRAM:
+        raise ProtocolError("length", f"{len(data)} bytes exceeds the {MAX_DATAGRAM}-byte maximum")
+    magic, version, kind, n, session, seq, ts = HEADER.unpack_from(data)
+    if magic != MAGIC:
+        raise ProtocolError("magic", f"expected {MAGIC!r}, got {magic!r}")
+    if version != VERSION:
+        raise ProtocolError("version", f"this host speaks version {VERSION}, got {version}")
+    try:
+        kind = PacketType(kind)
+    except ValueError:
+        raise ProtocolError("type", f"unknown packet type {kind}; expected one of {[int(t) for t in PacketType]}") from None
+    cls = MESSAGES[kind]
+    if n != cls.FORMAT.size:
+        raise ProtocolError("payload_length", f"{kind.name} payload is {cls.FORMAT.size} bytes, header says {n}")
+    if len(data) != HEADER.size + n + CRC.size:
+        raise ProtocolError("length", f"{kind.name} packet is {HEADER.size + n + CRC.size} bytes, got {len(data)}")
+    (crc,) = CRC.unpack_from(data, HEADER.size + n)
+    if crc != zlib.crc32(data[:HEADER.size + n]):
+        raise ProtocolError("crc32", f"checksum 0x{crc:08x} does not match the packet (0x{zlib.crc32(data[:HEADER.size + n]):08x})")
+    msg = cls.unpack(data[HEADER.size:HEADER.size + n])
+    return Header(kind, session, seq, ts), msg
+
+
+# Example packets whose bytes PROTOCOL.md lists as test vectors (asserted by the tests).
+TEST_VECTORS: dict[str, tuple[Message, dict[str, int]]] = {
+    "hello": (Hello(sample_rate_Hz=1000.0, n_samples=9000, seed=20150, host_watchdog_s=0.05,
+                    upper_force_limit_N=109.6, flags=0, experiment_id="sine_test_w3_r1"),
+              {"session": 0x2A, "sequence": 0, "timestamp_ns": 0}),
+    "hello_ack": (HelloAck(status=0, capabilities=int(Capability.POST_COMMAND_SAMPLE | Capability.BODY_POSITION
+                                                       | Capability.UNSPRUNG_POSITION),
+                           sample_rate_Hz=1000.0, upper_force_limit_N=137.0, upper_stroke_m=0.05, road_stroke_m=0.05,
+                           target_watchdog_s=0.05, target_name="qcar-emulator"),
+                  {"session": 0x2A, "sequence": 0, "timestamp_ns": 0}),
+    "command": (Command(road_position_m=0.001, road_force_N=0.0, upper_force_N=-2.5, flags=int(CommandFlag.ENABLE)),
+                {"session": 0x2A, "sequence": 3, "timestamp_ns": 3_000_123}),
+    "measurement": (Measurement(tick_road_position_m=0.001, tick_deflection_m=-0.25e-3, tick_body_position_m=0.5e-3,
+                                tick_unsprung_position_m=0.75e-3,
+                                prev_road_position_m=0.001, prev_deflection_m=-0.25e-3,
+                                prev_body_acceleration_m_s2=0.125, prev_applied_force_N=-2.5,
+                                prev_body_position_m=0.5e-3, prev_unsprung_position_m=0.75e-3,
+                                status=int(Status.COMMAND_LATE),
+                                valid=int(Valid.BODY_POSITION | Valid.UNSPRUNG_POSITION | Valid.PREV)),
+                    {"session": 0x2A, "sequence": 1, "timestamp_ns": 1_000_000}),
+    "stop": (Stop(reason=int(StopReason.COMPLETE), text="done"), {"session": 0x2A, "sequence": 0, "timestamp_ns": 0}),
+}

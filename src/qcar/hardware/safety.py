@@ -1,0 +1,351 @@
+"""Safety enforced by the adapter, not left to the controller.
+
+* :class:`SafetyConfig`: force, velocity and stroke limits (each with its
+  source) and a margin; every field must be stated, a missing one is an
+  error that names it, before anything is sent to the rig.
+* :func:`envelope`: the ramp-in applied to every command (road position and
+  total upper-motor force); :func:`ramp_out` the tail that takes the last
+  command to zero after the run or on an emergency stop.
+* :class:`Guard`: a Backend wrapper that applies the envelope, clamps the
+  force to the effective limit and stops the run (:class:`SafetyStop`) when
+  a measured stroke or stroke velocity exceeds its effective limit.  The same
+  wrapper runs the dry run on the linear model, so the prediction includes
+  the ramp and the clamp.
+* :func:`dry_run`: the experiment on :class:`qcar.experiment.LinearBackend`
+  first; :class:`DryRunRefused` if the predicted force, stroke or velocity
+  exceeds a limit with margin.
+* :class:`EmergencyStop`: Ctrl-C (SIGINT) and, on a tty, the keys ``q``,
+  space or Esc set a flag that the hardware loop checks every sample.
+
+Effective limit = stated limit × (1 − margin).
+
+Examples
+--------
+>>> from qcar.hardware import safety
+>>> cfg = safety.SafetyConfig.from_mapping(safety.EXAMPLE)
+>>> round(cfg.effective("upper_force_N"), 6)
+109.6
+>>> safety.SafetyConfig.from_mapping({k: v for k, v in safety.EXAMPLE.items() if k != "margin"})
+Traceback (most recent call last):
+...
+qcar.hardware.safety.SafetyConfigError: safety: missing field 'margin' (a fraction in [0, 1) taken off every limit)
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import sys
+import threading
+from dataclasses import asdict, dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+
+from .. import experiment, models
+
+LIMITS = {
+    "upper_force_N": "largest upper-motor force command magnitude [N]",
+    "upper_stroke_m": "largest measured |x_s - x_u| [m]",
+    "upper_velocity_m_s": "largest |d(x_s - x_u)/dt| [m/s], from successive samples",
+    "road_stroke_m": "largest road-motor position command |x_r| [m]",
+    "road_velocity_m_s": "largest road-motor command velocity |dx_r/dt| [m/s]",
+}
+TIMES = {
+    "ramp_in_s": "raised-cosine ramp of every command from zero at the start [s] (>= 0)",
+    "ramp_out_s": "raised-cosine ramp from the last command to zero after the run [s] (> 0)",
+    "estop_ramp_s": "ramp to zero after an emergency stop [s] (> 0, short)",
+    "watchdog_s": "no valid measurement for this long: zero force, STOP, recording aborted [s] (> 0)",
+}
+
+# A complete configuration (the example rig config's numbers), for doctests and tests.
+EXAMPLE: dict[str, Any] = {
+    "margin": 0.2,
+    "limits": {
+        "upper_force_N": {"value": 137.0, "source": "XTB38 continuous force, lower end (§4.1.1)"},
+        "upper_stroke_m": {"value": 0.05, "source": "params.yaml rig.stroke_m"},
+        "upper_velocity_m_s": {"value": 1.0, "source": "assumed"},
+        "road_stroke_m": {"value": 0.05, "source": "assumed"},
+        "road_velocity_m_s": {"value": 0.5, "source": "assumed"},
+    },
+    "ramp_in_s": 0.2, "ramp_out_s": 0.5, "estop_ramp_s": 0.05, "watchdog_s": 0.05,
+}
+
+
+class SafetyConfigError(ValueError):
+    """A safety setting is missing or out of range (the message names it and says what is expected)."""
+
+
+class SafetyStop(RuntimeError):
+    """The adapter stopped a run to keep the rig safe (the message gives the reason and sample)."""
+
+
+class DryRunRefused(SafetyStop):
+    """The linear-model prediction exceeds a limit: the experiment is not started on hardware."""
+
+
+class EmergencyStopped(KeyboardInterrupt):
+    """The operator stopped the run (Ctrl-C or a stop key); a KeyboardInterrupt so nothing swallows it."""
+
+
+def _number(value: Any, where: str, *, positive: bool) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or \
+            (value <= 0 if positive else value < 0):
+        raise SafetyConfigError(f"{where}: expected a finite number {'> 0' if positive else '>= 0'}, got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class SafetyConfig:
+    """Limits (stated values and sources), margin, ramps and watchdog; see the module docstring."""
+
+    limits: Mapping[str, float]
+    sources: Mapping[str, str]
+    margin: float
+    ramp_in_s: float
+    ramp_out_s: float
+    estop_ramp_s: float
+    watchdog_s: float
+
+    @classmethod
+    def from_mapping(cls, d: Mapping[str, Any], where: str = "safety") -> "SafetyConfig":
+        """Validate a ``safety`` section (see :data:`EXAMPLE`); no field has a default."""
+        if not isinstance(d, Mapping):
+            raise SafetyConfigError(f"{where}: expected a mapping, got {type(d).__name__}")
+        if "margin" not in d:
+            raise SafetyConfigError(f"{where}: missing field 'margin' (a fraction in [0, 1) taken off every limit)")
+        margin = _number(d["margin"], f"{where}.margin", positive=False)
+        if margin >= 1:
+            raise SafetyConfigError(f"{where}.margin: expected a fraction in [0, 1), got {margin!r}")
+        lim = d.get("limits")
+        if not isinstance(lim, Mapping):
+            raise SafetyConfigError(f"{where}: missing field 'limits' (a mapping with {sorted(LIMITS)})")
+        unknown = sorted(set(lim) - set(LIMITS))
+        if unknown:
+            raise SafetyConfigError(f"{where}.limits: unknown field(s) {unknown}; expected {sorted(LIMITS)}")
+        values, sources = {}, {}
+        for name, what in LIMITS.items():
+            if name not in lim:
+                raise SafetyConfigError(f"{where}.limits: missing field {name!r} ({what}; "
+                                        "give {value: ..., source: ...})")
+            entry = lim[name]
+            if not isinstance(entry, Mapping) or "value" not in entry or not entry.get("source"):
+                raise SafetyConfigError(f"{where}.limits.{name}: expected {{value: <number>, source: <text>}} "
+                                        f"(where the number comes from), got {entry!r}")
+            values[name] = _number(entry["value"], f"{where}.limits.{name}.value", positive=True)
+            sources[name] = str(entry["source"])
+        times = {}
+        for name, what in TIMES.items():
+            if name not in d:
+                raise SafetyConfigError(f"{where}: missing field {name!r} ({what})")
+            times[name] = _number(d[name], f"{where}.{name}", positive=name != "ramp_in_s")
+        unknown = sorted(set(d) - {"margin", "limits", *TIMES})
+        if unknown:
+            raise SafetyConfigError(f"{where}: unknown field(s) {unknown}")
+        return cls(limits=values, sources=sources, margin=margin, **times)
+
+    def effective(self, name: str) -> float:
+        """The limit ``name`` with the margin taken off."""
+        return self.limits[name] * (1.0 - self.margin)
+
+    def describe(self) -> dict[str, Any]:
+        return {"margin": self.margin, "limits": dict(self.limits), "sources": dict(self.sources),
+                "effective_limits": {k: self.effective(k) for k in self.limits},
+                **{k: getattr(self, k) for k in TIMES}}
+
+
+def envelope(n: int, sample_rate_Hz: float, ramp_s: float) -> np.ndarray:
+    """Ramp-in weights w_k = (1 - cos(π t_k / ramp_s)) / 2 for t_k < ramp_s, else 1.
+
+    A raised cosine has zero slope at both ends, so neither motor sees a
+    velocity step; w_0 = 0 (the first command is zero) unless ``ramp_s`` is 0.
+    """
+    t = np.arange(n) / float(sample_rate_Hz)
+    if ramp_s <= 0:
+        return np.ones(n)
+    return np.where(t < ramp_s, 0.5 * (1.0 - np.cos(np.pi * np.minimum(t, ramp_s) / ramp_s)), 1.0)
+
+
+def ramp_out(n_tail: int) -> np.ndarray:
+    """Weights of the ramp-out tail, from just below 1 to exactly 0 at its last sample."""
+    if n_tail < 1:
+        return np.zeros(0)
+    k = np.arange(1, n_tail + 1)
+    return 0.5 * (1.0 + np.cos(np.pi * k / n_tail))
+
+
+def check_experiment(exp: experiment.Experiment, cfg: SafetyConfig) -> list[str]:
+    """Road-command limits known before the run (stroke and velocity of road_m, ramp applied)."""
+    w = envelope(exp.n_samples, exp.sample_rate_Hz, cfg.ramp_in_s)
+    road = exp.road_m * w
+    vel = np.abs(np.diff(road, prepend=0.0)) * exp.sample_rate_Hz
+    problems = []
+    for name, value in (("road_stroke_m", float(np.max(np.abs(road)))), ("road_velocity_m_s", float(np.max(vel)))):
+        if value > cfg.effective(name):
+            problems.append(f"{name}: the road command reaches {value:.4g}, above the limit {cfg.limits[name]:g} "
+                            f"× (1 - margin {cfg.margin:g}) = {cfg.effective(name):.4g}")
+    return problems
+
+
+class Guard:
+    """Enforce a :class:`SafetyConfig` around any backend (the Backend protocol, passed through).
+
+    ``enforce=False`` (the dry run) applies envelope and clamp but only
+    records the peaks instead of stopping.
+    """
+
+    def __init__(self, backend: experiment.Backend, cfg: SafetyConfig, enforce: bool = True,
+                 estop: "EmergencyStop | None" = None) -> None:
+        self.inner, self.cfg, self.enforce, self.estop = backend, cfg, enforce, estop
+        self.name = backend.name
+
+    def reset(self, exp: experiment.Experiment) -> None:
+        problems = check_experiment(exp, self.cfg)
+        if problems and self.enforce:
+            raise SafetyStop(f"experiment {exp.name!r} refused before start: " + "; ".join(problems))
+        self._w = envelope(exp.n_samples, exp.sample_rate_Hz, self.cfg.ramp_in_s)
+        self._fs = float(exp.sample_rate_Hz)
+        self._k = 0
+        self._prev_defl: tuple[int, float] | None = None   # (sample, deflection) of the last finite one
+        self.counts = {"force_clamped": 0}
+        self.peaks = {"upper_force_N": 0.0, "upper_stroke_m": 0.0, "upper_velocity_m_s": 0.0}
+        self.last_command = (0.0, 0.0)
+        self.inner.reset(exp)
+
+    def feedback(self) -> dict[str, float]:
+        return self.inner.feedback()
+
+    def step(self, road_m: float, force_N: float) -> dict[str, float]:
+        if self.estop is not None:
+            self.estop.check()
+        k, w = self._k, self._w[self._k]
+        road, force = road_m * w, force_N * w
+        self.peaks["upper_force_N"] = max(self.peaks["upper_force_N"], abs(force))
+        limit = self.cfg.effective("upper_force_N")
+        if abs(force) > limit:
+            force = math.copysign(limit, force)
+            self.counts["force_clamped"] += 1
+        self.last_command = (road, force)
+        out = self.inner.step(road, force)
+        self._k += 1
+        return out
+
+    def after_sample(self, k: int, out: dict[str, float]) -> None:
+        """Measured stroke and stroke velocity of sample k against their limits (called by ``experiment.run``
+        once sample k is stored, so the sample that tripped a limit is in the recording)."""
+        d = out.get(models.DEFLECTION)
+        if d is None or not math.isfinite(d):
+            return   # a lost sample: nothing measured to check
+        self.peaks["upper_stroke_m"] = max(self.peaks["upper_stroke_m"], abs(d))
+        if self._prev_defl is not None:
+            self.peaks["upper_velocity_m_s"] = max(self.peaks["upper_velocity_m_s"],
+                                                   abs(d - self._prev_defl[1]) * self._fs / (k - self._prev_defl[0]))
+        self._prev_defl = (k, d)
+        if self.enforce:
+            for name in ("upper_stroke_m", "upper_velocity_m_s"):
+                if self.peaks[name] > self.cfg.effective(name):
+                    raise SafetyStop(f"sample {k}: measured {name} {self.peaks[name]:.4g} exceeds the limit "
+                                     f"{self.cfg.limits[name]:g} × (1 - margin {self.cfg.margin:g}) = "
+                                     f"{self.cfg.effective(name):.4g}")
+
+    def describe(self) -> dict[str, Any]:
+        d = dict(self.inner.describe())
+        d["safety"] = {**self.cfg.describe(), "counts": dict(getattr(self, "counts", {})),
+                       "peaks": dict(getattr(self, "peaks", {}))}
+        return d
+
+    def __getattr__(self, attr: str) -> Any:
+        # Only the Backend protocol goes through: never the MuJoCo fast path (run_block), which would bypass the guard.
+        if attr in ("run_block", "block_signals", "run_batch"):
+            raise AttributeError(attr)
+        return getattr(self.inner, attr)
+
+
+def dry_run(exp: experiment.Experiment, cfg: SafetyConfig, params: models.QuarterCarParams) -> dict[str, Any]:
+    """Predict the run on the nominal linear model; raise :class:`DryRunRefused` if a limit would be exceeded.
+
+    The linear backend gets no force clamp of its own, so the prediction
+    shows what the commands ask for, not what an actuator would deliver.
+    Returns the predicted peaks (stored in the recording's metadata).
+    """
+    problems = check_experiment(exp, cfg)
+    guard = Guard(experiment.LinearBackend.from_params(params, force_limit_N=math.inf), cfg, enforce=False)
+    rec = experiment.run(exp, guard, keep_partial=True)
+    peaks = dict(guard.peaks)
+    if "aborted" in rec.meta:
+        problems.append(f"the linear prediction stopped: {rec.meta['aborted']}")
+    for name in ("upper_force_N", "upper_stroke_m", "upper_velocity_m_s"):
+        if peaks[name] > cfg.effective(name):
+            problems.append(f"{name}: predicted peak {peaks[name]:.4g} exceeds the limit {cfg.limits[name]:g} "
+                            f"× (1 - margin {cfg.margin:g}) = {cfg.effective(name):.4g}")
+    report = {"model": "models.physical_model (exact zero-order hold)", "params": asdict(params), "predicted_peaks": peaks,
+              "effective_limits": {k: cfg.effective(k) for k in cfg.limits}, "passed": not problems}
+    if problems:
+        raise DryRunRefused(f"dry run of {exp.name!r} refused (nothing was sent to the rig): " + "; ".join(problems))
+    return report
+
+
+@dataclass
+class EmergencyStop:
+    """A flag raised by SIGINT or a stop key; :meth:`check` raises :class:`EmergencyStopped` once it is set.
+
+    Use as a context manager around a hardware run: it installs the SIGINT
+    handler (main thread only) and, if stdin is a tty, a key reader thread,
+    and restores both on exit.
+    """
+
+    keys: str = "q \x1b"
+    event: threading.Event = field(default_factory=threading.Event)
+    reason: str = ""
+
+    def trigger(self, reason: str) -> None:
+        if not self.event.is_set():
+            self.reason = reason
+            self.event.set()
+
+    def check(self) -> None:
+        if self.event.is_set():
+            raise EmergencyStopped(f"emergency stop: {self.reason}")
+
+    def __enter__(self) -> "EmergencyStop":
+        self._old = None
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, lambda *_: self.trigger("SIGINT (Ctrl-C)"))
+        self._tty = None
+        if sys.stdin is not None and sys.stdin.isatty():
+            self._start_keys()
+        return self
+
+    def _start_keys(self) -> None:
+        import termios
+        import tty
+
+        fd = sys.stdin.fileno()
+        self._tty = (fd, termios.tcgetattr(fd))
+        tty.setcbreak(fd)  # keys arrive one by one, Ctrl-C still sends SIGINT
+        self._stop_keys = threading.Event()
+
+        def read() -> None:
+            import select
+
+            while not self._stop_keys.is_set():
+                ready, _, _ = select.select([fd], [], [], 0.1)
+                if ready:
+                    ch = os.read(fd, 1).decode(errors="replace")
+                    if ch in self.keys:
+                        self.trigger(f"key {ch!r} pressed")
+
+        self._key_thread = threading.Thread(target=read, name="qcar-estop-keys", daemon=True)
+        self._key_thread.start()
+
+    def __exit__(self, *exc: object) -> None:
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+        if self._tty is not None:
+            import termios
+
+            self._stop_keys.set()
+            self._key_thread.join(1.0)   # it polls every 0.1 s; stdin must outlive it
+            termios.tcsetattr(self._tty[0], termios.TCSADRAIN, self._tty[1])
+

@@ -1,0 +1,192 @@
+"""How datagrams move between host and target: an interface and its UDP and in-memory implementations.
+
+The protocol (:mod:`qcar.hardware.protocol`) only needs "send one datagram"
+and "receive one datagram within a timeout", so another link (a serial line
+with framing, a vendor DAQ API) is a new :class:`Transport` subclass and
+nothing else changes.
+
+Security: :class:`UdpTransport` binds to loopback unless told otherwise and
+accepts datagrams only from its configured peer; others are dropped and
+counted in ``stats["foreign_dropped"]``.
+
+Examples
+--------
+>>> from qcar.hardware.transport import MemoryTransport
+>>> a, b = MemoryTransport.pair()
+>>> a.send(b"ping"); b.recv(0.1)
+b'ping'
+>>> b.recv(0.0) is None
+True
+"""
+
+from __future__ import annotations
+
+import abc
+import ipaddress
+import queue
+import socket
+import time
+from typing import Any
+
+from .protocol import MAX_DATAGRAM
+
+LOOPBACK = "127.0.0.1"
+
+
+class TransportError(OSError):
+    """The link cannot be opened or used (the message names the address or setting)."""
+
+
+class Transport(abc.ABC):
+    """One datagram per message, unreliable, unordered (UDP semantics)."""
+
+    stats: dict[str, int]
+
+    @abc.abstractmethod
+    def send(self, data: bytes) -> None:
+        """Send one datagram to the peer (never blocks for long; loss is allowed)."""
+
+    @abc.abstractmethod
+    def recv(self, timeout_s: float) -> bytes | None:
+        """One datagram from the peer, or None if none arrived within ``timeout_s`` (0: poll)."""
+
+    @abc.abstractmethod
+    def close(self) -> None:
+        """Release the link; further use raises."""
+
+    def describe(self) -> dict[str, Any]:
+        return {"transport": type(self).__name__, **self.stats}
+
+    def __enter__(self) -> "Transport":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _is_loopback(address: str) -> bool:
+    try:
+        return ipaddress.ip_address(address).is_loopback
+    except ValueError:
+        return address == "localhost"
+
+
+class UdpTransport(Transport):
+    """UDP/IPv4 datagrams between ``local`` and ``peer``.
+
+    Parameters
+    ----------
+    local : (str, int)
+        Address and port to bind; port 0 picks a free one (see :attr:`local_address`).
+        Binding anything but loopback needs ``allow_remote=True``: a rig on a
+        lab network is a deliberate choice, never a default.
+    peer : (str, int) or None
+        The only address datagrams are accepted from and sent to.  ``None``
+        (emulator only) locks onto the sender of the first datagram that
+        :meth:`lock_peer` is called with.
+    allow_remote : bool
+        Permit a non-loopback ``local`` address.
+    """
+
+    def __init__(self, local: tuple[str, int] = (LOOPBACK, 0), peer: tuple[str, int] | None = None,
+                 allow_remote: bool = False) -> None:
+        if not allow_remote and not _is_loopback(local[0]):
+            raise TransportError(f"bind address {local[0]!r} is not loopback; set allow_remote (rig config "
+                                 "host.allow_remote: true) to bind a lab network interface")
+        self.peer = None if peer is None else (socket.gethostbyname(peer[0]), int(peer[1]))
+        self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            self._sock.bind((local[0], int(local[1])))
+        except OSError as exc:
+            self._sock.close()
+            raise TransportError(f"cannot bind UDP {local[0]}:{local[1]} ({exc})") from None
+        self.stats = {"sent": 0, "received": 0, "foreign_dropped": 0}
+        self._last_sender: tuple[str, int] | None = None
+        self._local = self._sock.getsockname()   # kept for describe() after close
+
+    @property
+    def local_address(self) -> tuple[str, int]:
+        return self._local
+
+    @property
+    def last_sender(self) -> tuple[str, int] | None:
+        """Sender of the last datagram returned by :meth:`recv` (for an unlocked emulator)."""
+        return self._last_sender
+
+    def lock_peer(self, address: tuple[str, int] | None) -> None:
+        """Accept datagrams from ``address`` only from now on (emulator: after a valid HELLO); None unlocks."""
+        self.peer = address
+
+    def send(self, data: bytes) -> None:
+        if self.peer is None:
+            raise TransportError("UdpTransport.send: no peer address yet")
+        try:
+            self._sock.sendto(data, self.peer)
+            self.stats["sent"] += 1
+        except OSError:
+            # UDP semantics: a send error (ICMP port unreachable from an earlier datagram) is a lost packet.
+            self.stats["send_errors"] = self.stats.get("send_errors", 0) + 1
+
+    def recv(self, timeout_s: float) -> bytes | None:
+        deadline = time.monotonic() + max(0.0, timeout_s)
+        while True:
+            remaining = deadline - time.monotonic()
+            self._sock.settimeout(max(0.0, remaining))
+            try:
+                data, addr = self._sock.recvfrom(MAX_DATAGRAM + 1)
+            except (socket.timeout, BlockingIOError):
+                return None
+            except ConnectionRefusedError:
+                # Linux reports an earlier ICMP "port unreachable" here; nothing was received.
+                if remaining <= 0:
+                    return None
+                continue
+            if self.peer is not None and addr != self.peer:
+                self.stats["foreign_dropped"] += 1
+                if remaining <= 0:
+                    return None
+                continue
+            self.stats["received"] += 1
+            self._last_sender = addr
+            return data
+
+    def close(self) -> None:
+        self._sock.close()
+
+    def describe(self) -> dict[str, Any]:
+        return {**super().describe(), "local": list(self.local_address),
+                "peer": None if self.peer is None else list(self.peer)}
+
+
+class MemoryTransport(Transport):
+    """An in-process pair of queues (unit tests; no sockets, no timing)."""
+
+    def __init__(self, inbox: "queue.Queue[bytes]", outbox: "queue.Queue[bytes]") -> None:
+        self._in, self._out = inbox, outbox
+        self.stats = {"sent": 0, "received": 0, "foreign_dropped": 0}
+        self.closed = False
+
+    @classmethod
+    def pair(cls) -> tuple["MemoryTransport", "MemoryTransport"]:
+        a: queue.Queue[bytes] = queue.Queue()
+        b: queue.Queue[bytes] = queue.Queue()
+        return cls(a, b), cls(b, a)
+
+    def send(self, data: bytes) -> None:
+        if self.closed:
+            raise TransportError("MemoryTransport is closed")
+        self._out.put(bytes(data))
+        self.stats["sent"] += 1
+
+    def recv(self, timeout_s: float) -> bytes | None:
+        if self.closed:
+            raise TransportError("MemoryTransport is closed")
+        try:
+            data = self._in.get(timeout=timeout_s) if timeout_s > 0 else self._in.get_nowait()
+        except queue.Empty:
+            return None
+        self.stats["received"] += 1
+        return data
+
+    def close(self) -> None:
+        self.closed = True

@@ -1,0 +1,138 @@
+"""The notebooks: each one runs (fast variant), none defines a model of its own, and the stage is complete."""
+
+from __future__ import annotations
+
+import ast
+import json
+
+import nbformat
+import pytest
+import yaml
+
+from qcar import notebooks, paths
+
+SOURCES = notebooks.sources()
+NAMES = [s.stem for s in SOURCES]
+
+# Calls that build an LTI system; in a notebook they would be a model defined outside qcar.models.
+SYSTEM_BUILDERS = {"ss", "tf", "StateSpace", "TransferFunction", "zpk", "lti", "ss2tf", "tf2ss"}
+# Calls whose numeric literal arguments would be a parameter set typed into the notebook.
+PARAMETER_BUILDERS = {"QuarterCarParams", "single_dof", "RigConfig"}
+
+
+def _code(src) -> str:
+    nb = notebooks.read(src)
+    return "\n".join(c.source for c in nb.cells if c.cell_type == "code" and not c.source.lstrip().startswith("%"))
+
+
+def _is_number(node: ast.AST) -> bool:
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+        node = node.operand
+    return isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool)
+
+
+def _is_matrix_literal(node: ast.AST) -> bool:
+    """A nested list/tuple literal of numbers with at least two rows of at least two entries."""
+    if not isinstance(node, (ast.List, ast.Tuple)) or len(node.elts) < 2:
+        return False
+    rows = [e for e in node.elts if isinstance(e, (ast.List, ast.Tuple))]
+    return len(rows) == len(node.elts) and all(len(r.elts) >= 2 and all(_is_number(x) for x in r.elts) for r in rows)
+
+
+def model_definitions(code: str) -> list[str]:
+    """What in ``code`` defines a model instead of taking it from qcar: one message per finding."""
+    found = []
+    for node in ast.walk(ast.parse(code)):
+        if isinstance(node, ast.Call):
+            fn = node.func
+            name = fn.attr if isinstance(fn, ast.Attribute) else fn.id if isinstance(fn, ast.Name) else ""
+            if name in SYSTEM_BUILDERS:
+                found.append(f"line {node.lineno}: builds a system with {name}(...)")
+            args = list(node.args) + [k.value for k in node.keywords]
+            if name in PARAMETER_BUILDERS and any(_is_number(a) for a in args):
+                found.append(f"line {node.lineno}: {name}(...) with numeric literals")
+            if any(_is_matrix_literal(a) for a in args):
+                found.append(f"line {node.lineno}: a matrix literal passed to {name or 'a call'}(...)")
+        elif isinstance(node, ast.Assign) and _is_matrix_literal(node.value):
+            found.append(f"line {node.lineno}: a matrix literal assigned")
+    return found
+
+
+def test_the_guard_catches_a_model_typed_into_a_notebook():
+    bad = ("import numpy as np, control as ct\n"
+           "A = np.array([[0, 1], [-5, -1]])\n"
+           "G = ct.ss(A, [[0], [1]], [[1, 0]], 0)\n"
+           "p = models.QuarterCarParams(m_s=20, m_u=10, k_s=100, k_t=100, c=20)\n"
+           "M = [[1.0, 0.0], [0.0, 2.0]]\n")
+    found = model_definitions(bad)
+    assert any("np.array" in f or "matrix literal passed" in f for f in found), found
+    assert any("ss(...)" in f for f in found), found
+    assert any("QuarterCarParams" in f for f in found), found
+    assert any("matrix literal assigned" in f for f in found), found
+    assert model_definitions("G = models.physical_model(models.QuarterCarParams.tuned())\nx = np.array([1.0, 2.0])\n") == []
+
+
+def test_there_are_four_notebooks_and_the_stage_runs_and_writes_each():
+    assert NAMES == ["01_modelling", "02_identification", "03_hinf_control", "04_mujoco_rig"]
+    stage = yaml.safe_load(paths.DVC_YAML.read_text())["stages"]["notebooks"]
+    outs = {next(iter(o)) if isinstance(o, dict) else o for o in stage["outs"]}
+    for src in SOURCES:
+        rel = src.relative_to(paths.ROOT).as_posix()
+        assert rel in stage["deps"], f"{rel} is not a dependency of the notebooks stage"
+        for ext in (".ipynb", ".html"):
+            out = (paths.NOTEBOOKS_EXECUTED / f"{src.stem}{ext}").relative_to(paths.ROOT).as_posix()
+            assert out in outs, f"{out} is not an output of the notebooks stage"
+    for dep in stage["deps"]:
+        assert (paths.ROOT / dep).exists(), f"notebooks stage dependency {dep} is missing"
+
+
+@pytest.mark.parametrize("src", SOURCES, ids=NAMES)
+def test_notebook_defines_no_model(src):
+    assert model_definitions(_code(src)) == []
+
+
+@pytest.mark.parametrize("src", SOURCES, ids=NAMES)
+def test_notebook_runs(src):
+    nb = notebooks.normalise(notebooks.execute(notebooks.read(src), fast_variant=True, timeout_s=300), name=src.stem)
+    codes = [c for c in nb.cells if c.cell_type == "code"]
+    assert all(c.execution_count is not None for c in codes)
+    assert any("image/png" in o.get("data", {}) for c in codes for o in c.outputs), "no figure shown inline"
+    assert not any(o.get("output_type") == "error" for c in codes for o in c.outputs)
+    html = notebooks.to_html(nb, title=src.stem)
+    assert html.count("<img class=\"output\"") >= 1 and "\\(" in html
+
+
+def test_normalise_strips_what_changes_between_runs():
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# t"), nbformat.v4.new_code_cell("x")])
+    nb.metadata["language_info"] = {"name": "python", "version": "3.11.7"}
+    nb.cells[1].metadata["execution"] = {"iopub.status.busy": "2026-12-14T15:00:00.000Z"}
+    nb.cells[1].outputs = [nbformat.v4.new_output("display_data", {"text/plain": "ok"}, metadata={"isolated": True})]
+    a = notebooks.normalise(nb, name="n")
+    nb.cells[1].metadata["execution"] = {"iopub.status.busy": "2026-12-14T16:00:00.000Z"}
+    nb.cells[0].id = "random-id"
+    b = notebooks.normalise(nb, name="n")
+    assert nbformat.writes(a) == nbformat.writes(b)
+    assert json.loads(nbformat.writes(a))["metadata"]["language_info"] == {"name": "python"}
+    # stdout split across messages at a timing-dependent place gives the same notebook
+    nb.cells[1].outputs = [nbformat.v4.new_output("stream", name="stdout", text="ab\n")]
+    one = nbformat.writes(notebooks.normalise(nb, name="n"))
+    nb.cells[1].outputs = [nbformat.v4.new_output("stream", name="stdout", text="a"),
+                           nbformat.v4.new_output("stream", name="stdout", text=["b\n"])]
+    assert nbformat.writes(notebooks.normalise(nb, name="n")) == one
+    nb.cells[1].outputs = [nbformat.v4.new_output("execute_result", {"text/plain": "<Line2D at 0x7f00deadbeef>"},
+                                                  execution_count=1)]
+    with pytest.raises(notebooks.NotebookOutputError, match="memory address"):
+        notebooks.normalise(nb, name="n")
+
+
+@pytest.mark.parametrize("src", SOURCES, ids=NAMES)
+def test_executed_notebook_is_committed_and_normalised(src):
+    path = paths.NOTEBOOKS_EXECUTED / f"{src.stem}.ipynb"
+    assert path.exists(), f"{path} missing: run `dvc repro -s notebooks`"
+    nb = nbformat.read(path, as_version=4)
+    assert [c.source for c in nb.cells] == [c.source for c in notebooks.read(src).cells], \
+        f"{path.name} is stale against {src.name}: run `dvc repro -s notebooks`"
+    assert nbformat.writes(notebooks.normalise(nb, name=src.stem)) + "\n" == path.read_text(encoding="utf-8")
+    html = path.with_suffix(".html")
+    assert html.exists() and html.read_text(encoding="utf-8") == notebooks.to_html(nb, title=notebooks.title(src)), \
+        f"{html.name} is not the rendering of {path.name}"
