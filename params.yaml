@@ -76,6 +76,7 @@ fig_4_5_transient_response:
   duration_s: 12.0
   sample_rate_Hz: 1000.0
   seed: 45
+  rise_s: 0.0                       # the ideal step of the thesis; on a real road motor use e.g. 0.01 (peak 1.6 m/s for 1 cm)
 
 fig_5_3_road_profiles:
   duration_s: 20.0

@@ -26,7 +26,7 @@ def main() -> None:
     cases = {"tuned": ("§4.3.2 tuned parameters", models.QuarterCarParams.tuned()),
              "fitted": ("fitted to Table 4.1", standin.fitted_params())}
     exp = catalog.step(amplitude_m=p["amplitude_m"], start_s=p["start_s"], duration_s=p["duration_s"],
-                       sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed"])
+                       sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed"], rise_s=p["rise_s"])
     fig, ax = plotting.figure(figsize=(8, 4.2))
     ax.plot(exp.time_s, exp.road_m * 100, color="0.5", lw=1, ls="--", label="road step x_r")
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}

@@ -48,7 +48,7 @@ def test_dry_run_only_predicts_and_sends_nothing(emu, tmp_path, capsys):
 
 
 def test_hardware_step_recording_has_the_simulated_format_and_samples(emu, tmp_path, capsys):
-    (tmp_path / "step.yaml").write_text("duration_s: 1.0\n")
+    (tmp_path / "step.yaml").write_text("duration_s: 1.0\nrise_s: 0.01\n")
     common = ["run", "step", "--config", str(tmp_path / "step.yaml")]
     assert cli.main(common + ["--backend", "hardware", "--rig-config", str(_rig_yaml(tmp_path, emu.address[1])),
                               "--out", str(tmp_path / "hw")]) == 0
@@ -63,6 +63,20 @@ def test_hardware_step_recording_has_the_simulated_format_and_samples(emu, tmp_p
     # The step is zero during the 0.2 s ramp-in, so the commands are the simulated ones: the same samples.
     for s in sim.signals:
         np.testing.assert_array_equal(hw.signals[s], sim.signals[s], err_msg=s)
+
+
+def test_the_ideal_step_is_refused_by_the_dry_run_and_a_rate_limited_one_passes(emu, tmp_path, capsys):
+    """The §4.3.1 step jumps 1 cm in one sample (10 m/s): more than the road motor's limit in the example config."""
+    rig_yaml = str(_rig_yaml(tmp_path, emu.address[1]))
+    (tmp_path / "ideal.yaml").write_text("duration_s: 1.0\n")
+    assert cli.main(["run", "step", "--backend", "hardware", "--rig-config", rig_yaml, "--config",
+                     str(tmp_path / "ideal.yaml"), "--dry-run-only", "--no-progress"]) == 2
+    assert "road_velocity_m_s" in capsys.readouterr().err
+    (tmp_path / "ramped.yaml").write_text("duration_s: 1.0\nrise_s: 0.01\n")
+    assert cli.main(["run", "step", "--backend", "hardware", "--rig-config", rig_yaml, "--config",
+                     str(tmp_path / "ramped.yaml"), "--dry-run-only", "--no-progress"]) == 0
+    assert "within limits" in capsys.readouterr().out
+    assert emu.transport.stats["received"] == 0
 
 
 def test_hardware_backend_options_are_checked(tmp_path, capsys):

@@ -93,3 +93,15 @@ def test_steady_state_sine_analysis_equals_the_analytic_gain_and_phase():
     phase = np.degrees(np.angle(frf.response(G, w, models.BODY_DISPLACEMENT, models.ROAD)))
     # the zero-order hold adds a half-sample delay, ωT/2
     np.testing.assert_allclose(tab["phase_deg_mean"], phase - np.degrees(w * 1e-3 / 2), atol=0.05)
+
+
+def test_rate_limited_step_ends_where_the_ideal_one_does_and_refuses_a_negative_rise():
+    t = signals.time_vector(2.0, 1000.0)
+    ideal = signals.step(t, 0.01, 0.5, hold_s=1.0)
+    ramped = signals.step(t, 0.01, 0.5, hold_s=1.0, rise_s=0.05)
+    away = (np.abs(t - 0.5) > 0.06) & (np.abs(t - 1.5) > 0.06)
+    np.testing.assert_array_equal(ramped[away], ideal[away])
+    # raised cosine: the peak sampled speed is within the sampling error of π A / (2 rise)
+    assert np.max(np.abs(np.diff(ramped))) * 1000.0 == pytest.approx(np.pi * 0.01 / 0.1, rel=1e-3)
+    with pytest.raises(ValueError, match="rise_s"):
+        signals.step(t, 0.01, 0.5, rise_s=-0.01)

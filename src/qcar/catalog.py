@@ -101,14 +101,18 @@ def steady_state_table(recordings: list[Any], settle_fraction: float = 0.5, sign
 
 
 def step(*, amplitude_m: float, start_s: float, duration_s: float, sample_rate_Hz: float,
-         hold_s: float | None = None, seed: int = 0, limits: Limits | None = None) -> Experiment:
-    """§4.3.1: the passive rig (no upper-motor force) under a road step."""
+         hold_s: float | None = None, seed: int = 0, limits: Limits | None = None,
+         rise_s: float = 0.0) -> Experiment:
+    """§4.3.1: the passive rig (no upper-motor force) under a road step (``rise_s``: see signals.step)."""
     t = signals.time_vector(duration_s, sample_rate_Hz)
+    meta = {"kind": "step", "amplitude_m": float(amplitude_m), "start_s": float(start_s),
+            "hold_s": hold_s, "source": "§4.3.1, Fig. 4.5"}
+    if rise_s:
+        meta["rise_s"] = float(rise_s)
     return Experiment(
-        name="step", sample_rate_Hz=float(sample_rate_Hz), road_m=signals.step(t, amplitude_m, start_s, hold_s),
-        seed=int(seed), limits=limits,
-        meta={"kind": "step", "amplitude_m": float(amplitude_m), "start_s": float(start_s),
-              "hold_s": hold_s, "source": "§4.3.1, Fig. 4.5"})
+        name="step", sample_rate_Hz=float(sample_rate_Hz),
+        road_m=signals.step(t, amplitude_m, start_s, hold_s, rise_s=rise_s),
+        seed=int(seed), limits=limits, meta=meta)
 
 
 def sine_sum(*, duration_s: float, sample_rate_Hz: float, seed: int, n_sines: int,

@@ -82,7 +82,8 @@ def build_experiments(name: str, s: dict[str, Any]) -> list[experiment.Experimen
                                  frequencies_rad_s=s.get("frequencies_rad_s"))
     if name == "step":
         return [catalog.step(amplitude_m=s["amplitude_m"], start_s=s["start_s"], duration_s=s["duration_s"],
-                             sample_rate_Hz=s["sample_rate_Hz"], hold_s=s.get("hold_s"), seed=s["seed"])]
+                             sample_rate_Hz=s["sample_rate_Hz"], hold_s=s.get("hold_s"), seed=s["seed"],
+                             rise_s=s.get("rise_s", 0.0))]
     if name == "sine_sum":
         return [catalog.sine_sum(duration_s=s["duration_s"], sample_rate_Hz=s["sample_rate_Hz"], seed=s["seed"],
                                  n_sines=s["n_sines"], band_rad_s=tuple(s["band_rad_s"]), road_peak_m=s["road_peak_m"],

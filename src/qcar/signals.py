@@ -59,16 +59,40 @@ def sine(t: np.ndarray, amplitude_m: float, frequency_rad_s: float, phase_rad: f
     return float(amplitude_m) * np.sin(_positive("frequency_rad_s", frequency_rad_s) * t + float(phase_rad))
 
 
-def step(t: np.ndarray, amplitude_m: float, start_s: float, hold_s: float | None = None) -> np.ndarray:
+def step(t: np.ndarray, amplitude_m: float, start_s: float, hold_s: float | None = None,
+         rise_s: float = 0.0) -> np.ndarray:
     """A road step of height ``amplitude_m`` at ``start_s``, back to 0 after ``hold_s`` if given.
 
     The thesis's "shortened unit step" (§4.3.1) is read here as a step of
     reduced height (a 1 m step exceeds the rig's travel); ``hold_s`` allows the
-    other reading, a step of finite duration.
+    other reading, a step of finite duration.  ``rise_s`` > 0 replaces each
+    jump by a raised-cosine transition of that duration, whose peak speed
+    π·amplitude/(2·rise_s) a real road motor can follow (the ideal step asks
+    amplitude × sample rate for one sample).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(0, 1, 0.001)
+    >>> x = step(t, 0.01, 0.2, rise_s=0.02)
+    >>> [round(float(v), 6) for v in (x[199], x[210], x[220])]
+    [0.0, 0.005, 0.01]
+    >>> round(float(np.max(np.diff(x)) / 0.001), 2)     # peak speed [m/s], π 0.01 / (2 0.02) = 0.785
+    0.78
     """
-    x = np.where(t >= float(start_s), float(amplitude_m), 0.0)
+    rise = float(rise_s)
+    if rise < 0 or not np.isfinite(rise):
+        raise ValueError(f"rise_s must be a finite duration >= 0 [s], got {rise_s!r}")
+
+    def edge(t0: float) -> np.ndarray:
+        if rise == 0.0:
+            return np.where(t >= t0, 1.0, 0.0)
+        s = np.clip((t - t0) / rise, 0.0, 1.0)
+        return 0.5 - 0.5 * np.cos(np.pi * s)
+
+    x = float(amplitude_m) * edge(float(start_s))
     if hold_s is not None:
-        x = np.where(t >= float(start_s) + _positive("hold_s", hold_s), 0.0, x)
+        x = x - float(amplitude_m) * edge(float(start_s) + _positive("hold_s", hold_s))
     return x
 
 

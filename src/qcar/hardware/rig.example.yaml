@@ -32,8 +32,8 @@ safety:                      # no defaults: a missing field is an error and noth
       value: 0.06
       source: "assumed for the emulator (road profiles peak at 4.5 cm, §5.2, within 0.06 × 0.8); use the lower motor's travel"
     road_velocity_m_s:
-      value: 15.0
-      source: "assumed for the emulator, whose road follows any command: the §4.3.1 step asks 10 m/s for one sample; a real lower motor's rated speed refuses it (use a rate-limited step)"
+      value: 6.2
+      source: "XTB38 maximum velocity without payload (thesis §4.1.1), if the lower motor is an XTB38 like the upper one; the ideal §4.3.1 step asks 10 m/s for one sample and is refused: run the step with rise_s (e.g. 0.01 s) in --config"
   ramp_in_s: 0.2             # raised-cosine ramp-in of every command (road profiles start off zero); 0 keeps the inputs unchanged
   ramp_out_s: 0.5            # after the run, the last command is ramped to zero over this time
   estop_ramp_s: 0.05         # ramp to zero after Ctrl-C or a stop key (q, space, Esc)
