@@ -131,6 +131,7 @@ fig_4_3_to_4_15_model_comparison:
   force_peak_N: 30.0                # deflection ~1.3 cm on the fitted rig: clear of the 5 cm stroke stops
   decimate: 2                       # 1 kHz -> 500 Hz: 100 Hz would leave the 24 Hz input content 2x oversampled, and no hold assumption fits it
   order: 4
+  error_band_points: 400            # frequencies over band_rad_s for the sampled model error
   horizon: 15                       # with the 1e-3 projection cut-off; 10 and 15 both recover both modes
   welch_segment_s: 20.0             # fig_3_1's Welch estimate: 0.31 rad/s resolution, 11 segments over the 115 s used
   welch_min_coherence: 0.9
@@ -157,5 +158,6 @@ n4sid_implementation_choice:        # nfoursid vs qcar.ident.n4sid on the rig's 
   band_rad_s: [1.0, 150.0]
   road_peak_m: 0.005
   force_peak_N: 30.0
+  error_band_points: 400            # frequencies over band_rad_s for the sampled model error
   horizon: 15
   order: 4

@@ -109,7 +109,13 @@ def main() -> None:
             "poles_identified": [[z.real, z.imag] for z in poles_id], "poles_rig": [[z.real, z.imag] for z in poles_true],
             "max_relative_pole_error": {"value": err, "note": f"{candidates[key][0]}: continuous poles vs the rig's"},
             "error_system_hinf": {"value": err_norm, "relative": err_norm / truth_norm,
-                                  "note": "||G_rig - G_identified||∞ over both inputs and outputs (continuous)"},
+                                  "note": "||G_rig - G_identified||∞ over both inputs and outputs, the identified model "
+                                          "made continuous under a zero-order hold at the decimated rate (an intersample "
+                                          "assumption the decimated data do not meet; see sampled_band_error)"},
+            "sampled_band_error": dict(
+                ident.sampled_band_error(mod, truth, 1.0 / rate, np.geomspace(*p["band_rad_s"], p["error_band_points"])),
+                note="peak σ̄ of the discrete model's error against the rig's 1 kHz zero-order-hold response over the "
+                     "excited band, relative to the rig's peak"),
             "expected_pole_error": 0.0, **({"refinement": mod.info} if mod.info else {})}
     # kept at the old key for the ledger: the subspace model's error system
     values["error_system_hinf"] = values["n4sid"]["error_system_hinf"]
@@ -156,7 +162,10 @@ def main() -> None:
           f"Data: {source.label}; the §4.4 sine-sum experiment, one record for identification and one for "
           f"validation, decimated to {1 / dt:g} Hz; each model simulated from its least-squares initial state. "
           f"N4SID poles: max relative error {values['n4sid']['max_relative_pole_error']['value']:.3g} against the "
-          f"rig's; after the output-error refinement {values['output_error']['max_relative_pole_error']['value']:.3g}."
+          f"rig's; after the output-error refinement {values['output_error']['max_relative_pole_error']['value']:.3g}. "
+          f"Frequency-response error over the excited band against the sampled rig: "
+          f"{values['n4sid']['sampled_band_error']['relative']:.3g} and "
+          f"{values['output_error']['sampled_band_error']['relative']:.3g} of the rig's peak."
           "\n\n" + results.markdown_table(["model", "mean |error| acceleration [m/s²]", "mean |error| deflection [m]",
                                             "fit % acceleration", "fit % deflection"], rows) + "\n")
     results.write_text(paths.result(NAME, ".md"), md)

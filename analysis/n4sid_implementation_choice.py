@@ -8,7 +8,9 @@ implementations get the same records, horizon and order; nfoursid is run on
 the raw signals (as its documentation shows) and on unit-variance signals (the
 normalisation the project's implementation does inside), so that the
 comparison is of the algorithms.  Scored on the recovered continuous poles,
-the H∞ norm of the error system and the fit % on a separate validation record.
+the peak error over the excited band against the sampled truth (and the H∞
+norm of the continuous error system) and the fit % on a separate validation
+record.
 
 nfoursid forms the state sequence through a full SVD of an (i·l)×(N−i+1)
 matrix, whose right factor alone takes 8 (N−i+1)² bytes: the record length
@@ -42,11 +44,12 @@ def record(p: dict, truth: models.QuarterCarParams, sensors: experiment.SensorMo
     return ident.decimate(u, p["decimate"]), ident.decimate(y, p["decimate"])
 
 
-def score(model: ident.IdentifiedModel, truth_ss: ct.StateSpace, u_va: np.ndarray, y_va: np.ndarray) -> dict:
+def score(model: ident.IdentifiedModel, truth_ss: ct.StateSpace, u_va: np.ndarray, y_va: np.ndarray,
+          p: dict) -> dict:
     poles = np.linalg.eigvals(np.asarray(truth_ss.A))
     if np.max(np.abs(np.linalg.eigvals(model.A))) >= 1.0:
         return {"stable": False, "max_relative_pole_error": None, "error_system_hinf_relative": None,
-                "validation_fit_percent": None}
+                "sampled_band_error_relative": None, "validation_fit_percent": None}
     Gc = model.continuous()
     got = np.linalg.eigvals(np.asarray(Gc.A))
     pole_err = float(max(np.min(np.abs(got - z)) / abs(z) for z in poles))
@@ -54,8 +57,10 @@ def score(model: ident.IdentifiedModel, truth_ss: ct.StateSpace, u_va: np.ndarra
     ref = norms.hinf_norm(truth_ss, what="truth").value
     sysd = model.ss()
     yhat = ident.simulate(sysd, u_va, ident.initial_state(sysd, u_va, y_va))
+    band = ident.sampled_band_error(model, truth_ss, 1.0 / p["sample_rate_Hz"],
+                                    np.geomspace(*p["band_rad_s"], p["error_band_points"]))
     return {"stable": True, "max_relative_pole_error": pole_err, "error_system_hinf_relative": err / ref,
-            "validation_fit_percent": ident.fit_percent(y_va, yhat)}
+            "sampled_band_error_relative": band["relative"], "validation_fit_percent": ident.fit_percent(y_va, yhat)}
 
 
 def main() -> None:
@@ -80,14 +85,15 @@ def main() -> None:
                         "nfoursid_svd_right_factor_bytes": 8 * j * j,
                         "qcar_lq_bytes": 8 * (2 * p["horizon"] * 4) ** 2}
         for key, mod in fits.items():
-            sc = score(mod, truth_ss, u_va, y_va)
+            sc = score(mod, truth_ss, u_va, y_va, p)
             values[case][key] = sc
             fmt = (lambda v: "unstable" if v is None else f"{v:.3g}")
             fit = sc["validation_fit_percent"]
-            rows.append([case, key, fmt(sc["max_relative_pole_error"]), fmt(sc["error_system_hinf_relative"]),
+            rows.append([case, key, fmt(sc["max_relative_pole_error"]), fmt(sc["sampled_band_error_relative"]),
+                         fmt(sc["error_system_hinf_relative"]),
                          "–" if fit is None else f"{fit[0]:.2f} / {fit[1]:.2f}"])
     best = {c: min((k for k in ("qcar_n4sid", "nfoursid_raw", "nfoursid_normalised") if values[c][k]["stable"]),
-                   key=lambda k: values[c][k]["error_system_hinf_relative"]) for c in cases}
+                   key=lambda k: values[c][k]["sampled_band_error_relative"]) for c in cases}
     values["best_by_error_system"] = best
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
     mb = values["rig_sensors"]["nfoursid_svd_right_factor_bytes"] / 2**20
@@ -97,9 +103,13 @@ def main() -> None:
           "`analysis/n4sid_implementation_choice.py`. Truth: the rig's linear model (Table 4.1 fit), exact "
           f"zero-order-hold simulation of the §4.4 sine sum, {p['duration_s']:g} s decimated to {1 / dt:g} Hz; "
           f"horizon {p['horizon']}, order {p['order']}; scored on a separate validation record.\n\n"
-          + results.markdown_table(["data", "implementation", "max rel. pole error", "‖G − Ĝ‖∞ / ‖G‖∞",
+          + results.markdown_table(["data", "implementation", "max rel. pole error",
+                                    "sampled error over the band / peak", "‖G − Ĝ_c‖∞ / ‖G‖∞ (ZOH at 500 Hz assumed)",
                                     "validation fit % (acc. / defl.)"], rows)
-          + f"\n\nBest by the error system: {best}. nfoursid's full SVD holds a {mb:.0f} MiB right factor for this "
+          + "\n\nThe sampled error compares each discrete model with the truth's 1 kHz zero-order-hold response "
+          f"over the excited band {p['band_rad_s']} rad/s (qcar.ident.sampled_band_error); the continuous error "
+          "system also carries the mismatch of assuming a hold at the decimated rate. "
+          f"Best by the sampled error: {best}. nfoursid's full SVD holds a {mb:.0f} MiB right factor for this "
           f"record alone and grows with the square of its length (the model-comparison stage's 120 s record "
           f"would need {8 * (n_full - full['horizon'] + 1) ** 2 / 2**30:.0f} GiB); the project's LQ form needs "
           "memory linear in the record length. nfoursid recovers a 6-state system exactly from white-noise input "

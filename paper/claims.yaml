@@ -689,6 +689,17 @@ claims:
     tolerance: {abs: 0.05}
     tolerance_reason: "noisy, quantised, finite data (params.yaml sensors): a few per cent is what a 4th-order subspace fit can resolve"
 
+  - id: replication.n4sid_frequency_response
+    source: "replication (issue 5): N4SID on data with known truth"
+    statement: "Over the excited band (1-150 rad/s), the N4SID model's two-input, two-output frequency response is within 1 % of the rig's peak gain, comparing both as sampled systems."
+    unit: "-"
+    kind: scalar
+    thesis_result: n4sid.expected_pole_error
+    stage: fig_4_3_to_4_15_model_comparison
+    result: n4sid.sampled_band_error.relative
+    tolerance: {abs: 0.01}
+    tolerance_reason: "the replication's acceptance bound for a model used in H∞ design; the noise-free known-truth test (tests/test_ident.py) reaches 1e-2 with margin, and the continuous-time comparison is not used because the decimated data obey no hold at 500 Hz"
+
   - id: replication.output_error_poles
     source: "replication (issue 5): output-error refinement after N4SID (what pem does in the thesis's toolbox)"
     statement: "Refining the N4SID model by output error on the same identification record recovers the rig's four poles within 0.5 %."

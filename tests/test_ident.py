@@ -167,3 +167,19 @@ def test_nfoursid_wrapper_recovers_a_system_from_white_noise_input():
         np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(m.A)), np.sort_complex(np.linalg.eigvals(Gd.A)),
                                    atol=1e-8)
         np.testing.assert_allclose(ident.simulate(m.ss(), u, m.x0), y, atol=1e-8 * np.abs(y).max())
+
+
+def test_sampled_band_error_separates_identification_error_from_the_hold_assumption():
+    """Noise-free N4SID: the continuous conversion shows a few % at the wheel-hop peak, the sampled comparison not."""
+    u, y = _data(1, 0.0)
+    m = ident.n4sid(u, y, order=4, horizon=15, dt=0.002, n_tones=40)
+    G = models.physical_model(PARAMS)
+    w = np.geomspace(1.0, 150.0, 300)
+    sampled = ident.sampled_band_error(m, G, 0.001, w)
+    Gc = m.continuous()
+    E = ct.ss(G.A, G.B, G.C, G.D) - ct.ss(Gc.A, Gc.B, Gc.C, Gc.D)
+    cont = max(np.linalg.norm(np.asarray(E(1j * x)), 2) for x in w) / max(np.linalg.norm(np.asarray(G(1j * x)), 2) for x in w)
+    assert cont > 0.02
+    assert sampled["relative"] < 0.01
+    with pytest.raises(ident.IdentificationError, match="Nyquist"):
+        ident.sampled_band_error(m, G, 0.001, np.array([2000.0]))

@@ -417,3 +417,34 @@ def spectral_frf_mimo(u: np.ndarray, y: np.ndarray, fs: float, nperseg: int) -> 
         explained = np.einsum("fa,fab,fb->f", G[ok, r, :], Suu[ok], G[ok, r, :].conj()).real
         coh[ok, r] = explained / Syy[ok, r]
     return 2 * np.pi * f, G, coh
+
+
+def sampled_band_error(model: IdentifiedModel, truth: ct.StateSpace, source_dt: float,
+                       w_rad_s: np.ndarray) -> dict[str, Any]:
+    """Peak relative error of an identified discrete model against the sampled truth over a band.
+
+    The data of a sampled experiment come from the truth under a zero-order
+    hold at the *source* rate (``source_dt``; the rig's 1 kHz), then
+    zero-phase anti-alias decimation, so below the decimated Nyquist rate the
+    exact discrete equivalent is the ZOH model at the source rate evaluated at
+    the same physical frequencies.  Comparing there, rather than converting
+    the identified model to continuous time under a ZOH assumption at the
+    decimated rate (:meth:`IdentifiedModel.continuous`), keeps the
+    intersample assumption out of the error.  Returns the peak over ``w`` of
+    σ̄(H_id − G_sampled) relative to the peak of σ̄(G_sampled), and where it is.
+    """
+    w = np.asarray(w_rad_s, dtype=float)
+    if np.any(w * model.dt >= np.pi):
+        raise IdentificationError(f"w_rad_s reaches the decimated Nyquist rate {np.pi / model.dt:.4g} rad/s")
+    Gs = ct.c2d(ct.ss(truth.A, truth.B, truth.C, truth.D), source_dt, method="zoh")
+    Hid = ct.ss(model.A, model.B, model.C, model.D, model.dt)
+    err = np.empty(w.size)
+    ref = np.empty(w.size)
+    for k, x in enumerate(w):
+        g = np.asarray(Gs(np.exp(1j * x * source_dt)), dtype=complex)
+        h = np.asarray(Hid(np.exp(1j * x * model.dt)), dtype=complex)
+        err[k] = np.linalg.norm(h - g, 2)
+        ref[k] = np.linalg.norm(g, 2)
+    k = int(np.argmax(err))
+    return {"relative": float(err[k] / ref.max()), "at_rad_s": float(w[k]),
+            "band_rad_s": [float(w.min()), float(w.max())]}
