@@ -374,6 +374,7 @@ stages:
       - results/claims.json
       - results/app_ab_model_consistency.json
       - results/app_c_filter.json
+      - results/eq_2_13_to_4_40_formulas.json
       - results/eq_4_46_transfer_functions.json
       - results/fig_3_1_nonparametric_frf.json
       - results/fig_4_3_to_4_15_model_comparison.json
