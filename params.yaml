@@ -135,7 +135,7 @@ fig_4_3_to_4_15_model_comparison:
   horizon: 15                       # with the 1e-3 projection cut-off; 10 and 15 both recover both modes
   welch_segment_s: 20.0             # fig_3_1's Welch estimate: 0.31 rad/s resolution, 11 segments over the 115 s used
   welch_min_coherence: 0.9
-  oe_max_nfev: 60                   # output-error refinement: Levenberg-Marquardt evaluations per parameter (cap)
+  oe_nfev_per_parameter: 60         # output-error refinement: cap on Levenberg-Marquardt evaluations, per parameter
   plot_from_s: 20.0
   plot_span_s: 5.0
 

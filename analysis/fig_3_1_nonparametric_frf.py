@@ -29,11 +29,10 @@ def main() -> None:
     sensors = standin.sensors()
     params = standin.fitted_params()
     cfg = standin.rig_config(params)
-    exp = catalog.sine_sum(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed_identification"],
-                           n_sines=p["n_sines"], band_rad_s=tuple(p["band_rad_s"]), road_peak_m=p["road_peak_m"],
-                           force_peak_N=p["force_peak_N"])
+    exp = catalog.sine_sum_from(p, p["seed_identification"])
     source = datasource.measured(
-        "sine_sum", lambda: experiment.run_many([exp], experiment.MujocoBackend(cfg, sensors=sensors)))
+        "sine_sum", lambda: experiment.run_many([exp], experiment.MujocoBackend(cfg, sensors=sensors)),
+        signals=(models.ROAD, models.FORCE, models.ACCELERATION, models.DEFLECTION))
     rec = source.recordings[0]
     meta = rec.meta["experiment"]["inputs"]
     fs = float(rec.meta["experiment"]["sample_rate_Hz"])
@@ -42,7 +41,9 @@ def main() -> None:
     force_w = np.array(meta["force"]["frequency_rad_s"])
     tones = np.concatenate([road_w, force_w])
     G = models.physical_model(params)
-    values: dict = {"data": source.describe(), "tones_road_rad_s": road_w, "tones_force_rad_s": force_w}
+    values: dict = {"data": source.describe(),
+                    "reference": ("the rig's own model" if source.kind == "mujoco" else
+                                  "the Table 4.1 fit's model, not the recorded rig (whose truth is unknown)"), "tones_road_rad_s": road_w, "tones_force_rad_s": force_w}
     # spa's counterpart: the two-input Welch H1 estimate, kept where the multiple coherence is high
     u_both = np.column_stack([rec.signals[models.ROAD], rec.signals[models.FORCE]])[skip:]
     y_both = np.column_stack([rec.signals[models.ACCELERATION], rec.signals[models.DEFLECTION]])[skip:]

@@ -53,10 +53,7 @@ YLABEL = {0: "upper mass acceleration [m/s²]", 1: "suspension deflection [m]"}
 
 def simulated(p: dict, cfg: rig.RigConfig, sensors: experiment.SensorModel):
     """The identification and validation records on the MuJoCo rig (seeds from params.yaml)."""
-    exps = [catalog.sine_sum(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"], seed=seed,
-                             n_sines=p["n_sines"], band_rad_s=tuple(p["band_rad_s"]), road_peak_m=p["road_peak_m"],
-                             force_peak_N=p["force_peak_N"])
-            for seed in (p["seed_identification"], p["seed_validation"])]
+    exps = [catalog.sine_sum_from(p, seed) for seed in (p["seed_identification"], p["seed_validation"])]
     return experiment.run_many(exps, experiment.MujocoBackend(cfg, sensors=sensors))
 
 
@@ -67,25 +64,20 @@ def arrays(rec, q: int) -> tuple[np.ndarray, ...]:
     return ident.decimate(u, q), ident.decimate(y, q), u, y
 
 
-def pole_error(poles_true: np.ndarray, model: ident.IdentifiedModel) -> tuple[float, np.ndarray]:
-    """Largest relative distance from a rig pole to the nearest identified one."""
-    got = np.linalg.eigvals(np.asarray(model.continuous().A))
-    return float(max(np.min(np.abs(got - z)) / abs(z) for z in poles_true)), got
-
-
 def main() -> None:
     p = results.params(NAME)
     sensors = standin.sensors()
     params = standin.fitted_params()
     cfg = standin.rig_config(params)
     q = int(p["decimate"])
-    source = datasource.measured("sine_sum", lambda: simulated(p, cfg, sensors), minimum=2)
+    source = datasource.measured("sine_sum", lambda: simulated(p, cfg, sensors), minimum=2,
+                                 signals=tuple(INPUTS + OUTPUTS))
     rate = float(source.recordings[0].meta["experiment"]["sample_rate_Hz"])
     dt = q / rate
     u_id, y_id, _, _ = arrays(source.recordings[0], q)
     u_va, y_va, u_va_raw, y_va_raw = arrays(source.recordings[1], q)
     m = ident.n4sid(u_id, y_id, order=p["order"], horizon=p["horizon"], dt=dt, n_tones=p["n_sines"])
-    m_oe = ident.oe_refine(m, u_id, y_id, max_nfev=p["oe_max_nfev"])
+    m_oe = ident.oe_refine(m, u_id, y_id, nfev_per_parameter=p["oe_nfev_per_parameter"])
     truth = models.physical_model(params)
     poles_true = np.linalg.eigvals(np.asarray(truth.A))
     candidates = {
@@ -97,17 +89,22 @@ def main() -> None:
         "rig_model": ("Rig's own model (fitted parameters)", truth),
     }
     truth_ss = ct.ss(truth.A, truth.B, truth.C, truth.D)
+    # Pole and frequency-response errors need a known truth: the stand-in's own model.  On a lab's
+    # recordings that is only the Table 4.1 fit, not the measured rig, and the results say so.
+    reference = ("the MuJoCo rig's" if source.kind == "mujoco" else
+                 "the Table 4.1 fit's model (NOT the recorded rig: its true poles are unknown)")
     truth_norm = norms.hinf_norm(truth_ss, what="rig model").value
-    values: dict = {"data": source.describe(), "rig_parameters": vars(params), "sample_time_s": dt}
+    values: dict = {"data": source.describe(), "rig_parameters": vars(params), "sample_time_s": dt,
+                    "error_reference": reference}
     for key in ("n4s4_reidentified", "n4s4_output_error"):
         mod = candidates[key][1]
-        err, poles_id = pole_error(poles_true, mod)
+        err, poles_id = ident.pole_error(mod, truth)
         Gid = mod.continuous()
         err_norm = norms.hinf_norm(truth_ss - ct.ss(Gid.A, Gid.B, Gid.C, Gid.D), what=f"{key} error system").value
         values["n4sid" if key == "n4s4_reidentified" else "output_error"] = {
             "order": p["order"], "horizon": p["horizon"], "singular_values": m.singular_values,
             "poles_identified": [[z.real, z.imag] for z in poles_id], "poles_rig": [[z.real, z.imag] for z in poles_true],
-            "max_relative_pole_error": {"value": err, "note": f"{candidates[key][0]}: continuous poles vs the rig's"},
+            "max_relative_pole_error": {"value": err, "note": f"{candidates[key][0]}: continuous poles vs {reference}"},
             "error_system_hinf": {"value": err_norm, "relative": err_norm / truth_norm,
                                   "note": "||G_rig - G_identified||∞ over both inputs and outputs, the identified model "
                                           "made continuous under a zero-order hold at the decimated rate (an intersample "

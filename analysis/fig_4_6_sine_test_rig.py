@@ -80,7 +80,7 @@ def main() -> None:
                               f"{values[key]['rms_log_error_dB']:.1f} dB rms")
             ax.plot(dense, fit.transmissibility(params, dense), color=colors[key], lw=1, alpha=0.6)
     # a lab's own sine test (hardware backend, data/recordings/sine_test), drawn beside the thesis's
-    recorded = datasource.hardware_recordings("sine_test")
+    recorded = datasource.hardware_recordings("sine_test", signals=(models.ROAD, models.BODY_DISPLACEMENT))
     values["rig_recordings"] = None
     if recorded:
         tab = catalog.sine_test_table([rec for _, rec in recorded])

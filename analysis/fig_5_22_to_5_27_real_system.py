@@ -90,15 +90,25 @@ def main() -> None:
     t = np.arange(profiles[0][0].size) / fs
     roadtest.plot_group(paths.figure(NAME), "Figs. 5.22-5.27 re-run: the MuJoCo rig (fitted to Table 4.1) as the real system",
                         t, panels)
-    recorded = datasource.hardware_recordings("road_test")
+    recorded = datasource.hardware_recordings(
+        "road_test", signals=(models.FORCE, models.DEFLECTION, models.ACCELERATION))
     values["rig_recordings"] = [{"folder": str(folder.relative_to(paths.ROOT)) if folder.is_relative_to(paths.ROOT)
-                                 else str(folder), "controller": rec.meta.get("settings", {}).get("controller"),
+                                 else str(folder), "controller": _controller(rec), "profile": _profile(rec),
                                  "metrics": roadtest.metrics(rec.signals, float(rec.meta["experiment"]["sample_rate_Hz"]))}
                                 for folder, rec in recorded]
     plot_recordings(recorded)
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
     print({k: v["measured_norm"] for k, v in measured.items()}, "model open", values["model_open_loop_norm"],
           "model closed", exact_cl)
+
+
+def _controller(rec) -> str:
+    """The controller a road test ran with: a catalogue name or the controller file (the CLI stores either)."""
+    return str(rec.meta["experiment"]["inputs"].get("controller", "none"))
+
+
+def _profile(rec):
+    return rec.meta.get("settings", {}).get("profile")
 
 
 def plot_recordings(recorded: list) -> None:
@@ -110,12 +120,12 @@ def plot_recordings(recorded: list) -> None:
                 "(fig_5_22_to_5_27_real_system.png)", ha="center", va="center", fontsize=9)
         plotting.save(fig, paths.figure(RECORDINGS_FIGURE))
         return
-    panels = [{"road": i, "curves": [(f"rig recording {folder.name} (controller "
-                                      f"{rec.meta.get('settings', {}).get('controller')})", "black", "-", rec.signals)]}
-              for i, (folder, rec) in enumerate(recorded)]
     n = min(len(rec) for _, rec in recorded)
-    panels = [{"road": pn["road"], "curves": [(lab, c, ls, {k: v[:n] for k, v in sig.items()})
-                                               for lab, c, ls, sig in pn["curves"]]} for pn in panels]
+    # plot_group titles a column "road <road + 1>": the recorded profile where the settings say it
+    panels = [{"road": (int(_profile(rec)) - 1) if _profile(rec) in (1, 2) else i,
+               "curves": [(f"rig recording {folder.name}: road profile {_profile(rec)}, controller "
+                                      f"{_controller(rec)}", "black", "-", {k: v[:n] for k, v in rec.signals.items()})]}
+              for i, (folder, rec) in enumerate(recorded)]
     t = recorded[0][1].time_s[:n]
     roadtest.plot_group(paths.figure(RECORDINGS_FIGURE), "Road tests recorded on the lab's rig "
                         "(data/recordings/road_test)", t, panels)

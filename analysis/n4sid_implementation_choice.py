@@ -34,9 +34,7 @@ OUTPUTS = [models.ACCELERATION, models.DEFLECTION]
 
 
 def record(p: dict, truth: models.QuarterCarParams, sensors: experiment.SensorModel | None, seed: int):
-    exp = catalog.sine_sum(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"], seed=seed,
-                           n_sines=p["n_sines"], band_rad_s=tuple(p["band_rad_s"]), road_peak_m=p["road_peak_m"],
-                           force_peak_N=p["force_peak_N"])
+    exp = catalog.sine_sum_from(p, seed)
     backend = experiment.LinearBackend.from_params(truth, force_limit_N=np.inf, sensors=sensors)
     rec = experiment.run_many([exp], backend)[0]
     u = np.column_stack([rec.signals[s] for s in INPUTS])
@@ -46,13 +44,11 @@ def record(p: dict, truth: models.QuarterCarParams, sensors: experiment.SensorMo
 
 def score(model: ident.IdentifiedModel, truth_ss: ct.StateSpace, u_va: np.ndarray, y_va: np.ndarray,
           p: dict) -> dict:
-    poles = np.linalg.eigvals(np.asarray(truth_ss.A))
     if np.max(np.abs(np.linalg.eigvals(model.A))) >= 1.0:
         return {"stable": False, "max_relative_pole_error": None, "error_system_hinf_relative": None,
                 "sampled_band_error_relative": None, "validation_fit_percent": None}
     Gc = model.continuous()
-    got = np.linalg.eigvals(np.asarray(Gc.A))
-    pole_err = float(max(np.min(np.abs(got - z)) / abs(z) for z in poles))
+    pole_err, _ = ident.pole_error(model, truth_ss)
     err = norms.hinf_norm(truth_ss - ct.ss(Gc.A, Gc.B, Gc.C, Gc.D), what="error system").value
     ref = norms.hinf_norm(truth_ss, what="truth").value
     sysd = model.ss()

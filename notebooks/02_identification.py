@@ -228,11 +228,8 @@ print("model poles     :", np.round(np.sort_complex(np.linalg.eigvals(G.A)), 3))
 
 # %%
 mdl_oe = ident.oe_refine(mdl, U, Y)
-true_poles = np.linalg.eigvals(np.asarray(G.A))
 for label, m_ in (("N4SID", mdl), ("N4SID + output error", mdl_oe)):
-    got = np.linalg.eigvals(np.asarray(m_.continuous().A))
-    err = max(np.min(np.abs(got - z)) / abs(z) for z in true_poles)
-    print(f"{label:22s} max relative pole error {err:.2e}")
+    print(f"{label:22s} max relative pole error {ident.pole_error(m_, G)[0]:.2e}")
 print(f"output-error cost {mdl_oe.info['cost_start']:.4g} -> {mdl_oe.info['cost_refined']:.4g}")
 
 # %% [markdown]

@@ -34,7 +34,8 @@ def rig_cfg():
 
 def _adapter_cfg(address, **safety_changes):
     cfg = config.load(config.EXAMPLE_PATH)
-    s = dataclasses.replace(cfg.safety, watchdog_s=HOST_WATCHDOG_S, ramp_in_s=0.0, ramp_out_s=0.02, **safety_changes)
+    s = dataclasses.replace(cfg.safety, **{"watchdog_s": HOST_WATCHDOG_S, "ramp_in_s": 0.0, "ramp_out_s": 0.02,
+                                           **safety_changes})
     return dataclasses.replace(cfg, rig_address=address, safety=s)
 
 
@@ -144,7 +145,8 @@ def test_real_time_run_is_paced_and_records_what_the_rig_did(rig_cfg, tmp_path):
     for s in rec.signals:
         np.testing.assert_array_equal(rec.signals[s], ref.signals[s], err_msg=s)
     held = [a for a in applied if a[3] != "ok"]
-    assert rec.meta["backend"]["counts"]["late_commands_reported"] + 1 >= len(held) >= 0
+    # every held command is reported late by the target (the last one may fall after the final measurement)
+    assert rec.meta["backend"]["counts"]["late_commands_reported"] + 1 >= len(held)
     if not held:
         direct = _direct(rig_cfg, exp)
         np.testing.assert_array_equal(rec.signals[models.DEFLECTION], direct.signals[models.DEFLECTION])
@@ -353,3 +355,31 @@ def test_a_target_without_post_command_sampling_gives_the_documented_one_sample_
     expected = ref.signals[models.ACCELERATION] - (f - np.concatenate([[0.0], f[:-1]])) / rig_cfg.params.m_s
     np.testing.assert_allclose(rec.signals[models.ACCELERATION], expected, rtol=0, atol=1e-12)
     assert np.max(np.abs(np.diff(f))) / rig_cfg.params.m_s > 1e-3     # the offset is visible, not vanishing
+
+
+def test_a_slow_disk_does_not_delay_the_ramp_out(rig_cfg, tmp_path, monkeypatch):
+    """Real time, fsync taking 0.15 s (> the target's 0.05 s watchdog): the rig is brought to rest before any disk I/O."""
+    real_fsync = recording.os.fsync
+
+    def slow_fsync(fd):
+        time.sleep(0.15)
+        real_fsync(fd)
+
+    monkeypatch.setattr(recording.os, "fsync", slow_fsync)
+    t = signals.time_vector(0.5, FS)
+    exp = experiment.Experiment("slow_disk", FS, road_m=signals.sine(t, 0.005, 20.0), force_N=np.full(t.size, 2.0),
+                                seed=1)
+    emu = emulator.Emulator(rig_cfg, sensors=SENSORS, speed=1.0, target_watchdog_s=0.05).start()
+    folder = tmp_path / "rec"
+    try:
+        hb.run_experiment(exp, _adapter_cfg(emu.address, ramp_out_s=0.2), folder)
+    finally:
+        assert emu.sessions and emu.sessions[-1].done.wait(2.0)
+        emu.stop()
+    log = emu.sessions[-1]
+    tail = [(f, how) for k, _, f, how in log.applied if k >= t.size]
+    assert not any(how == "watchdog" for _, how in tail), "the target's watchdog cut the force: the host went silent"
+    assert abs(tail[-1][0]) < 0.05 * 2.0             # ramped to (nearly) zero, not cut
+    meta = recording.read(folder).meta
+    assert meta["status"] == "complete" and meta["backend"]["shutdown"]["how"].startswith("ramp-out over 200 samples")
+    assert log.end_reason.startswith("STOP from host")

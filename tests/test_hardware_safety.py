@@ -275,3 +275,16 @@ def test_a_stop_key_on_a_terminal_triggers_the_emergency_stop(monkeypatch):
     finally:
         stdin.close()
         os.close(master)
+
+
+def test_the_ending_ramps_are_checked_against_the_road_velocity_limit():
+    """A road held at 4 cm, ended by a 0.05 s emergency-stop ramp: π 0.04 / (2 0.05) = 1.26 m/s > 0.4 m/s effective."""
+    t = signals.time_vector(0.5, FS)
+    exp = experiment.Experiment("held", FS, road_m=np.full_like(t, 0.04))
+    cfg = safety.SafetyConfig.from_mapping(dict(safety.EXAMPLE, ramp_in_s=0.5, ramp_out_s=1.0))
+    problems = safety.check_experiment(exp, cfg)
+    assert len(problems) == 1 and "emergency-stop ramp (estop_ramp_s)" in problems[0] and "1.256 m/s" in problems[0]
+    slow = safety.SafetyConfig.from_mapping(dict(safety.EXAMPLE, ramp_in_s=0.5, ramp_out_s=1.0, estop_ramp_s=0.2))
+    assert safety.check_experiment(exp, slow) == []
+    fast_out = safety.SafetyConfig.from_mapping(dict(safety.EXAMPLE, ramp_in_s=0.5, ramp_out_s=0.05, estop_ramp_s=0.2))
+    assert "ramp-out (ramp_out_s)" in safety.check_experiment(exp, fast_out)[0]

@@ -24,9 +24,7 @@ def _data(seed: int, noise: float):
 
 
 def _pole_error(m) -> float:
-    truth = np.linalg.eigvals(np.asarray(models.physical_model(PARAMS).A))
-    got = np.linalg.eigvals(np.asarray(m.continuous().A))
-    return float(max(np.min(np.abs(got - z)) / abs(z) for z in truth))
+    return ident.pole_error(m, models.physical_model(PARAMS))[0]
 
 
 def test_noise_free_two_input_two_output_quarter_car_is_recovered():

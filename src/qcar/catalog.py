@@ -141,6 +141,14 @@ def road_profiles(*, duration_s: float, sample_rate_Hz: float, seeds: tuple[int,
     return [signals.road_profile(t, seed=s, n_sines=n, band_rad_s=band_rad_s, peak_m=peak_m) for s in seeds]
 
 
+def sine_sum_from(settings: Mapping[str, Any], seed: int, limits: Limits | None = None) -> Experiment:
+    """:func:`sine_sum` from a settings mapping (a ``params.yaml`` section: duration_s, sample_rate_Hz,
+    n_sines, band_rad_s, road_peak_m, force_peak_N) and a seed."""
+    return sine_sum(duration_s=settings["duration_s"], sample_rate_Hz=settings["sample_rate_Hz"], seed=int(seed),
+                    n_sines=settings["n_sines"], band_rad_s=tuple(settings["band_rad_s"]),
+                    road_peak_m=settings["road_peak_m"], force_peak_N=settings["force_peak_N"], limits=limits)
+
+
 def road_test(road_m: np.ndarray, *, sample_rate_Hz: float, controller: experiment.DiscreteController | None,
               name: str, seed: int = 0, limits: Limits | None = None, meta: Mapping[str, Any] | None = None) -> Experiment:
     """§5.2/§5.3: a road profile with the H∞ controller in the loop (or open loop if None)."""

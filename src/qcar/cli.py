@@ -85,9 +85,7 @@ def build_experiments(name: str, s: dict[str, Any]) -> list[experiment.Experimen
                              sample_rate_Hz=s["sample_rate_Hz"], hold_s=s.get("hold_s"), seed=s["seed"],
                              rise_s=s.get("rise_s", 0.0))]
     if name == "sine_sum":
-        return [catalog.sine_sum(duration_s=s["duration_s"], sample_rate_Hz=s["sample_rate_Hz"], seed=s["seed"],
-                                 n_sines=s["n_sines"], band_rad_s=tuple(s["band_rad_s"]), road_peak_m=s["road_peak_m"],
-                                 force_peak_N=s["force_peak_N"])]
+        return [catalog.sine_sum_from(s, s["seed"])]
     if name == "road_test":
         if s["profile"] not in (1, 2):
             raise CliError(f"road_test: 'profile' must be 1 or 2, got {s['profile']!r}")

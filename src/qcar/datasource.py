@@ -43,8 +43,12 @@ class Measured:
         return {"kind": self.kind, "label": self.label, "n_recordings": len(self.recordings), "folders": self.folders}
 
 
-def hardware_recordings(experiment: str, root: Path | None = None) -> list[tuple[Path, recording.Recording]]:
+def hardware_recordings(experiment: str, root: Path | None = None,
+                        signals: tuple[str, ...] = ()) -> list[tuple[Path, recording.Recording]]:
     """Complete hardware recordings of ``experiment`` under ``root/<experiment>``, sorted by folder name.
+
+    ``signals`` are the measured signals the caller reads: a rig without one
+    of those sensors is refused, naming it.
 
     A folder there that is not a complete hardware recording is an error (the
     message names it), not silently skipped: a simulated or aborted run mixed
@@ -63,23 +67,37 @@ def hardware_recordings(experiment: str, root: Path | None = None) -> list[tuple
         if rec.meta.get("status") != "complete":
             raise recording.RecordingError(f"{meta}: field 'status' is {rec.meta.get('status')!r} "
                                            f"(reason {rec.meta.get('reason')!r}); move aborted runs out of {base}")
-        lost = {k: int(np.count_nonzero(~np.isfinite(v))) for k, v in rec.signals.items()}
+        kind = rec.meta.get("experiment", {}).get("inputs", {}).get("kind")
+        if kind != experiment:
+            raise recording.RecordingError(f"{meta}: field 'experiment.inputs.kind' is {kind!r}; only {experiment!r} "
+                                           f"recordings belong in {base}")
+        # A column that is NaN throughout is a sensor the rig does not have (the hardware backend
+        # writes it so); NaN in part of a column is a sample lost on the link.
+        lost = {k: int(np.count_nonzero(~np.isfinite(v))) for k, v in rec.signals.items()
+                if not np.all(np.isnan(v))}
         if any(lost.values()):
-            # the hardware backend records a sample lost on the link as a NaN row
             raise recording.RecordingError(f"{meta.parent}: {max(lost.values())} sample(s) lost on the link "
                                            f"(non-finite in {sorted(k for k, n in lost.items() if n)}); the analysis "
                                            "needs complete records: repeat the run or move it out")
+        missing = [x for x in signals if x not in rec.signals or np.all(np.isnan(rec.signals[x]))]
+        if missing:
+            raise recording.RecordingError(f"{meta.parent}: the rig did not measure {missing}, which this stage needs")
         out.append((meta.parent, rec))
+    rates = {float(r.meta["experiment"]["sample_rate_Hz"]) for _, r in out}
+    if len(rates) > 1:
+        raise recording.RecordingError(f"{base}: the recordings have different sample rates {sorted(rates)} Hz")
     return out
 
 
-def measured(experiment: str, simulate, minimum: int = 1, root: Path | None = None) -> Measured:
+def measured(experiment: str, simulate, minimum: int = 1, root: Path | None = None,
+             signals: tuple[str, ...] = ()) -> Measured:
     """Hardware recordings of ``experiment`` if there are any, else ``simulate()`` (a list of recordings).
 
     ``minimum`` is how many recordings the stage needs (e.g. 2 for separate
-    identification and validation records).
+    identification and validation records); ``signals`` the measured signals
+    it reads (a rig without that sensor is refused, naming it).
     """
-    found = hardware_recordings(experiment, root)
+    found = hardware_recordings(experiment, root, signals)
     if found:
         if len(found) < minimum:
             raise recording.RecordingError(f"{(paths.RECORDINGS if root is None else Path(root)) / experiment}: "

@@ -51,7 +51,6 @@ from typing import Any, Callable, Mapping, Protocol, Sequence
 import control as ct
 import mujoco
 import numpy as np
-from scipy.linalg import expm
 
 from . import models, recording, rig
 
@@ -361,10 +360,7 @@ class LinearBackend(_SimulatedSensors):
     def _discretise(self, dt: float) -> None:
         if self._dt == dt:
             return
-        A, B = np.asarray(self.sys.A), np.asarray(self.sys.B)
-        n, m = B.shape
-        E = expm(np.block([[A, B], [np.zeros((m, n + m))]]) * dt)
-        self.Ad, self.Bd = E[:n, :n], E[:n, n:]
+        self.Ad, self.Bd = models.zoh(self.sys, dt)
         self.C, self.D = np.asarray(self.sys.C), np.asarray(self.sys.D)
         self._dt = dt
 

@@ -246,7 +246,7 @@ def simulate(sys: ct.StateSpace, u: np.ndarray, x0: np.ndarray | None = None) ->
     return simulate_matrices(np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C), np.asarray(sys.D), u, x0)
 
 
-def oe_refine(model: IdentifiedModel, u: np.ndarray, y: np.ndarray, *, max_nfev: int = 60,
+def oe_refine(model: IdentifiedModel, u: np.ndarray, y: np.ndarray, *, nfev_per_parameter: int = 60,
               feedthrough: bool = True) -> IdentifiedModel:
     """Output-error (prediction error with no noise model) refinement of a discrete model.
 
@@ -295,7 +295,7 @@ def oe_refine(model: IdentifiedModel, u: np.ndarray, y: np.ndarray, *, max_nfev:
     th0 = np.concatenate([model.A.ravel(), (model.B * su).ravel(), (model.C / sy[:, None]).ravel(),
                           (model.D * su / sy[:, None]).ravel() if feedthrough else [], model.x0])
     r0 = residual(th0)
-    sol = optimize.least_squares(residual, th0, method="lm", x_scale="jac", max_nfev=max_nfev * th0.size)
+    sol = optimize.least_squares(residual, th0, method="lm", x_scale="jac", max_nfev=nfev_per_parameter * th0.size)
     A, B, C, D, x0 = unpack(sol.x)
     B, C, D = B / su, C * sy[:, None], D / su * sy[:, None]
     rho = float(np.max(np.abs(np.linalg.eigvals(A))))
@@ -417,6 +417,28 @@ def spectral_frf_mimo(u: np.ndarray, y: np.ndarray, fs: float, nperseg: int) -> 
         explained = np.einsum("fa,fab,fb->f", G[ok, r, :], Suu[ok], G[ok, r, :].conj()).real
         coh[ok, r] = explained / Syy[ok, r]
     return 2 * np.pi * f, G, coh
+
+
+def pole_error(model: IdentifiedModel, truth: ct.StateSpace) -> tuple[float, np.ndarray]:
+    """Largest relative distance from a true (continuous) pole to the nearest identified one.
+
+    Returns that error and the identified model's continuous poles
+    (:meth:`IdentifiedModel.continuous`).
+
+    Examples
+    --------
+    >>> import control as ct, numpy as np
+    >>> G = ct.ss(ct.tf([1.0], [1.0, 0.4, 4.0]))
+    >>> Gd = ct.c2d(G, 0.01)
+    >>> m = IdentifiedModel(np.asarray(Gd.A), np.asarray(Gd.B), np.asarray(Gd.C), np.asarray(Gd.D), np.zeros(2), 0.01,
+    ...                     np.array([]))
+    >>> err, poles = pole_error(m, G)
+    >>> bool(err < 1e-12)
+    True
+    """
+    got = np.linalg.eigvals(np.asarray(model.continuous().A))
+    true = np.linalg.eigvals(np.asarray(truth.A))
+    return float(max(np.min(np.abs(got - z)) / abs(z) for z in true)), got
 
 
 def sampled_band_error(model: IdentifiedModel, truth: ct.StateSpace, source_dt: float,

@@ -29,6 +29,7 @@ from typing import Callable, Sequence
 
 import control as ct
 import numpy as np
+from scipy.linalg import expm
 
 from . import thesis
 
@@ -372,3 +373,19 @@ def single_dof(m: float, k: float, c: float) -> ct.StateSpace:
     return ct.ss(A, B, np.array([[1.0, 0.0]]), np.zeros((1, 2)),
                  inputs=[BASE, FORCE], outputs=[MASS_DISPLACEMENT], states=["x_m", "w_m_s"],
                  name="single_dof")
+
+
+def zoh(sys: ct.StateSpace, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact zero-order-hold discretisation (Ad, Bd) of a continuous model, by one matrix exponential.
+
+    Examples
+    --------
+    >>> import numpy as np, control as ct
+    >>> Ad, Bd = zoh(ct.ss([[-2.0]], [[1.0]], [[1.0]], [[0.0]]), 0.1)
+    >>> bool(np.isclose(Ad[0, 0], np.exp(-0.2)) and np.isclose(Bd[0, 0], (1 - np.exp(-0.2)) / 2))
+    True
+    """
+    A, B = np.asarray(sys.A), np.asarray(sys.B)
+    n, m = B.shape
+    E = expm(np.block([[A, B], [np.zeros((m, n + m))]]) * dt_s)
+    return E[:n, :n], E[:n, n:]

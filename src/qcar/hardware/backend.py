@@ -52,6 +52,7 @@ SIGNALS = (models.ROAD, models.DEFLECTION, models.ACCELERATION, models.FORCE, mo
            models.UNSPRUNG_DISPLACEMENT)   # protocol.SAMPLE_FIELDS order
 HANDSHAKE_TRIES = 3
 STOP_ACK_TIMEOUT_S = 0.2
+STOP_ATTEMPTS = 3      # STOPs sent (one per STOP_ACK_TIMEOUT_S / STOP_ATTEMPTS) until the target acknowledges
 # Flag bits as plain ints for the per-sample path (enum flag arithmetic costs microseconds a call).
 _PREV, _PREV2 = int(P.Valid.PREV), int(P.Valid.PREV2)
 _LATE, _FAULTS = int(P.Status.COMMAND_LATE), int(P.Status.faults())
@@ -310,31 +311,38 @@ class HardwareBackend:
                                      flags=int(P.CommandFlag.ENABLE | P.CommandFlag.RAMP)), seq=self._tick)
                 self._commanded = self._tick
                 sent += 1
-        except (HardwareError, EmergencyStopped) as exc:
-            self.shutdown = {"how": f"ramp-out interrupted after {sent} of {n_tail} commands: {exc}", "sent_ns": _now_ns()}
+        except (HardwareError, EmergencyStopped, OSError) as exc:   # OSError: the socket itself failed
+            self.shutdown = {"how": f"ramp-out interrupted after {sent} of {n_tail} commands: "
+                                    f"{type(exc).__name__}: {exc}", "sent_ns": _now_ns()}
             if not self.link_down:
-                self._send(P.Command(upper_force_N=0.0, road_position_m=road0, flags=int(P.CommandFlag.ESTOP)),
-                           seq=self._tick + 1)
-                self._send(P.Stop(reason=int(reason), text=text[:P.NAME_BYTES]))
+                try:
+                    self._send(P.Command(upper_force_N=0.0, road_position_m=road0, flags=int(P.CommandFlag.ESTOP)),
+                               seq=self._tick + 1)
+                    self._send(P.Stop(reason=int(reason), text=text[:P.NAME_BYTES]))
+                except OSError as send_exc:   # the target's own watchdog is what stops the rig now
+                    self.shutdown["how"] += f"; zero force and STOP could not be sent ({send_exc})"
             return self.shutdown
         finally:
             self.estop = estop
-        self._send(P.Stop(reason=int(reason), text=text[:P.NAME_BYTES]))
-        acked = False
-        deadline = _now_ns() + int(STOP_ACK_TIMEOUT_S * 1e9)
-        while not acked and (remaining := (deadline - _now_ns()) / 1e9) > 0:
-            data = self.transport.recv(remaining)
-            if data is None:
-                break
-            try:
-                head, msg = P.decode(data)
-            except P.ProtocolError:
-                self.counts["malformed"] += 1
-                continue
-            acked = head.type == P.PacketType.STOP and head.session == self.session
-        self.shutdown = {"how": f"ramp-out over {n_tail} samples ({ramp_s} s) from road {road0!r} m, "
-                                f"force {force0!r} N, then STOP ({P.StopReason(reason).name})",
-                         "stop_acknowledged": acked, "sent_ns": _now_ns()}
+        # UDP may lose the STOP: resend it until the target acknowledges (the watchdog path sends three too).
+        acked, attempts = False, 0
+        while not acked and attempts < STOP_ATTEMPTS:
+            self._send(P.Stop(reason=int(reason), text=text[:P.NAME_BYTES]))
+            attempts += 1
+            deadline = _now_ns() + int(STOP_ACK_TIMEOUT_S / STOP_ATTEMPTS * 1e9)
+            while not acked and (remaining := (deadline - _now_ns()) / 1e9) > 0:
+                data = self.transport.recv(remaining)
+                if data is None:
+                    break
+                try:
+                    head, msg = P.decode(data)
+                except P.ProtocolError:
+                    self.counts["malformed"] += 1
+                    continue
+                acked = head.type == P.PacketType.STOP and head.session == self.session
+        self.shutdown = {"how": f"ramp-out over {n_tail} samples ({ramp_s} s) from road {float(road0):.6g} m, "
+                                f"force {float(force0):.6g} N, then STOP ({P.StopReason(reason).name})",
+                         "stop_acknowledged": acked, "stop_sent": attempts, "sent_ns": _now_ns()}
         return self.shutdown
 
     def describe(self) -> dict[str, Any]:
@@ -367,7 +375,9 @@ class _HardwareWriter(recording.Writer):
     writes and fsyncs it (``Writer.flush_every``), so a slow disk cannot stall
     the loop past the target's watchdog.  ``close`` drains the queue first,
     so the recording holds every sample handed over; a write error is raised
-    on the next ``append`` or ``close``.  The final meta.json carries the
+    on the next ``append`` or in ``finalize``.  ``close`` (what
+    ``experiment.run`` calls) only records the status: the files are finished
+    by ``finalize`` once the rig has been ramped to rest.  The final meta.json carries the
     backend's end-of-run account (counters, shutdown).
     """
 
@@ -376,6 +386,7 @@ class _HardwareWriter(recording.Writer):
         self._describe = describe
         self._queue: queue.Queue[tuple[np.ndarray, dict[str, np.ndarray]] | None] = queue.Queue()
         self._error: BaseException | None = None
+        self._ended: tuple[str, str | None, dict[str, Any]] | None = None
         self._worker = threading.Thread(target=self._work, name="qcar-recording-writer", daemon=True)
         self._worker.start()
 
@@ -397,6 +408,23 @@ class _HardwareWriter(recording.Writer):
         self._queue.put((np.array(time_s, dtype=float), {c: np.array(signals[c], dtype=float) for c in self.columns}))
 
     def close(self, status: str = "complete", reason: str | None = None, **extra: Any) -> None:
+        """Remember how the run ended; :meth:`finalize` writes it after the ramp-out.
+
+        ``experiment.run`` closes its writer as soon as the samples end.
+        Draining the queue, fsync and meta.json then would hold the last
+        command on the rig for as long as the disk takes; the ramp-out to
+        rest must come first.
+        """
+        if self._ended is None:
+            self._ended = (status, reason, extra)
+
+    @property
+    def ended(self) -> bool:
+        return self._ended is not None
+
+    def finalize(self) -> None:
+        """Drain the queue, then close the recording with the remembered status and the backend's account."""
+        status, reason, extra = self._ended or ("aborted", "the run ended without closing its recording", {})
         if self._worker.is_alive():
             self._queue.put(None)
             self._worker.join()
@@ -472,17 +500,19 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
             ramp, reason, text = cfg.safety.estop_ramp_s, P.StopReason.EMERGENCY_STOP, "emergency stop"
         else:
             ramp, reason, text = cfg.safety.estop_ramp_s, P.StopReason.HOST_ABORT, "host abort"
-        if not writer.closed:   # experiment.run() resets the backend (the handshake) before it guards the writer
+        if not writer.ended:   # experiment.run() resets the backend (the handshake) before it guards the writer
             writer.close("aborted", f"{type(exc).__name__}: {exc}")
         raise
     finally:
         try:
-            hw.finish(ramp, reason, text)
+            hw.finish(ramp, reason, text)   # the rig to rest before any disk I/O
         finally:
             settings.__exit__(None, None, None)
-            writer.amend(backend=guard.describe())
-            if own:
-                transport.close()
+            try:
+                writer.finalize()
+            finally:
+                if own:
+                    transport.close()
     extras = {k: v for k, v in rec.meta.items() if k not in ("experiment", "backend")}
     writer.amend(**extras)
     rec.meta.update(checks, backend=guard.describe())

@@ -48,7 +48,6 @@ from typing import Any, Mapping
 import control as ct
 import numpy as np
 import yaml
-from scipy.linalg import expm
 
 from .. import experiment, models
 
@@ -111,11 +110,9 @@ def _matrix(d: Mapping[str, Any], name: str, where: str) -> np.ndarray:
 def nominal_plant(params: models.QuarterCarParams, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Exact ZOH of the physical model from the force to the deflection: (Ad, Bd_force, C_deflection)."""
     G = models.physical_model(params, outputs=[models.DEFLECTION])
-    A, B = np.asarray(G.A), np.asarray(G.B)
-    n, m = B.shape
-    E = expm(np.block([[A, B], [np.zeros((m, n + m))]]) * dt_s)
+    Ad, Bd = models.zoh(G, dt_s)
     iu = list(G.input_labels).index(models.FORCE)
-    return E[:n, :n], E[:n, n + iu:n + iu + 1], np.asarray(G.C)
+    return Ad, Bd[:, iu:iu + 1], np.asarray(G.C)
 
 
 def closed_loop_poles(K: experiment.DiscreteController, params: models.QuarterCarParams) -> np.ndarray:

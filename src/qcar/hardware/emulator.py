@@ -32,6 +32,7 @@ import numpy as np
 
 from .. import experiment, models, rig
 from . import protocol as P
+from .backend import SIGNALS as _SAMPLE_SIGNALS   # the signals of a sample group, in protocol.SAMPLE_FIELDS order
 from .faults import FaultConfig, FaultPlan
 from .realtime import loop_settings
 from .transport import Transport, UdpTransport
@@ -198,7 +199,8 @@ class Emulator:
             caps |= P.Capability.POST_COMMAND_SAMPLE
         self._send(P.HelloAck(status=0, capabilities=int(caps), sample_rate_Hz=fs,
                               upper_force_limit_N=self.cfg.force_limit_N, upper_stroke_m=self.cfg.stroke_m,
-                              road_stroke_m=self.cfg.stroke_m, target_watchdog_s=self.target_watchdog_s,
+                              # the MuJoCo road (a mocap plate, or a servo without end stops) has no travel limit
+                              road_stroke_m=0.0, target_watchdog_s=self.target_watchdog_s,
                               target_name=self.name), head.session, 0, _now_ns())
         try:
             with loop_settings():
@@ -402,8 +404,6 @@ class Emulator:
             log.counts["stale_commands"] += 1   # for a tick already past: too late to apply
 
 
-_SAMPLE_SIGNALS = (models.ROAD, models.DEFLECTION, models.ACCELERATION, models.FORCE, models.BODY_DISPLACEMENT,
-                   models.UNSPRUNG_DISPLACEMENT)   # in protocol.SAMPLE_FIELDS order
 
 
 def log_summary(log: SessionLog) -> dict[str, Any]:

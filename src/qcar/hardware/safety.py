@@ -59,7 +59,8 @@ TIMES = {
     "watchdog_s": "no valid measurement for this long: zero force, STOP, recording aborted [s] (> 0)",
 }
 
-# A complete configuration (the example rig config's numbers), for doctests and tests.
+# A complete, deliberately conservative safety section for doctests and tests (rig.example.yaml holds the
+# emulator's own numbers, with their sources).
 EXAMPLE: dict[str, Any] = {
     "margin": 0.2,
     "limits": {
@@ -185,6 +186,17 @@ def check_experiment(exp: experiment.Experiment, cfg: SafetyConfig) -> list[str]
         if value > cfg.effective(name):
             problems.append(f"{name}: the road command reaches {value:.4g}, above the limit {cfg.limits[name]:g} "
                             f"× (1 - margin {cfg.margin:g}) = {cfg.effective(name):.4g}")
+    # The ramps that end a run move the road too: the ramp-out from the last command, and an
+    # emergency stop's ramp from wherever the road is then (worst case: its largest excursion).
+    for what, start_m, ramp_s in (("ramp-out (ramp_out_s)", float(road[-1]) if road.size else 0.0, cfg.ramp_out_s),
+                                  ("emergency-stop ramp (estop_ramp_s)", float(np.max(np.abs(road), initial=0.0)),
+                                   cfg.estop_ramp_s)):
+        n = max(1, int(math.ceil(ramp_s * exp.sample_rate_Hz)))
+        speed = float(np.max(np.abs(np.diff(start_m * ramp_out(n), prepend=start_m)))) * exp.sample_rate_Hz
+        if speed > cfg.effective("road_velocity_m_s"):
+            problems.append(f"road_velocity_m_s: the {what} of {ramp_s:g} s from {start_m:.4g} m moves the road at "
+                            f"{speed:.4g} m/s, above the limit {cfg.limits['road_velocity_m_s']:g} × (1 - margin "
+                            f"{cfg.margin:g}) = {cfg.effective('road_velocity_m_s'):.4g}; lengthen the ramp")
     return problems
 
 
