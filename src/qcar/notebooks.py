@@ -241,25 +241,11 @@ def claims_table(ids_or_prefixes: list[str]) -> str:
     rows = [r for r in results.read_json(paths.CLAIMS_JSON)["claims"]
             if any(r["id"].startswith(p) for p in ids_or_prefixes)]
 
-    def short(v: Any) -> str:
-        if isinstance(v, float):
-            return f"{v:.6g}"
-        if isinstance(v, list):
-            flat = [x for x in _flatten(v)]
-            return f"[{len(flat)} values]" if len(flat) > 4 else "[" + ", ".join(short(x) for x in flat) + "]"
-        return str(v)
+    from .claims import _short as short   # the ledger's own value format (as in the report)
 
     return results.markdown_table(["claim", "source", "thesis", "reproduced", "verdict"],
                                   [[r["id"], r["source"], short(r["thesis_value"]), short(r["reproduced_value"]),
                                     f"**{r['verdict']}**"] for r in rows])
-
-
-def _flatten(v: Any):
-    if isinstance(v, list):
-        for x in v:
-            yield from _flatten(x)
-    else:
-        yield v
 
 
 def val(x: Any) -> Any:
