@@ -26,7 +26,7 @@ app_c_filter:
 # where a comment points to the transcription.
 rig:
   parameters: tuned_section_4_3_2   # m_s, m_u, k_s, k_t, c of §4.3.2 (src/qcar/data/thesis.yaml)
-  force_limit: continuous           # XTB38 continuous force, lower end (137 N, §4.1.1); see qcar.rig.force_limit
+  force_limit: continuous           # XTB38 continuous force, lower end (137 N, §4.1.1); see qcar.sim.rig.force_limit
   stroke_m: 0.05                    # ± travel of the upper motor; not stated in the thesis
   timestep_s: 0.001                 # one RK4 step per 1 kHz sample
   integrator: RK4
@@ -74,7 +74,7 @@ fig_4_6_sine_test_rig:
   fit_grid: [0.1, 1.0, 10.0, 100.0, 1000.0]
 
 fig_4_5_transient_response:
-  amplitude_m: 0.01                 # "shortened unit step" read as a 1 cm step (see qcar.signals.step)
+  amplitude_m: 0.01                 # "shortened unit step" read as a 1 cm step (see qcar.sim.signals.step)
   start_s: 0.5
   duration_s: 12.0
   sample_rate_Hz: 1000.0
@@ -163,7 +163,7 @@ eq_2_13_to_4_40_formulas:
   zetas: [0.0, 0.05, 0.2, 0.5, 1.0]                   # damping ratios for eq. 2.30/2.32 (0 excludes r = 1)
   r_above: [1.5, 2.0, 3.0, 5.0]                       # r > √2: TR_d should grow with ζ (§2.1.5)
 
-n4sid_implementation_choice:        # nfoursid vs qcar.ident.n4sid on the rig's own model (known truth)
+n4sid_implementation_choice:        # nfoursid vs qcar.science.ident.n4sid on the rig's own model (known truth)
   duration_s: 16.0                  # nfoursid's full SVD needs 8 (N-i+1)^2 bytes: 8000 samples -> 0.5 GB
   sample_rate_Hz: 1000.0
   decimate: 2
@@ -179,7 +179,7 @@ n4sid_implementation_choice:        # nfoursid vs qcar.ident.n4sid on the rig's 
 
 eq_5_21_to_5_30_synthesis_formulas:
   # The γ-test of eq. 5.21-5.25 on the ε-regularised Appendix B plant (z_ε = [z; ε u],
-  # y + ε v), the well-posed problem qcar.synthesis solves; the thesis's D = 0 plant is not.
+  # y + ε v), the well-posed problem qcar.science.synthesis solves; the thesis's D = 0 plant is not.
   eps: 0.01
   gamma_min: 1.0e-3                 # geometric grid on which the admissible set of each test is mapped
   gamma_max: 1.0e+5

@@ -9,11 +9,11 @@ Checks, each reported with the numbers it compares:
 * §4.3.1's damping-ratio statement against the tuned model's modes.
 
 Every compared quantity computed from printed numbers carries its range over
-what those numbers stand for (``qcar.precision``): the §4.3.2 parameters typed
+what those numbers stand for (``qcar.science.precision``): the §4.3.2 parameters typed
 as integers (literal reading: ±0.5 each), Appendix A's typed entries, Appendix
 B's four decimals and eq. 4.46-4.49's typed coefficients.  Where the thesis
 side and the reproduced side are computed from the same inputs (eq. 2.27-2.28
-against the eigenvalues) their ratio is bounded jointly (``qcar.printed_inputs``).
+against the eigenvalues) their ratio is bounded jointly (``qcar.science.printed_inputs``).
 
 Writes results/app_ab_model_consistency.json and .md.
 """
@@ -22,7 +22,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import consistency, models, paths, precision, printed, printed_inputs, results, thesis
+from qcar.science import consistency, models, precision, printed, printed_inputs, thesis
+
+from qcar.repro import paths, results
 
 NAME = "app_ab_model_consistency"
 SEED = 0

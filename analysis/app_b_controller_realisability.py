@@ -1,6 +1,6 @@
 """§5.2.2 "controller gain is too high to be realized in the real system": the Appendix B controller measured.
 
-The thesis gives no measure; qcar.realisability computes, for the published
+The thesis gives no measure; qcar.science.realisability computes, for the published
 controllers (Appendix B, and Appendix A and C for comparison), run on a DAQ
 at the rig's sample rate (params.yaml rig.timestep_s, also the hardware
 config's rate) with the stand-in rig's deflection sensor (params.yaml
@@ -10,7 +10,7 @@ thesis):
 * the peak gain sup |K(jω)| [N/m], the high-frequency gain (|D|, |K(jω_N)|);
 * the force one quantisation step commands at the worst frequency, and
   noise_sigmas × the rms force the sensor noise commands, each against the
-  XTB38's continuous force (lower end of §4.1.1's range, qcar.rig.force_limit);
+  XTB38's continuous force (lower end of §4.1.1's range, qcar.sim.rig.force_limit);
 * the fastest controller pole against the Nyquist frequency.
 
 Each criterion is one boolean.  Appendix C's controller maps the N4S4 model's
@@ -24,7 +24,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import models, norms, paths, printed, realisability, results, rig
+from qcar.science import models, norms, printed, realisability
+
+from qcar.repro import paths, results
+
+from qcar.sim import rig
 
 NAME = "app_b_controller_realisability"
 SEED = 0

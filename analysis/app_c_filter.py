@@ -26,7 +26,9 @@ import math
 import control as ct
 import numpy as np
 
-from qcar import frf, paths, precision, printed, results, thesis, verify
+from qcar.science import frf, precision, printed, thesis, verify
+
+from qcar.repro import paths, results
 
 NAME = "app_c_filter"
 

@@ -1,6 +1,6 @@
 """The claims ledger: paper/claims.yaml + stage results -> results/claims.json, .md.
 
-Every verdict is computed by :mod:`qcar.claims` from the thesis value, the
+Every verdict is computed by :mod:`qcar.repro.claims` from the thesis value, the
 reproduced value and the claim's tolerance.  With ``--update-readme`` the
 README's generated verdict block is rewritten from the new counts (a test
 checks that README and results/claims.json agree).
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sys
 
-from qcar import claims, paths, results
+from qcar.repro import claims, paths, results
 
 
 def main(argv: list[str]) -> None:

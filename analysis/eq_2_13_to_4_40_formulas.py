@@ -6,14 +6,14 @@
   ratios (k_s != k_t, where the printed k_t/m_s typo matters) against the
   eigenvalues of Appendix A's undamped A, both over Appendix A's printed digits
   (the two sides come from the same entries, so their ratio is bounded jointly,
-  ``qcar.printed_inputs.paired_range``);
+  ``qcar.science.printed_inputs.paired_range``);
 * eq. 2.30 / 2.32 (displacement and force transmissibility) against the frequency
-  response of the single-degree-of-freedom model ``qcar.models.single_dof``, and
+  response of the single-degree-of-freedom model ``qcar.science.models.single_dof``, and
   §2.1.5's two statements about r = √2 and r > √2;
 * eq. 4.22-4.23 (Lagrange), 4.31/4.33 and 4.34-4.35 (Newton) as printed, and the
-  state space eq. 4.24/4.36 (``qcar.models.physical_model``), against the
+  state space eq. 4.24/4.36 (``qcar.science.models.physical_model``), against the
   Lagrangian of eq. 4.2, 4.3, 4.14, 4.19 and Newton's force balance, each
-  differentiated numerically (``qcar.derivation``);
+  differentiated numerically (``qcar.science.derivation``);
 * eq. 4.40's printed output row z_T against x_s'' + (x_s - x_u) of the damped model.
 
 Writes results/eq_2_13_to_4_40_formulas.json and .md.
@@ -23,7 +23,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import consistency, derivation, models, paths, printed, printed_inputs, results, thesis
+from qcar.science import consistency, derivation, models, printed, printed_inputs, thesis
+
+from qcar.repro import paths, results
 
 NAME = "eq_2_13_to_4_40_formulas"
 SEED = 0
@@ -190,7 +192,7 @@ def main() -> None:
             "agrees with the derivation entry by entry" if not diff
             else "differs from the derivation in " + "; ".join(diff) + " (printed vs derived)")}
     derivations["eq_4_24_note"] = {"value": bool(not differing_entries(A_mod, B_mod, A_lag, B_lag)),
-                                   "note": "eq. 4.24/4.36 (qcar.models.physical_model) equals the Lagrangian result"}
+                                   "note": "eq. 4.24/4.36 (qcar.science.models.physical_model) equals the Lagrangian result"}
     values["derivations"] = derivations
 
     # ------------------------------------------------ eq. 4.40

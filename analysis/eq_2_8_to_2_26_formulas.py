@@ -16,8 +16,10 @@ import math
 
 import numpy as np
 
-from qcar import models, paths, results, thesis
-from qcar import printed_formulas as pf
+from qcar.science import models, thesis
+
+from qcar.repro import paths, results
+from qcar.science import printed_formulas as pf
 
 NAME = "eq_2_8_to_2_26_formulas"
 

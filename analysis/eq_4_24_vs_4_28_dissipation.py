@@ -9,7 +9,7 @@ model with and without c:
 * the §4.3.2 tuned parameters, c = 20 and c = 0;
 * each structure at its best: the Table 4.1 fit with c (stage
   fig_4_6_sine_test_rig: k_s, k_t, c free, masses of §4.3.2) and the best
-  undamped fit (k_s, k_t free, c = 0; qcar.fit.fit_sine_test_grid, since the
+  undamped fit (k_s, k_t free, c = 0; qcar.sim.fit.fit_sine_test_grid, since the
   undamped transmissibility has infinite peaks that defeat the closed-form
   multistart).
 
@@ -21,7 +21,7 @@ Two comparisons:
 * "by outputs" (needs the rig; surrogate): mean |error| of each model's
   acceleration and deflection on the validation record of the §4.4 sine-sum
   experiment on the MuJoCo rig fitted to Table 4.1 (or a lab's recordings,
-  qcar.datasource), simulated as stage fig_4_3_to_4_15_model_comparison does.
+  qcar.repro.datasource), simulated as stage fig_4_3_to_4_15_model_comparison does.
   The stand-in has damping, so the third pair's outcome is close to built in.
 
 Writes results/eq_4_24_vs_4_28_dissipation.json.
@@ -32,8 +32,11 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar import (catalog, consistency, datasource, experiment, fit, ident, models, paths, precision, printed,
-                  printed_inputs, results, standin, thesis)
+from qcar.sim import catalog, experiment, fit
+
+from qcar.science import consistency, ident, models, precision, printed, printed_inputs, thesis
+
+from qcar.repro import datasource, paths, results, standin
 
 NAME = "eq_4_24_vs_4_28_dissipation"
 SEED = 0

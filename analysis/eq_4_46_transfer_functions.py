@@ -7,7 +7,7 @@ matched against every channel of the §4.2 model for the damping value its
 denominator implies.
 
 Appendix B prints four decimals, so each recomputed coefficient carries its
-range over Appendix B's rounding set (``qcar.precision``); the printed
+range over Appendix B's rounding set (``qcar.science.precision``); the printed
 coefficients' own sets (typed: "0.3" stands for [0.25, 0.35]) come from the
 transcription when the ledger compares them.
 
@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import consistency, frf, models, paths, precision, printed, printed_inputs, results, thesis
+from qcar.science import consistency, frf, models, precision, printed, printed_inputs, thesis
+
+from qcar.repro import paths, results
 
 NAME = "eq_4_46_transfer_functions"
 SEED = 0

@@ -2,7 +2,7 @@
 
 For each published plant (Appendix A, B, and C's filtered N4S4 plant, the one
 its controller was designed on), arranged as P: [road; force] -> [z; deflection],
-qcar.synthesis.section_5_1_2_assumptions checks the five bullets of §5.1.2:
+qcar.science.synthesis.section_5_1_2_assumptions checks the five bullets of §5.1.2:
 stabilisability/detectability through u and y, and through w and z; D12'D12
 and D21D21' of full rank; and the two jω-axis rank conditions (decided from the
 invariant zeros, listed for P12 and P21).
@@ -16,7 +16,9 @@ import math
 
 import numpy as np
 
-from qcar import models, paths, plant, precision, printed, results, synthesis
+from qcar.science import models, plant, precision, printed, synthesis
+
+from qcar.repro import paths, results
 
 NAME = "eq_5_21_hinf_assumptions"
 SEED = 0

@@ -1,7 +1,7 @@
 """§5.1.2's synthesis formulas (eq. 5.21-5.30) and γ-iteration, run as printed and as in the literature.
 
 * Eq. 5.21-5.25, the γ-test: on the ε-regularised Appendix B plant (the
-  well-posed problem :mod:`qcar.synthesis` solves and verifies) the smallest
+  well-posed problem :mod:`qcar.science.synthesis` solves and verifies) the smallest
   admissible γ of the test with the printed H (B_u and B_w swapped), the
   printed J (-B_u B_uᵀ for -B_w B_wᵀ), both, and neither; the standard one is
   set against qcar's verified Riccati synthesis.  The central controller of
@@ -10,7 +10,7 @@
   admits, and its loop is verified independently.
 * The γ-iteration bisection of §5.1.2 for ||G||∞, with step 2's estimate and
   step 5's update as printed and corrected, on a second-order system whose
-  norm is known in closed form (and checked by ``qcar.norms``).
+  norm is known in closed form (and checked by ``qcar.science.norms``).
 * Eq. 5.26's D = 0 against the controllers Appendices A-C print.
 
 Writes results/eq_5_21_to_5_30_synthesis_formulas.json.
@@ -23,8 +23,10 @@ import math
 import control as ct
 import numpy as np
 
-from qcar import models, norms, paths, plant, results, synthesis, thesis
-from qcar import printed_formulas as pf
+from qcar.science import models, norms, plant, synthesis, thesis
+
+from qcar.repro import paths, results
+from qcar.science import printed_formulas as pf
 
 NAME = "eq_5_21_to_5_30_synthesis_formulas"
 VARIANTS = {            # (form of H, eq. 5.21; form of J, eq. 5.22)
@@ -59,7 +61,7 @@ def gamma_tests(p: dict) -> dict:
         out[key] = pf.optimal_gamma(nf, h_form=h, j_form=j, **grid)
     ref = synthesis.hinf_riccati(P, 1, 1)
     g_std = out["standard"]["gamma_opt"]
-    out["qcar_verified_gamma"] = {"value": ref.gamma, "note": f"qcar.synthesis.hinf_riccati: verified γ (closed loop "
+    out["qcar_verified_gamma"] = {"value": ref.gamma, "note": f"qcar.science.synthesis.hinf_riccati: verified γ (closed loop "
                                   f"stable, norm {ref.achieved_norm:.6g} by two methods)"}
     out["standard_vs_qcar_rel_difference"] = abs(g_std - ref.gamma) / ref.gamma
     g_h, g_p = out["printed_h"]["gamma_opt"], out["printed"]["gamma_opt"]
@@ -99,7 +101,7 @@ def bisection(p: dict) -> dict:
         "system": f"G(s) = ω_n²/(s² + 2ζω_n s + ω_n²), ζ = {zeta:g}, ω_n = {wn:g} rad/s",
         "test_zeta": zeta, "test_wn_rad_s": wn,
         "analytic_norm": {"value": exact, "note": f"{exact:.7g} = 1/(2ζ sqrt(1 - ζ²)) at ω_n sqrt(1 - 2ζ²) = {w_peak:.5g} rad/s "
-                          f"(qcar.norms: {ref.value:.7g} at {ref.peak_frequency_rad_s:.5g} rad/s); as printed, from "
+                          f"(qcar.science.norms: {ref.value:.7g} at {ref.peak_frequency_rad_s:.5g} rad/s); as printed, from "
                           f"[{lo:.4g}, {hi:.4g}] the bracket collapses onto [{runs['as_printed']['bracket'][0]:.7g}, "
                           f"{runs['as_printed']['bracket'][1]:.7g}] (the initial upper bound) and step 2 reports "
                           f"(γ_u - γ_l)/2 = {runs['as_printed']['estimate']:.3g}; corrected, the iteration gives "

@@ -2,8 +2,8 @@
 
 x k / f_0 = 1 / sqrt((1 - r²)² + (2 ζ r)²) against r = ω/ω_n for several ζ
 (params.yaml), with each curve's peak marked.  The curves are eq. 2.22 in
-closed form (qcar.derivation); the peak of each is also located on the
-single-degree-of-freedom state-space model (qcar.models.single_dof, force
+closed form (qcar.science.derivation); the peak of each is also located on the
+single-degree-of-freedom state-space model (qcar.science.models.single_dof, force
 channel times k) by the Hamiltonian L∞ norm, a second method, and both are
 compared with the textbook peak r = sqrt(1 - 2ζ²), height 1/(2ζ sqrt(1 - ζ²))
 (ζ < 1/√2; no peak above r = 0 otherwise).
@@ -17,7 +17,9 @@ import math
 
 import numpy as np
 
-from qcar import derivation, models, norms, paths, plotting, results
+from qcar.science import derivation, models, norms
+
+from qcar.repro import paths, plotting, results
 
 NAME = "fig_2_4_amplitude_peaks"
 M_KG, K_N_M = 1.0, 1.0          # eq. 2.22 is dimensionless: any m, k with ω_n = 1 rad/s

@@ -4,9 +4,9 @@
 parameters and for the parameters fitted to Table 4.1 (stage
 fig_4_6_sine_test_rig), with damping and with c = 0 (whose peaks are the
 natural frequencies themselves).  Marked: "the points of the peak
-frequencies" by eq. 2.27-2.28 as printed (qcar.consistency: they give ω², and
+frequencies" by eq. 2.27-2.28 as printed (qcar.science.consistency: they give ω², and
 with k_t/m_s where k_s/m_s belongs) and corrected, against the undamped
-eigenfrequencies (qcar.models.undamped_natural_frequencies).
+eigenfrequencies (qcar.science.models.undamped_natural_frequencies).
 
 Writes figures/fig_2_5_suspension_peaks.png and results/fig_2_5_suspension_peaks.json.
 """
@@ -15,7 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import consistency, frf, models, paths, plotting, results, standin
+from qcar.science import consistency, frf, models
+
+from qcar.repro import paths, plotting, results, standin
 
 NAME = "fig_2_5_suspension_peaks"
 

@@ -18,7 +18,11 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar import catalog, datasource, experiment, frf, ident, models, paths, plotting, results, standin
+from qcar.sim import catalog, experiment
+
+from qcar.repro import datasource, paths, plotting, results, standin
+
+from qcar.science import frf, ident, models
 
 NAME = "fig_3_1_nonparametric_frf"
 DATA = "fig_4_3_to_4_15_model_comparison"

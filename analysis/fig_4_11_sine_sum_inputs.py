@@ -3,7 +3,7 @@
 "The inputs are chosen as sums of sine signals and are applied by each of the
 two motors": the road displacement (lower motor) and the force (upper motor)
 of the identification record that stage fig_4_3_to_4_15_model_comparison runs
-(qcar.catalog.sine_sum_from with that stage's params.yaml settings and its
+(qcar.sim.catalog.sine_sum_from with that stage's params.yaml settings and its
 identification seed): a time window of each, and its tones (frequency and
 amplitude, from the experiment's own record of them).
 
@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import catalog, paths, plotting, results
+from qcar.sim import catalog
+
+from qcar.repro import paths, plotting, results
 
 NAME = "fig_4_11_sine_sum_inputs"
 SOURCE = "fig_4_3_to_4_15_model_comparison"

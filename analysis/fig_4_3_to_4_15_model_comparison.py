@@ -1,17 +1,17 @@
 """Figs. 4.3-4.4, 4.8-4.9, 4.12-4.15 and Table 4.2: each model against "real system" data, and N4SID.
 
 The real data are not available, so unless a lab has put hardware recordings
-in data/recordings/sine_sum (qcar.datasource), the "real system" is the MuJoCo
+in data/recordings/sine_sum (qcar.repro.datasource), the "real system" is the MuJoCo
 rig with the parameters fitted to Table 4.1 (stage fig_4_6_sine_test_rig),
 sensor noise and quantisation on: clearly a surrogate.  The §4.4 experiment
-(random sine sums on both motors, qcar.catalog.sine_sum) is run twice with
+(random sine sums on both motors, qcar.sim.catalog.sine_sum) is run twice with
 different seeds, for identification and for validation; both are decimated
 before use.
 
 * N4S4 re-identified: a 4th-order, two-input (road, force), two-output
-  (acceleration, deflection) model by the project's N4SID (qcar.ident) from
+  (acceleration, deflection) model by the project's N4SID (qcar.science.ident) from
   the identification record; its poles against the rig's.  Then the
-  output-error refinement of the same model (qcar.ident.oe_refine, what the
+  output-error refinement of the same model (qcar.science.ident.oe_refine, what the
   thesis's toolbox does after N4SID with pem), from the same record.
 * Table 4.2 on the validation record: the mean absolute error per output
   (the reading of §4.4's "average errors ... calculating the absolute values")
@@ -36,8 +36,11 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar import (catalog, datasource, experiment, ident, models, norms, paths, plotting, precision, results, rig,
-                  standin, thesis)
+from qcar.sim import catalog, experiment, rig
+
+from qcar.repro import datasource, paths, plotting, results, standin
+
+from qcar.science import ident, models, norms, precision, thesis
 
 NAME = "fig_4_3_to_4_15_model_comparison"
 INPUTS = [models.ROAD, models.FORCE]

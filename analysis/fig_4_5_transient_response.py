@@ -6,10 +6,10 @@ much closer to 1".  Here the step (height and timing from params.yaml) runs on
 the MuJoCo rig, with the sensor model, for the §4.3.2 tuned parameters and
 for the parameters fitted to Table 4.1 (from the fig_4_6_sine_test_rig
 stage); ζ and ω_n are read off the recorded x_s (overshoot and logarithmic
-decrement, qcar.transient) and compared with the model's modes.
+decrement, qcar.science.transient) and compared with the model's modes.
 
 How firmly the fitted rig's ζ answers "much closer to 1" depends on how well
-Table 4.1 fixes the parameters.  The fit (qcar.fit) reports the covariance of
+Table 4.1 fixes the parameters.  The fit (qcar.sim.fit) reports the covariance of
 the fitted log-parameters (Jacobian at the optimum, σ² (JᵀJ)⁻¹); it is
 propagated to the slow mode's ζ by the delta method (central differences of
 the model's ζ with respect to the log-parameters) and checked by seeded
@@ -27,7 +27,11 @@ from typing import Any
 
 import numpy as np
 
-from qcar import catalog, experiment, models, paths, plotting, results, standin, thesis, transient
+from qcar.sim import catalog, experiment
+
+from qcar.science import models, thesis, transient
+
+from qcar.repro import paths, plotting, results, standin
 
 NAME = "fig_4_5_transient_response"
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import paths, plotting, results
+from qcar.repro import paths, plotting, results
 
 NAME = "fig_4_6_identifiability"
 SOURCE = "fig_4_6_sine_test_rig"

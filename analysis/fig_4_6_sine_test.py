@@ -14,7 +14,7 @@ What §4.3.2 says about the curve is only "The peak frequency locations are
 seen on lower frequencies"; it names no resonance.  The stage records where
 Table 4.1 is largest, the low end of the tested band as params.yaml reads
 "lower frequencies", and where each model's |x_s/x_r| peaks, located exactly
-(qcar.frf.peak: the dense grid brackets the maximum, a bounded scalar search
+(qcar.science.frf.peak: the dense grid brackets the maximum, a bounded scalar search
 finds it; the H∞ norm's Hamiltonian method checks the value).
 
 Writes figures/fig_4_6_sine_test.png and results/fig_4_6_sine_test.json.
@@ -27,7 +27,9 @@ from typing import Callable
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
-from qcar import frf, models, norms, paths, plotting, precision, printed, printed_inputs, results, standin, thesis
+from qcar.science import frf, models, norms, precision, printed, printed_inputs, thesis
+
+from qcar.repro import paths, plotting, results, standin
 
 NAME = "fig_4_6_sine_test"
 RATIO = "sine_test.table_4_1.ratio"
@@ -64,7 +66,7 @@ def x_s_channels() -> dict[str, object]:
 def xs_ratio(A: np.ndarray, b_road: np.ndarray, w_rad_s: np.ndarray) -> np.ndarray:
     """|x_s/x_r|(jω) of a model with the physical states [x_s, x_u, v_s, v_u], by batched linear solves.
 
-    The same quantity as ``frf.response`` of :func:`qcar.models.body_displacement`, without building a
+    The same quantity as ``frf.response`` of :func:`qcar.science.models.body_displacement`, without building a
     state-space object per member of a rounding set.
     """
     A = np.asarray(A, dtype=float)
@@ -212,7 +214,7 @@ def main() -> None:
         for ax in axes:
             ax.plot(w, dense, color=colors[key], lw=1.3,
                     label=f"{label}: fit {values[key]['fit_percent']:.0f} %, {values[key]['rms_log_error_dB']:.1f} dB rms")
-    # Over the printed digits of each quantity's inputs (qcar.precision).
+    # Over the printed digits of each quantity's inputs (qcar.science.precision).
     am = table_argmax_range(w_meas)
     node = values["measured"]["max_ratio_rad_s"]
     node["range"] = am["range"]

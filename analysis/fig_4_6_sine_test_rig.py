@@ -6,7 +6,7 @@ over the run (transient included), averaged over the repeats.  It runs on the
 MuJoCo rig, with the sensor model of params.yaml (so repeats differ), for
 
 * the §4.3.2 tuned parameters (the thesis's model), and
-* the parameters fitted to Table 4.1 by least squares (qcar.fit): masses held
+* the parameters fitted to Table 4.1 by least squares (qcar.sim.fit): masses held
   at the §4.3.2 values, since a transmissibility fixes only ratios of
   parameters, and k_s, k_t, c fitted on log ratios.
 
@@ -17,7 +17,7 @@ The §4.3.2 parameters are typed as integers, each standing for ±0.5 (literal
 reading).  The tuned case's ratios carry their range over those digits: a
 MuJoCo run per member is too slow for the search, so the relative spread is
 taken from the noise-free linear model on the same measure (9 s sine from
-rest, 2-norm ratio, transient included; ``qcar.fit.sine_test_ratios``) and
+rest, 2-norm ratio, transient included; ``qcar.sim.fit.sine_test_ratios``) and
 applied to the rig's mean.  The steady-state gain would not do: beyond the
 resonances the 9 s ratio is the start-up transient's, not the steady state's.
 
@@ -32,8 +32,11 @@ import time
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
-from qcar import (catalog, datasource, experiment, fit, frf, models, paths, plotting, printed_inputs, results, rig,
-                  standin, thesis)
+from qcar.sim import catalog, experiment, fit, rig
+
+from qcar.repro import datasource, paths, plotting, results, standin
+
+from qcar.science import frf, models, printed_inputs, thesis
 
 NAME = "fig_4_6_sine_test_rig"
 FREE = ("k_s", "k_t", "c")

@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import frf, models, paths, plotting, results
+from qcar.science import frf, models
+
+from qcar.repro import paths, plotting, results
 
 NAME = "fig_4_7_bode_tuned"
 

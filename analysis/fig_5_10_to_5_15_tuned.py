@@ -4,12 +4,12 @@ The published controller and the one re-synthesised by the tab_5_synthesis
 stage, on both road profiles of §5.2, on the linear model (the published one
 also without saturation, to show the force it demands) and, for designs with
 physical states, on the MuJoCo rig with force limit and stroke stops on;
-actuator figures against the XTB38 data of §4.1.1 (qcar.roadtest.stage).
+actuator figures against the XTB38 data of §4.1.1 (qcar.sim.roadtest.stage).
 
 Writes figures/fig_5_10_to_5_15_tuned.png and results/fig_5_10_to_5_15_tuned.json.
 """
 
-from qcar import roadtest
+from qcar.sim import roadtest
 
 if __name__ == "__main__":
     v = roadtest.stage("fig_5_10_to_5_15_tuned", "tuned", "5.10-5.15")

@@ -13,9 +13,9 @@ on.  Two controllers run on it:
   sensor-noise weight ε as params.yaml), by the verified Riccati γ-iteration.
 
 The norm is measured the way one would on the rig: a stepped-sine sweep of
-road -> body acceleration (qcar.sweep), open and closed loop, next to the
+road -> body acceleration (qcar.sim.sweep), open and closed loop, next to the
 model's exact norm.  Road-test recordings a lab made on its own rig with
-the hardware backend (data/recordings/road_test, qcar.datasource) are scored
+the hardware backend (data/recordings/road_test, qcar.repro.datasource) are scored
 with the same metrics and drawn in figures/fig_5_22_to_5_27_rig_recordings.png
 (which says so when there are none).  Writes
 figures/fig_5_22_to_5_27_real_system.png and
@@ -26,7 +26,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import datasource, experiment, models, plotting, paths, plant, results, roadtest, standin, sweep, synthesis, verify
+from qcar.repro import datasource, plotting, paths, results, standin
+
+from qcar.sim import experiment, roadtest, sweep
+
+from qcar.science import models, plant, synthesis, verify
 
 NAME = "fig_5_22_to_5_27_real_system"
 RECORDINGS_FIGURE = "fig_5_22_to_5_27_rig_recordings"

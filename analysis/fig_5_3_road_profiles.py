@@ -4,7 +4,7 @@
 road displacement to be around 4-5 centimeters".  The frequencies, phases and
 amplitudes are drawn from fixed seeds (params.yaml) and the sum is scaled to
 the peak displacement in params.yaml.  The ISO 8608 road (class and speed in
-params.yaml) is synthesised by harmonic superposition (qcar.signals.iso_8608).
+params.yaml) is synthesised by harmonic superposition (qcar.sim.signals.iso_8608).
 
 Writes figures/fig_5_3_road_profiles.png and results/fig_5_3_road_profiles.json.
 """
@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import catalog, paths, plotting, results, signals
+from qcar.sim import catalog, signals
+
+from qcar.repro import paths, plotting, results
 
 NAME = "fig_5_3_road_profiles"
 

@@ -17,7 +17,7 @@ import os
 import subprocess
 import sys
 
-from qcar import paths, results
+from qcar.repro import paths, results
 
 NAME = "fig_rig"
 

@@ -3,7 +3,7 @@
 1. Writes mjcf/quarter_car.xml (exact mocap road), mjcf/quarter_car_servo_road.xml
    (lower motor as position servo) and their scene.xml files.
 2. Linearization: (A, B, C, D) of the MJCF by central differences of
-   mj_forward, against qcar.models.physical_model with the same parameters;
+   mj_forward, against qcar.science.models.physical_model with the same parameters;
    the mismatch of each matrix is max|ΔM| / max|M|.
 3. Time domain: a two-input sine-sum run on the MuJoCo rig against the exact
    zero-order-hold discretisation.  RK4 with the inputs held over a step has
@@ -22,7 +22,11 @@ import math
 
 import numpy as np
 
-from qcar import catalog, experiment, models, paths, results, rig
+from qcar.sim import catalog, experiment, rig
+
+from qcar.science import models
+
+from qcar.repro import paths, results
 
 NAME = "mjcf_quarter_car"
 MJCF_DIR = paths.ROOT / "mjcf"
@@ -69,7 +73,7 @@ def main() -> None:
         "linearization": {
             "mismatch": mismatch,
             "max_mismatch": {"value": worst, "note": "max over A, B, C, D of max|ΔM|/max|M|, MJCF (central "
-                             f"differences of mj_forward, step {p['linearization_step']}) vs qcar.models.physical_model"},
+                             f"differences of mj_forward, step {p['linearization_step']}) vs qcar.science.models.physical_model"},
             "expected_mismatch": 0.0,
             "A": lin.A, "B": lin.B, "C": lin.C, "D": lin.D,
         },

@@ -1,7 +1,7 @@
 """Which N4SID to use: the `nfoursid` package against the project's own, on a system with known truth.
 
 The truth is the rig's own linear model (parameters fitted to Table 4.1),
-simulated exactly (zero-order hold, qcar.experiment.LinearBackend) under the
+simulated exactly (zero-order hold, qcar.sim.experiment.LinearBackend) under the
 §4.4 two-input sine-sum experiment, noise-free and with the rig's sensor
 noise and quantisation, decimated as the model-comparison stage does.  Both
 implementations get the same records, horizon and order; nfoursid is run on
@@ -28,7 +28,11 @@ import warnings
 import control as ct
 import numpy as np
 
-from qcar import catalog, experiment, ident, models, norms, paths, results, standin
+from qcar.sim import catalog, experiment
+
+from qcar.science import ident, models, norms
+
+from qcar.repro import paths, results, standin
 
 NAME = "n4sid_implementation_choice"
 INPUTS = [models.ROAD, models.FORCE]
@@ -114,7 +118,7 @@ def main() -> None:
                                     "sampled error over the band / peak", "‖G − Ĝ_c‖∞ / ‖G‖∞ (ZOH at 500 Hz assumed)",
                                     "validation fit % (acc. / defl.)"], rows)
           + "\n\nThe sampled error compares each discrete model with the truth's 1 kHz zero-order-hold response "
-          f"over the excited band {p['band_rad_s']} rad/s (qcar.ident.sampled_band_error); the continuous error "
+          f"over the excited band {p['band_rad_s']} rad/s (qcar.science.ident.sampled_band_error); the continuous error "
           "system also carries the mismatch of assuming a hold at the decimated rate. "
           f"Best by the sampled error: {best}. nfoursid's full SVD holds a {mb:.0f} MiB right factor for this "
           f"record alone and grows with the square of its length (the model-comparison stage's 120 s record "
@@ -122,7 +126,7 @@ def main() -> None:
           "memory linear in the record length. nfoursid recovers a 6-state system exactly from white-noise input "
           "(tests/test_ident.py), so the wrapper is right; on the sine sum its pseudo-inverse of the nearly singular "
           "past-data block (smooth, lagged inputs) ruins the state estimate, the pitfall the project's PO-MOESP "
-          "form avoids. The pipeline therefore uses `qcar.ident.n4sid`.\n")
+          "form avoids. The pipeline therefore uses `qcar.science.ident.n4sid`.\n")
     results.write_text(paths.result(NAME, ".md"), md)
     print(md)
 

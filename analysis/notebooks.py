@@ -2,7 +2,7 @@
 
 Each jupytext source ``notebooks/<name>.py`` is run in a fresh kernel (full
 variant, ``QCAR_NOTEBOOK_FAST=0``) from the repository root, normalised so that
-two runs give the same bytes (``qcar.notebooks.normalise``), and written to
+two runs give the same bytes (``qcar.repro.notebooks.normalise``), and written to
 ``notebooks/executed/<name>.ipynb`` and ``<name>.html``.  Wall times are
 printed, not stored.
 
@@ -15,7 +15,7 @@ from __future__ import annotations
 import sys
 import time
 
-from qcar import notebooks, paths
+from qcar.repro import notebooks, paths
 
 
 def main(only: list[str]) -> None:

@@ -1,7 +1,7 @@
 """The replication report: paper/replication.md + results -> paper/replication.html.
 
 Every number in the article is a placeholder resolved from the pipeline's
-outputs by :mod:`qcar.report`; an unresolved one stops the stage with the key
+outputs by :mod:`qcar.repro.report`; an unresolved one stops the stage with the key
 and line named.  The HTML is self-contained (figures embedded) and
 byte-deterministic.  A PDF is made as well when an HTML-to-PDF toolchain is on
 this machine; otherwise a "PDF skipped: ..." line says why.  The PDF is not a
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import time
 
-from qcar import paths, report
+from qcar.repro import paths, report
 
 
 def main() -> None:

@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar import consistency, frf, models, norms, paths, results, standin
+from qcar.science import consistency, frf, models, norms
+
+from qcar.repro import paths, results, standin
 
 NAME = "tab_4_1_phase"
 

@@ -18,7 +18,9 @@ import math
 import control as ct
 import numpy as np
 
-from qcar import models, norms, paths, plant, precision, printed, printed_inputs, results, thesis, verify
+from qcar.science import models, norms, plant, precision, printed, printed_inputs, thesis, verify
+
+from qcar.repro import paths, results
 
 NAME = "tab_5_hinf_norms"
 SEED = 20150429          # the thesis's approval date; any fixed seed would do

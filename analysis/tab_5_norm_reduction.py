@@ -23,7 +23,9 @@ import math
 
 import numpy as np
 
-from qcar import models, norms, paths, plant, precision, printed, printed_inputs, results, thesis
+from qcar.science import models, norms, plant, precision, printed, printed_inputs, thesis
+
+from qcar.repro import paths, results
 
 NAME = "tab_5_norm_reduction"
 KEYS = ("mathematical", "tuned", "n4s4")

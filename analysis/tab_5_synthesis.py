@@ -16,7 +16,7 @@ Appendix C, and the §4.3.2 physical model whose accelerometer sees F/m_s):
 5. for N4S4, the LMI with the Chilali-Gahinet region of §5.2.3 (Re λ < -2,
    |λ| < 150), and the resulting controller on the unfiltered model;
 6. the ranges of γ* (Appendices A, B) and of the region design (N4S4) over
-   the rounding set of the printed plant (qcar.printed), and the readings of
+   the rounding set of the printed plant (qcar.science.printed), and the readings of
    the thesis's §5.2 closed-loop numbers they allow: optimal γ, or the
    printed loop's norm (ranges read from results/tab_5_hinf_norms.json).
 
@@ -47,7 +47,9 @@ from typing import Any, Callable
 
 import numpy as np
 
-from qcar import lmi, models, norms, paths, plant, precision, printed, printed_inputs, results, synthesis, thesis, verify
+from qcar.science import lmi, models, norms, plant, precision, printed, printed_inputs, synthesis, thesis, verify
+
+from qcar.repro import paths, results
 
 NAME = "tab_5_synthesis"
 SEED = 20150429          # the thesis's approval date; any fixed seed would do

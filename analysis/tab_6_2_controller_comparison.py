@@ -6,10 +6,10 @@ weights comfort, rattle space and effort in one H∞ problem:
 
     z = [W_k(s) ẍ_s / a_ref;  (x_s - x_u) / stroke;  u / F_max],   w = [x_r; ε v],   y = x_s - x_u + ε v,
 
-with W_k the ISO 2631-1 comfort weighting (qcar.iso2631), a_ref, the stroke
+with W_k the ISO 2631-1 comfort weighting (qcar.science.iso2631), a_ref, the stroke
 and F_max from params.yaml and the rig.  Controllers: the full-order
 multi-objective design (Riccati, verified), the best static and first-order
-output feedback for the same z (qcar.loworder), and the comfort-only design of
+output feedback for the same z (qcar.science.loworder), and the comfort-only design of
 the real-system stage.  Each runs both road profiles on the MuJoCo rig with
 saturation and stroke stops on; the table gives the ISO 2631-1 weighted RMS
 acceleration, RMS and peak deflection and force, and each controller's H∞
@@ -37,7 +37,11 @@ import math
 import control as ct
 import numpy as np
 
-from qcar import experiment, iso2631, loworder, models, norms, paths, plant, results, roadtest, standin, synthesis
+from qcar.sim import experiment, roadtest
+
+from qcar.science import iso2631, loworder, models, norms, plant, synthesis
+
+from qcar.repro import paths, results, standin
 
 NAME = "tab_6_2_controller_comparison"
 RS_STAGE = "fig_5_22_to_5_27_real_system"

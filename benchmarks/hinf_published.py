@@ -1,7 +1,7 @@
 """γ of the published H∞ problems by the Riccati iteration, the LMI and SLICOT (SB10AD), with times.
 
 Run: ``PYTHONPATH=src python benchmarks/hinf_published.py``.  SLICOT runs in a child process killed
-after 30 s (:func:`qcar.synthesis.slicot_hinfsyn`); it is continuous-time only, so discrete problems
+after 30 s (:func:`qcar.science.synthesis.slicot_hinfsyn`); it is continuous-time only, so discrete problems
 are given to it through their bilinear image (same γ).
 """
 
@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 import warnings
 
-from qcar import hinf_problems, lmi, plant, synthesis
+from qcar.science import hinf_problems, lmi, plant, synthesis
 
 
 def _timed(fn):

@@ -7,9 +7,9 @@ Run from the repository root with the project's environment active:
 On the §4.4 two-input sine sum (the rig's own model, exact simulation,
 decimated to 500 Hz), for growing record lengths: wall time (best of three)
 and peak memory traced by ``tracemalloc`` (numpy reports its buffers to it)
-of ``qcar.ident.n4sid``, of ``nfoursid`` (whose full SVD grows with the
+of ``qcar.science.ident.n4sid``, of ``nfoursid`` (whose full SVD grows with the
 square of the record length; skipped above 8000 samples) and of
-``qcar.ident.oe_refine``.  Also the modal simulator against
+``qcar.science.ident.oe_refine``.  Also the modal simulator against
 ``scipy.signal.dlsim``.  Prints ratios; asserts nothing.
 """
 
@@ -21,7 +21,9 @@ import tracemalloc
 import numpy as np
 from scipy import signal
 
-from qcar import catalog, experiment, ident, models
+from qcar.sim import catalog, experiment
+
+from qcar.science import ident, models
 
 TRUTH = models.QuarterCarParams(m_s=20, m_u=10, k_s=2342, k_t=1.21e5, c=203)
 

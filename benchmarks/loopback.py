@@ -36,7 +36,11 @@ import control as ct
 import numpy as np
 import yaml
 
-from qcar import experiment, models, signals, standin
+from qcar.sim import experiment, signals
+
+from qcar.science import models
+
+from qcar.repro import standin
 from qcar.hardware import backend, config, emulator
 
 FS = 1000.0

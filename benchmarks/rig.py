@@ -26,7 +26,11 @@ import control as ct
 import mujoco
 import numpy as np
 
-from qcar import catalog, experiment, models, results, rig, signals
+from qcar.sim import catalog, experiment, rig, signals
+
+from qcar.science import models
+
+from qcar.repro import results
 
 
 def best(fn, repeats: int = 3) -> float:

@@ -17,9 +17,9 @@
 # This notebook retraces the modelling part of Belgütay (YTU 2015): the element laws and the
 # single-degree-of-freedom formulas of Chapter 2 (damping ratio, natural frequency, transmissibility),
 # then the two-mass model of the laboratory rig derived in §4.2 twice, by Lagrange's equations and by
-# Newton's second law.  Every model used below comes from `qcar.models`; the notebook only *checks*
+# Newton's second law.  Every model used below comes from `qcar.science.models`; the notebook only *checks*
 # the formulas against it.  The numbers the thesis prints come from the transcription
-# `src/qcar/data/thesis.yaml` (via `qcar.thesis`), the reproduced values from `results/*.json`
+# `src/qcar/data/thesis.yaml` (via `qcar.science.thesis`), the reproduced values from `results/*.json`
 # written by the DVC pipeline, and the verdicts from the claims ledger `results/claims.json`.
 
 # %%
@@ -29,7 +29,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from qcar import derivation, frf, models, notebooks, paths, results, thesis
+from qcar.science import derivation, frf, models, thesis
+
+from qcar.repro import notebooks, paths, results
 
 FAST = notebooks.setup()
 formulas = results.read_json(paths.result("eq_2_13_to_4_40_formulas"))["values"]
@@ -50,7 +52,7 @@ print("tuned parameters of §4.3.2:", tuned)
 #
 # $$m\ddot x + c(\dot x - \dot y) + k(x - y) = f .$$
 #
-# `qcar.models.single_dof` is this oscillator with inputs $[y, f]$ and output $x$.
+# `qcar.science.models.single_dof` is this oscillator with inputs $[y, f]$ and output $x$.
 #
 # ### Damping ratio (§2.1.3)
 #
@@ -155,7 +157,7 @@ print("\nAppendix A parameters used (only ratios matter):", nf_a["params_from_ra
 # $M\ddot q + C\dot q + Kq = E_r x_r + E_F F$ with $M = \partial^2 KE/\partial\dot q^2$,
 # $C = \partial^2 DE/\partial\dot q^2$, $K = \partial^2 PE/\partial q^2$.  Without sympy we take these
 # Hessians by central differences of the scalar energy functions; for a quadratic form a second
-# difference is exact, so the result is exact to round-off.  The energies, as coded in `qcar.derivation`:
+# difference is exact, so the result is exact to round-off.  The energies, as coded in `qcar.science.derivation`:
 
 # %%
 for f in (derivation.kinetic_energy, derivation.potential_energy, derivation.dissipation_energy,

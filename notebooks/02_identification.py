@@ -32,7 +32,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from qcar import catalog, experiment, fit, frf, ident, models, notebooks, paths, results, signals, standin, thesis, transient
+from qcar.sim import catalog, experiment, fit, signals
+
+from qcar.science import frf, ident, models, thesis, transient
+
+from qcar.repro import notebooks, paths, results, standin
 
 FAST = notebooks.setup()
 tuned = models.QuarterCarParams.tuned()
@@ -49,7 +53,7 @@ print("fitted to Table 4.1 (pipeline):", fitted)
 #
 # $$\zeta = \frac{\sigma}{\sqrt{\sigma^2 + \omega_d^2}}, \qquad \omega_n = \sqrt{\sigma^2 + \omega_d^2}$$
 #
-# (`qcar.transient.step_metrics`, which also gives the overshoot reading
+# (`qcar.science.transient.step_metrics`, which also gives the overshoot reading
 # $\zeta = -\ln OS/\sqrt{\pi^2 + \ln^2 OS}$).  The thesis reads "between 0 and 1, much closer to 1".
 # Here the step of the pipeline's settings on the linear model, noise-free:
 
@@ -121,7 +125,7 @@ plt.show()
 # not describe it (the sine-test stages quantify this).
 # Its 9 s ratios also lie far above its own steady-state curve: a run from rest excites the lightly
 # damped resonance, and that free oscillation dominates the 2-norm.  With light damping the thesis's
-# ratio is not the transmissibility; for the better-damped fitted parameters the two nearly agree.  The grey-box fit of the pipeline (`qcar.fit.fit_sine_test`: least squares
+# ratio is not the transmissibility; for the better-damped fitted parameters the two nearly agree.  The grey-box fit of the pipeline (`qcar.sim.fit.fit_sine_test`: least squares
 # on log ratios, masses fixed because a transmissibility is unchanged when all masses, stiffnesses and
 # dampings scale together) gives:
 
@@ -148,7 +152,7 @@ print("MuJoCo rig re-run of the sine test: fitted", round(rig_fit["fitted"]["rms
 # With a sum of sines on both motors (§4.4, Fig. 4.11) the frequency response can be read without a
 # model: the empirical transfer-function estimate $\hat G(\omega_k) = Y(\omega_k)/U(\omega_k)$ at the DFT
 # bins (MATLAB `etfe`), a Welch estimate $\hat G = S_{uy}/S_{uu}$ (`spa`), or least-squares phasors at the
-# known tone frequencies (`qcar.ident.tone_frf`).  A short record on the linear fitted model, sensors
+# known tone frequencies (`qcar.science.ident.tone_frf`).  A short record on the linear fitted model, sensors
 # on, road → deflection:
 
 # %%
@@ -201,7 +205,7 @@ for out in (models.ACCELERATION, models.DEFLECTION):
 # the future inputs by an LQ factorisation, and reads the extended observability matrix
 # $\Gamma_i = [C;\ CA;\ \dots;\ CA^{i-1}]$ off the SVD of what the past explains of the future; $A$ follows
 # from its shift invariance, $\Gamma_{i-1}A = \underline{\Gamma_i}$, and $B$, $D$, $x_0$ from linear least
-# squares in the output error (`qcar.ident.n4sid`).  On the record above (both inputs, both outputs,
+# squares in the output error (`qcar.science.ident.n4sid`).  On the record above (both inputs, both outputs,
 # decimated):
 
 # %%
@@ -225,7 +229,7 @@ print("model poles     :", np.round(np.sort_complex(np.linalg.eigvals(G.A)), 3))
 # $$\hat\theta = \arg\min_\theta \sum_k \lVert y_k - \hat y_k(\theta) \rVert^2,
 #   \qquad \hat y(\theta) \text{ simulated from } (A, B, C, D, x_0) = \theta,$$
 #
-# started from the subspace model (`qcar.ident.oe_refine`, Levenberg–Marquardt over all matrix entries;
+# started from the subspace model (`qcar.science.ident.oe_refine`, Levenberg–Marquardt over all matrix entries;
 # the result is re-checked by an independent simulation before it is returned).
 
 # %%

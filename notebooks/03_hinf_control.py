@@ -30,7 +30,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from qcar import lmi, models, norms, notebooks, paths, plant, results, synthesis, thesis
+from qcar.science import lmi, models, norms, plant, synthesis, thesis
+
+from qcar.repro import notebooks, paths, results
 
 FAST = notebooks.setup()
 hn = results.read_json(paths.result("tab_5_hinf_norms"))["values"]
@@ -40,7 +42,7 @@ syn = results.read_json(paths.result("tab_5_synthesis"))["values"]
 # ## 5.1 The H∞ norm
 #
 # For a stable system $G$, $\lVert G\rVert_\infty = \sup_\omega \bar\sigma\big(G(j\omega)\big)$, the worst-case
-# gain over all frequencies (and the induced $L_2$ gain).  `qcar.norms.hinf_norm` computes it by the
+# gain over all frequencies (and the induced $L_2$ gain).  `qcar.science.norms.hinf_norm` computes it by the
 # Hamiltonian bisection of Boyd–Balakrishnan–Bruinsma–Steinbuch ($\gamma > \lVert G\rVert_\infty$ iff the
 # Hamiltonian $H_\gamma$ has no imaginary eigenvalue) and checks it against a dense frequency grid.  It
 # refuses an unstable system: the peak of $|G(j\omega)|$ (the $L_\infty$ norm, what `norm(sys, inf)`
@@ -103,11 +105,11 @@ display(Markdown(results.markdown_table(
 # The appendices print each entry to about four significant digits, so a printed matrix stands for
 # every matrix that prints the same: `-996.8` for anything in $[-996.85, -996.75]$, a `%.4g` entry
 # `1` for $[0.99995, 1.0005)$.  A verdict about the printed loop must hold for all of them.  Draw
-# plant–controller pairs uniformly from the set the digits allow (`qcar.printed.rounding_set`) and
+# plant–controller pairs uniformly from the set the digits allow (`qcar.science.printed.rounding_set`) and
 # count the stable loops:
 
 # %%
-from qcar import precision, printed
+from qcar.science import precision, printed
 
 rows = []
 for key, d in models.DESIGNS.items():
@@ -145,9 +147,9 @@ display(Markdown(results.markdown_table(
 #   Y_\infty:\ \begin{bmatrix} A^\top & \gamma^{-2}C_1^\top C_1 - C_2^\top C_2\\ -B_1B_1^\top & -A\end{bmatrix}$$
 #
 # have stabilising solutions $X_\infty, Y_\infty \succeq 0$ with $\rho(X_\infty Y_\infty) < \gamma^2$ (written here
-# for the normalised case); bisection on $\gamma$ gives the optimum (`qcar.synthesis.hinf_riccati`, which
+# for the normalised case); bisection on $\gamma$ gives the optimum (`qcar.science.synthesis.hinf_riccati`, which
 # verifies every accepted controller independently).  The LMI formulation (Gahinet–Apkarian,
-# Scherer–Gahinet–Chilali; `qcar.lmi.hinf_lmi`) needs no rank conditions and also admits pole-region
+# Scherer–Gahinet–Chilali; `qcar.science.lmi.hinf_lmi`) needs no rank conditions and also admits pole-region
 # constraints, which the N4S4 design of §5.2.3 asks for.
 #
 # To make the problem regular we add small weights: $z_\varepsilon = [z;\ \varepsilon u]$ and

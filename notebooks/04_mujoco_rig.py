@@ -18,8 +18,8 @@
 # springs in each stage, a lower linear motor that makes the road and an upper one between the
 # masses, an accelerometer on the body — is rebuilt as a MuJoCo model.  It stands in for the real
 # rig wherever the thesis ran an experiment.  The MJCF text is *generated* from the same parameters
-# as the state-space model (`qcar.rig.mjcf`), so the two cannot drift apart; this notebook shows the
-# model, its named accessors, checks its linearisation against `qcar.models.physical_model`, and runs
+# as the state-space model (`qcar.sim.rig.mjcf`), so the two cannot drift apart; this notebook shows the
+# model, its named accessors, checks its linearisation against `qcar.science.models.physical_model`, and runs
 # it for a few seconds next to the exact discretisation of the linear model.
 
 # %%
@@ -28,7 +28,11 @@ import mujoco
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from qcar import catalog, experiment, models, notebooks, paths, results, rig
+from qcar.sim import catalog, experiment, rig
+
+from qcar.science import models
+
+from qcar.repro import notebooks, paths, results
 
 FAST = notebooks.setup()
 cfg = rig.RigConfig.from_params(results.params("rig"))
@@ -37,7 +41,7 @@ print("rig configuration:", cfg.describe())
 # %% [markdown]
 # ## The MJCF
 #
-# Modelling choices (from `qcar.rig`): each mass is a child of the world on a vertical slide joint
+# Modelling choices (from `qcar.sim.rig`): each mass is a child of the world on a vertical slide joint
 # whose coordinate is the deviation from static equilibrium; each stage's three springs are spatial
 # tendons of stiffness $k/3$ whose rest lengths carry the static preload, so gravity is on and
 # `qpos = 0` is the equilibrium; the road plate is a mocap body (its position *is* $x_r$); rod friction
@@ -59,7 +63,7 @@ if fig_rig.exists():
 # %% [markdown]
 # ## Named accessors
 #
-# `qcar.rig.Rig` wraps `MjModel`/`MjData` with names instead of indices.  Setting the road to 1 cm
+# `qcar.sim.rig.Rig` wraps `MjModel`/`MjData` with names instead of indices.  Setting the road to 1 cm
 # and evaluating the accelerations once shows the spring law at work: at rest the body does not
 # accelerate yet, the unsprung mass accelerates at $k_t x_r / m_u$.
 
@@ -81,7 +85,7 @@ print(f"body acceleration {r.body_acceleration():.6g} m/s² (expected 0), unspru
 # %% [markdown]
 # ## Linearisation against the state-space model
 #
-# About the equilibrium the MuJoCo model is linear.  `qcar.rig.linearize` perturbs each state and
+# About the equilibrium the MuJoCo model is linear.  `qcar.sim.rig.linearize` perturbs each state and
 # input by $\pm h$ and runs `mj_forward`, giving $\dot x = Ax + Bu$, $y = Cx + Du$ by central differences
 # (exact for a linear model up to round-off $\approx 10^{-16}|f|/h$), read off the same sensors as the
 # experiments (accelerometer minus $g$, the deflection encoder).  It should equal eq. 4.24 with the
@@ -97,7 +101,7 @@ print("A from MuJoCo:\n", np.round(np.asarray(lin.A), 9))
 # %% [markdown]
 # ## A short run: MuJoCo against the exact discretisation
 #
-# One experiment definition (`qcar.experiment.Experiment`: a random sum of sines on the road and on the
+# One experiment definition (`qcar.sim.experiment.Experiment`: a random sum of sines on the road and on the
 # motor, at the pipeline's check settings) runs unchanged on both backends: the linear model
 # discretised exactly with a zero-order hold, and the MuJoCo rig (RK4, one step per sample).  With a
 # zero-order-hold input RK4 is exact to $O(h^5)$ per step, so the two agree to near round-off.

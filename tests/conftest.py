@@ -9,7 +9,7 @@ from typing import Callable
 import numpy as np
 import pytest
 
-from qcar import paths
+from qcar.repro import paths
 
 
 @pytest.fixture

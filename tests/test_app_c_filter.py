@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from qcar import paths, results
+from qcar.repro import paths, results
 
 pytestmark = pytest.mark.skipif(not paths.result("app_c_filter").exists(), reason="stage not run")
 
@@ -54,7 +54,7 @@ def test_band_edge_ranges_are_the_corners_of_the_pole_entries_intervals(v):
     # The band-pass part's edges (-a1 ± sqrt(a1² + 4 a0))/2 with a1 = -A[4,4], a0 = -A[4,5] A[5,4]: the
     # lower edge falls with a1 and rises with a0, the upper rises with both, so over the printed
     # digits' box their extremes sit at corners computed here from the entries' own intervals.
-    from qcar import precision, thesis
+    from qcar.science import precision, thesis
     A = thesis.printed("appendix_c.n4s4_filtered.A")
     fmt = thesis.printed_format("appendix_c.n4s4_filtered.A")
     a44, a45, a54 = (precision.interval(A[i][j], fmt) for i, j in ((4, 4), (4, 5), (5, 4)))

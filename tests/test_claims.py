@@ -7,7 +7,7 @@ import textwrap
 import pytest
 import yaml
 
-from qcar import claims, paths, results
+from qcar.repro import claims, paths, results
 
 
 def test_verdict_rules():

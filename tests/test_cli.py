@@ -8,7 +8,11 @@ import sys
 import numpy as np
 import pytest
 
-from qcar import cli, models, recording
+from qcar import cli
+
+from qcar.science import models
+
+from qcar.sim import recording
 
 
 def test_run_step_on_the_linear_backend_writes_a_complete_recording(tmp_path, capsys):

@@ -5,7 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar import catalog, datasource, experiment, models, recording
+from qcar.sim import catalog, experiment, recording
+
+from qcar.repro import datasource
+
+from qcar.science import models
 
 
 def _write(folder, backend_name: str, status: str = "complete", seed: int = 0, lose: int | None = None,

@@ -1,11 +1,11 @@
-"""qcar.derivation: the numerical Lagrange and Newton derivations, and Chapter 2's formulas."""
+"""qcar.science.derivation: the numerical Lagrange and Newton derivations, and Chapter 2's formulas."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from qcar import derivation, models
+from qcar.science import derivation, models
 
 PARAMS = [models.QuarterCarParams(m_s=23, m_u=7, k_s=1900, k_t=6100, c=37),
           models.QuarterCarParams.tuned(),

@@ -7,8 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from qcar import paths, results, thesis
-from qcar import printed_formulas as pf
+from qcar.repro import paths, results
+
+from qcar.science import thesis
+from qcar.science import printed_formulas as pf
 
 
 @pytest.mark.parametrize("c,X,w", [(20.0, 0.01, math.sqrt(5.0)), (37.0, 0.2, 13.0), (1.5, 3.0, 0.4)])

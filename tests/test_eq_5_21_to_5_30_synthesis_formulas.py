@@ -1,9 +1,9 @@
 """§5.1.2's γ-test (eq. 5.21-5.25), central controller (eq. 5.26-5.30) and bisection, against references.
 
-The references are independent of :mod:`qcar.printed_formulas`: the scalar H∞
+The references are independent of :mod:`qcar.science.printed_formulas`: the scalar H∞
 problem's Riccati equations solved in closed form, the project's own verified
-synthesis (:mod:`qcar.synthesis`), the closed-form norm of a second-order
-system and :mod:`qcar.norms`.
+synthesis (:mod:`qcar.science.synthesis`), the closed-form norm of a second-order
+system and :mod:`qcar.science.norms`.
 """
 
 from __future__ import annotations
@@ -15,8 +15,10 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from qcar import models, norms, paths, plant, results, synthesis
-from qcar import printed_formulas as pf
+from qcar.science import models, norms, plant, synthesis
+
+from qcar.repro import paths, results
+from qcar.science import printed_formulas as pf
 
 A_SCALAR, B_SCALAR = 1.0, 2.0      # unstable plant, disturbance weight != control weight so a swap shows
 

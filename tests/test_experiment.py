@@ -9,8 +9,12 @@ import numpy as np
 import pytest
 from scipy.signal import cont2discrete, dlsim
 
-from qcar import catalog, experiment, models, recording, results, rig, signals
-from qcar.experiment import DiscreteController, Experiment, ExperimentError, Limits
+from qcar.sim import catalog, experiment, recording, rig, signals
+
+from qcar.science import models
+
+from qcar.repro import results
+from qcar.sim.experiment import DiscreteController, Experiment, ExperimentError, Limits
 
 
 @pytest.fixture(scope="module")

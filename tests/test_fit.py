@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar import fit, frf, models, transient
+from qcar.sim import fit
+
+from qcar.science import frf, models, transient
 
 
 def test_closed_form_transmissibility_equals_the_state_space_response():

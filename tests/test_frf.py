@@ -1,11 +1,11 @@
-"""qcar.frf.peak against closed-form peaks."""
+"""qcar.science.frf.peak against closed-form peaks."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from qcar import frf, models, norms
+from qcar.science import frf, models, norms
 
 
 def sdof(wn: float, zeta: float):

@@ -11,7 +11,13 @@ import numpy as np
 import pytest
 import yaml
 
-from qcar import cli, models, recording, standin
+from qcar import cli
+
+from qcar.science import models
+
+from qcar.sim import recording
+
+from qcar.repro import standin
 from qcar.hardware import config, emulator
 
 

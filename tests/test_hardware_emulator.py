@@ -17,7 +17,11 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import catalog, experiment, models, recording, signals, standin
+from qcar.sim import catalog, experiment, recording, signals
+
+from qcar.science import models
+
+from qcar.repro import standin
 from qcar.hardware import backend as hb, config, emulator, faults, protocol as P, safety
 
 FS = 1000.0

@@ -1,6 +1,6 @@
-"""General H∞ synthesis against published problems (qcar.hinf_problems), each controller verified.
+"""General H∞ synthesis against published problems (qcar.science.hinf_problems), each controller verified.
 
-Independent references: the published values (sources in qcar.hinf_problems), SLICOT's SB10AD through
+Independent references: the published values (sources in qcar.science.hinf_problems), SLICOT's SB10AD through
 python-control (a third implementation), the two norm methods, and an extended-precision evaluation of
 the frequency response written here (Gaussian elimination in np.longdouble).
 """
@@ -14,8 +14,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import hinf_problems as hp
-from qcar import lmi, models, norms, plant, synthesis, verify
+from qcar.science import hinf_problems as hp
+from qcar.science import lmi, models, norms, plant, synthesis, verify
 
 warnings.filterwarnings("ignore", category=FutureWarning)
 

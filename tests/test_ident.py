@@ -6,7 +6,9 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import catalog, experiment, ident, models
+from qcar.sim import catalog, experiment
+
+from qcar.science import ident, models
 
 
 PARAMS = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)
@@ -32,7 +34,7 @@ def test_noise_free_two_input_two_output_quarter_car_is_recovered():
     m = ident.n4sid(u, y, order=4, horizon=15, dt=0.002, n_tones=40)
     assert _pole_error(m) < 0.005
     # frequency response road -> acceleration where the road excites it well
-    from qcar import frf
+    from qcar.science import frf
     G = models.physical_model(PARAMS)
     w = np.array([10.0, 30.0, 110.0])
     exact = np.abs(frf.response(G, w, models.ACCELERATION, models.ROAD))
@@ -66,7 +68,7 @@ def test_initial_state_and_figures_of_merit():
 
 
 def test_nonparametric_estimates_match_the_model_where_excited():
-    from qcar import signals as sg
+    from qcar.sim import signals as sg
     fs = 500.0
     t = sg.time_vector(200.0, fs)
     x, info = sg.sine_sum(t, seed=5, n_sines=30, band_rad_s=(2.0, 150.0))
@@ -110,7 +112,7 @@ def test_output_error_refinement_recovers_what_noise_costs_the_subspace_step():
     assert _pole_error(m) > 0.03          # the subspace estimate is visibly off at this noise
     assert _pole_error(r) < 2e-3
     assert r.info["cost_refined"] < 0.5 * r.info["cost_start"]
-    from qcar import frf
+    from qcar.science import frf
     G = models.physical_model(PARAMS)
     w = np.array([10.0, 30.0, 110.0])
     names = ([models.ROAD, models.FORCE], [models.ACCELERATION, models.DEFLECTION])

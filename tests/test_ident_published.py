@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from qcar import ident, order
+from qcar.science import ident, order
 
 DATA = Path(__file__).parent / "data" / "ident"
 

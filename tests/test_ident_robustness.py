@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy import linalg
 
-from qcar import ident, order
+from qcar.science import ident, order
 
 matplotlib.use("Agg")
 DATA = Path(__file__).parent / "data" / "ident"

@@ -6,7 +6,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import iso2631, loworder, norms, plant
+from qcar.science import iso2631, loworder, norms, plant
 
 # ISO 2631-1:1997, Table 3, W_k weighting factors (× 1000) at the one-third-octave centres.
 TABLE_3 = {1.0: 482, 2.0: 531, 4.0: 967, 5.0: 1039, 6.3: 1054, 8.0: 1036, 10.0: 988, 31.5: 405, 63.0: 186}

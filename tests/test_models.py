@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar import consistency, frf, models, thesis
+from qcar.science import consistency, frf, models, thesis
 
 
 @pytest.fixture

@@ -8,7 +8,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import models, norms, plant
+from qcar.science import models, norms, plant
 
 
 def second_order(zeta: float, wn: float) -> ct.TransferFunction:

@@ -7,8 +7,8 @@ import warnings
 import numpy as np
 import pytest
 
-from qcar import hinf_problems as hp
-from qcar import norms, plant, synthesis
+from qcar.science import hinf_problems as hp
+from qcar.science import norms, plant, synthesis
 
 warnings.filterwarnings("ignore", category=FutureWarning)
 

@@ -9,12 +9,12 @@ import nbformat
 import pytest
 import yaml
 
-from qcar import notebooks, paths
+from qcar.repro import notebooks, paths
 
 SOURCES = notebooks.sources()
 NAMES = [s.stem for s in SOURCES]
 
-# Calls that build an LTI system; in a notebook they would be a model defined outside qcar.models.
+# Calls that build an LTI system; in a notebook they would be a model defined outside qcar.science.models.
 SYSTEM_BUILDERS = {"ss", "tf", "StateSpace", "TransferFunction", "zpk", "lti", "ss2tf", "tf2ss"}
 # Calls whose numeric literal arguments would be a parameter set typed into the notebook.
 PARAMETER_BUILDERS = {"QuarterCarParams", "single_dof", "RigConfig"}

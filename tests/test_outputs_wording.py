@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from qcar import paths
+from qcar.repro import paths
 
 # "issue 4", "issues 3-5", "issue #6", "issue#6"; "(#4)"; "ticket 12", "work item 3", "PR #7";
 # "a later issue", "planned in issue ..."

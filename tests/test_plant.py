@@ -6,7 +6,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import models, norms, plant
+from qcar.science import models, norms, plant
 
 
 def _random_plant(rng, n=4, nw=2, nu=1, nz=2, ny=1, d22=True):

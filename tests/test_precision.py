@@ -14,8 +14,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import precision, printed, thesis
-from qcar.precision import interval, verdict_from_sets
+from qcar.science import precision, printed, thesis
+from qcar.science.precision import interval, verdict_from_sets
 
 APPENDIX_BLOCKS = [p for parts in printed.BLOCKS.values() for paths in parts.values() for p in paths]
 
@@ -147,7 +147,7 @@ def test_tied_entries_of_the_filtered_n4s4_plant_follow_the_model():
 
 
 def test_fast_peak_agrees_with_the_checked_norm_on_the_printed_loops():
-    from qcar import verify
+    from qcar.science import verify
     for key in printed.BLOCKS:
         rs = printed.rounding_set(key, ())
         M = printed.members(key, rs.at(np.zeros(0)))

@@ -13,7 +13,7 @@ import itertools
 import numpy as np
 import pytest
 
-from qcar import models, precision, printed, printed_inputs as pi, synthesis, thesis
+from qcar.science import models, precision, printed, printed_inputs as pi, synthesis, thesis
 
 
 
@@ -39,7 +39,7 @@ def test_table_4_1_argmax_is_decided_at_3_rad_s(sine):
 
 
 def test_xs_ratio_matches_the_state_space_response(sine):
-    from qcar import frf
+    from qcar.science import frf
     w = np.linspace(0.5, 90.0, 301)
     G = models.appendix_b()
     ref = np.abs(frf.response(models.body_displacement(G), w, models.BODY_DISPLACEMENT, models.ROAD))

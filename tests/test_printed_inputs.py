@@ -12,7 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from qcar import claims, fit, models, paths, precision, printed_inputs as pi, thesis
+from qcar.repro import claims, paths
+
+from qcar.sim import fit
+
+from qcar.science import models, precision, printed_inputs as pi, thesis
 
 
 

@@ -1,4 +1,4 @@
-"""Controller realisability figures against closed forms (qcar.realisability)."""
+"""Controller realisability figures against closed forms (qcar.science.realisability)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy import linalg
 
-from qcar import realisability
+from qcar.science import realisability
 
 FS = 1000.0
 

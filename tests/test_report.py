@@ -8,7 +8,7 @@ from html.parser import HTMLParser
 import pytest
 import yaml
 
-from qcar import paths, report, results
+from qcar.repro import paths, report, results
 
 TEMPLATE_TEXT = report.TEMPLATE.read_text(encoding="utf-8")
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from qcar import results
+from qcar.repro import results
 
 
 def test_json_is_deterministic_and_rounded(tmp_path):

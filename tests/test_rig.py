@@ -8,7 +8,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from qcar import experiment, models, paths, results, rig
+from qcar.sim import experiment, rig
+
+from qcar.science import models
+
+from qcar.repro import paths, results
 
 MJCF_DIR = paths.ROOT / "mjcf"
 MODEL_FILES = sorted(MJCF_DIR.glob("*.xml"))
@@ -163,7 +167,7 @@ def test_params_section_missing_field_is_named():
 
 
 def test_time_domain_matches_exact_discretisation_within_the_rk4_bound(cfg):
-    from qcar import catalog
+    from qcar.sim import catalog
     exp = catalog.sine_sum(duration_s=3.0, sample_rate_Hz=1000.0, seed=11, n_sines=8, band_rad_s=(1.0, 80.0),
                            road_peak_m=0.01, force_peak_N=30.0)
     a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
@@ -177,7 +181,7 @@ def test_time_domain_matches_exact_discretisation_within_the_rk4_bound(cfg):
 
 def test_euler_integrator_is_measurably_worse_than_the_bound(cfg):
     # The bound is tight enough to tell integrators apart (so the test above can fail).
-    from qcar import catalog
+    from qcar.sim import catalog
     exp = catalog.sine_sum(duration_s=3.0, sample_rate_Hz=1000.0, seed=11, n_sines=8, band_rad_s=(1.0, 80.0),
                            road_peak_m=0.01, force_peak_N=30.0)
     euler = rig.RigConfig(params=cfg.params, integrator="Euler")

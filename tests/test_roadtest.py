@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar import models, roadtest, signals
+from qcar.science import models
+
+from qcar.sim import roadtest, signals
 
 
 def test_diverging_published_loop_is_stopped_with_its_samples_kept():
@@ -13,7 +15,7 @@ def test_diverging_published_loop_is_stopped_with_its_samples_kept():
     # MuJoCo rig the controller state runs off to infinity, and the run stops there.
     model = models.appendix_a()
     params = roadtest.rig_params_of(model)
-    from qcar import results
+    from qcar.repro import results
     mj = roadtest.mujoco_backend(params, results.params("rig"))
     t = signals.time_vector(20.0, 1000.0)
     road = signals.road_profile(t, seed=1, n_sines=20, band_rad_s=(1.0, 100.0), peak_m=0.045)[0]
@@ -84,7 +86,7 @@ def _sampled_peak(M, road: np.ndarray, fs: float) -> float:
 def test_members_drawn_as_stable_are_stable_and_their_force_matches_direct_simulations(key):
     import scipy.linalg
     import scipy.signal
-    from qcar import results
+    from qcar.repro import results
     kept, draws = roadtest.stable_members(key, 1, seed=11)
     assert draws >= 1
     _, M = kept[0]
@@ -105,7 +107,7 @@ def test_members_drawn_as_stable_are_stable_and_their_force_matches_direct_simul
 
 
 def test_rounding_set_forces_count_unstable_members_as_exceeding():
-    from qcar import results
+    from qcar.repro import results
     sec = dict(results.params("fig_5_3_road_profiles"), duration_s=2.0)
     rr = roadtest.rounding_set_forces("tuned", sec, 137.0, n_stable=2, seed=5)
     assert rr["n_stable"] == 2 and rr["n_draws"] > 2            # Appendix B: about a fifth of the set is stable

@@ -1,4 +1,4 @@
-"""The §5.1.2 assumption list (qcar.synthesis.section_5_1_2_assumptions) on plants whose answers are known."""
+"""The §5.1.2 assumption list (qcar.science.synthesis.section_5_1_2_assumptions) on plants whose answers are known."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from qcar import models, plant, synthesis
+from qcar.science import models, plant, synthesis
 
 
 def _plant(A, B1, B2, C1, C2, D11=0.0, D12=1.0, D21=1.0, D22=0.0) -> ct.StateSpace:

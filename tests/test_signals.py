@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar import catalog, signals, thesis
+from qcar.sim import catalog, signals
+
+from qcar.science import thesis
 
 
 def test_sine_sum_is_deterministic_per_seed_and_inside_its_band():
@@ -81,14 +83,15 @@ def test_road_profiles_are_twenty_sines_at_the_requested_peak():
 
 
 def test_steady_state_sine_analysis_equals_the_analytic_gain_and_phase():
-    from qcar import experiment, fit, models
+    from qcar.sim import experiment, fit
+    from qcar.science import models
     p = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)
     runs = catalog.sine_test(amplitude_m=0.005, sample_rate_Hz=1000.0, seed=2, frequencies_rad_s=[8.0, 40.0])
     recs = experiment.run_many(runs, experiment.LinearBackend.from_params(p, force_limit_N=np.inf))
     tab = catalog.steady_state_table(recs)
     w = np.array(tab["frequency_rad_s"])
     np.testing.assert_allclose(tab["gain_mean"], fit.transmissibility(p, w), rtol=2e-3)
-    from qcar import frf
+    from qcar.science import frf
     G = models.body_displacement(models.physical_model(p))
     phase = np.degrees(np.angle(frf.response(G, w, models.BODY_DISPLACEMENT, models.ROAD)))
     # the zero-order hold adds a half-sample delay, ωT/2

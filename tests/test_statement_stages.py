@@ -12,7 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from qcar import catalog, derivation, fit, models, paths, results, standin
+from qcar.sim import catalog, fit
+
+from qcar.science import derivation, models
+
+from qcar.repro import paths, results, standin
 
 
 

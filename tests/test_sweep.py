@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar import experiment, models, norms, plant, rig, sweep, verify
+from qcar.sim import experiment, rig, sweep
+
+from qcar.science import models, norms, plant, verify
 
 
 PARAMS = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)

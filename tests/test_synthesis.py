@@ -9,7 +9,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar import lmi, models, norms, plant, synthesis, verify
+from qcar.science import lmi, models, norms, plant, synthesis, verify
 
 
 def _random_plant(rng: np.random.Generator, n: int = 3) -> ct.StateSpace:
@@ -134,14 +134,14 @@ def test_scaling_leaves_the_problem_unchanged():
 # ---- γ* over the printed plant's rounding set (the tab_5_synthesis stage's results)
 
 def _stage_values() -> dict:
-    from qcar import paths, results
+    from qcar.repro import paths, results
     if not paths.result("tab_5_synthesis").exists():
         pytest.skip("stage tab_5_synthesis not run")
     return results.read_json(paths.result("tab_5_synthesis"))["values"]
 
 
 def _box_member(key: str, u: list[float]) -> tuple[dict, ct.StateSpace]:
-    from qcar import printed
+    from qcar.science import printed
     m = printed.rounding_set(key, ("plant",)).at(np.asarray(u, dtype=float))
     return m, printed.members(key, m).design_plant
 

@@ -12,7 +12,9 @@ import re
 import numpy as np
 import pytest
 
-from qcar import paths, thesis
+from qcar.repro import paths
+
+from qcar.science import thesis
 
 NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e[+-]?\d+)?")
 

@@ -15,7 +15,7 @@ The experiment's settings default to its ``params.yaml`` section (see
 (unknown keys are refused).  ``--parameters`` picks the rig's physical
 parameters: ``tuned`` (§4.3.2) or ``fitted`` (the Table 4.1 fit of the
 ``fig_4_6_sine_test_rig`` stage).  Every run is written as a recording
-(:mod:`qcar.recording`) under ``--out``, which must not exist yet.
+(:mod:`qcar.sim.recording`) under ``--out``, which must not exist yet.
 
 ``--backend hardware`` runs on a rig through :mod:`qcar.hardware` (the rig
 configuration ``--rig-config`` gives its address, sample rate and safety
@@ -39,7 +39,11 @@ from typing import Any, Sequence
 
 import yaml
 
-from . import catalog, experiment, models, paths, recording, results, rig, standin
+from qcar.sim import catalog, experiment, recording, rig
+
+from qcar.science import models
+
+from qcar.repro import paths, results, standin
 
 DEFAULTS = {
     "sine_test": "fig_4_6_sine_test_rig",
@@ -165,7 +169,7 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
 
 def _hardware_experiments(name: str, settings: dict[str, Any], controller_file: Path | None,
                           hw_cfg: Any) -> list[experiment.Experiment]:
-    from .hardware import controllers
+    from qcar.hardware import controllers
 
     exps = build_experiments(name, settings)
     if controller_file is None:
@@ -192,7 +196,7 @@ def _live(bar: Any) -> Any:
 def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: Path, dry_run_only: bool,
                  controller_file: Path | None = None, progress: bool = True) -> list[recording.Recording]:
     """``run <experiment> --backend hardware``: checks and dry runs first, then each experiment on the rig."""
-    from .hardware import backend as hw_backend, config as hw_config, safety, transport
+    from qcar.hardware import backend as hw_backend, config as hw_config, safety, transport
 
     hw_cfg = hw_config.load(rig_config)
     settings = _settings(name, config)
@@ -233,7 +237,7 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
 def emulate(rig_config: Path, speed: float | None, faults: Path | None, port: int | None, sessions: int | None,
             log: Path | None) -> int:
     """``emulate``: serve the rig protocol with the MuJoCo rig until Ctrl-C (or ``sessions`` sessions)."""
-    from .hardware import config as hw_config, emulator, faults as hw_faults, transport
+    from qcar.hardware import config as hw_config, emulator, faults as hw_faults, transport
 
     cfg = hw_config.load(rig_config)
     e = cfg.emulator
@@ -294,7 +298,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("backends:", ", ".join(BACKENDS))
         print("road_test controllers:", ", ".join(CONTROLLERS))
         return 0
-    from .hardware import backend as hw_backend, config as hw_config, controllers, faults, safety, transport
+    from qcar.hardware import backend as hw_backend, config as hw_config, controllers, faults, safety, transport
 
     bad_input = (CliError, experiment.ExperimentError, rig.RigConfigError, recording.RecordingError,
                  hw_config.RigFileError, controllers.ControllerFileError, safety.SafetyConfigError,

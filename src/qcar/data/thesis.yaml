@@ -6,7 +6,7 @@
 #
 # Rules: each number appears here once, exactly as printed (same digits, same
 # signs, including a printed "-0"), with the place it comes from.  Code reads it
-# through `qcar.thesis`; the claims ledger refers to it by key path
+# through `qcar.science.thesis`; the claims ledger refers to it by key path
 # (`thesis_ref`).  Nothing is corrected here: inconsistencies are findings and
 # are computed by the analysis stages.  Units are the thesis's (SI) unless a
 # field says otherwise.

@@ -1,4 +1,4 @@
-"""Run the experiments of :mod:`qcar.catalog` on a real rig, safely, and on its loopback emulator.
+"""Run the experiments of :mod:`qcar.sim.catalog` on a real rig, safely, and on its loopback emulator.
 
 Modules, one concept each:
 

@@ -12,9 +12,9 @@ Timing and equality with the direct MuJoCo run
 command k).  ``step()`` sends command k and returns sample k as the target
 took it right after command k took effect (MEASUREMENT k+1's ``prev`` group;
 ``prev2`` of k+2 if k+1 was lost).  That is the convention of
-:mod:`qcar.experiment` (positions at t_k, the accelerometer's direct term of
+:mod:`qcar.sim.experiment` (positions at t_k, the accelerometer's direct term of
 command k), so against the emulator without faults every recorded sample is
-bit-identical to :class:`qcar.experiment.MujocoBackend` given the same
+bit-identical to :class:`qcar.sim.experiment.MujocoBackend` given the same
 commands (float64 travels unchanged).
 
 Robustness
@@ -41,12 +41,14 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .. import experiment, models, recording
-from . import controllers, protocol as P
-from .config import RigAdapterConfig
-from .realtime import loop_settings
-from .safety import EmergencyStop, EmergencyStopped, Guard, SafetyStop, dry_run, ramp_out
-from .transport import Transport, UdpTransport
+from qcar.sim import experiment, recording
+
+from qcar.science import models
+from qcar.hardware import controllers, protocol as P
+from qcar.hardware.config import RigAdapterConfig
+from qcar.hardware.realtime import loop_settings
+from qcar.hardware.safety import EmergencyStop, EmergencyStopped, Guard, SafetyStop, dry_run, ramp_out
+from qcar.hardware.transport import Transport, UdpTransport
 
 SIGNALS = (models.ROAD, models.DEFLECTION, models.ACCELERATION, models.FORCE, models.BODY_DISPLACEMENT,
            models.UNSPRUNG_DISPLACEMENT)   # protocol.SAMPLE_FIELDS order

@@ -28,8 +28,8 @@ from typing import Any, Mapping
 
 import yaml
 
-from .. import models
-from .safety import SafetyConfig, SafetyConfigError
+from qcar.science import models
+from qcar.hardware.safety import SafetyConfig, SafetyConfigError
 
 FORMAT = "qcar-rig/1"
 EXAMPLE_PATH = Path(__file__).with_name("rig.example.yaml")
@@ -103,7 +103,7 @@ class RigAdapterConfig:
 
     def nominal_params(self) -> models.QuarterCarParams:
         """The nominal physical parameters of the dry run and the controller check."""
-        from .. import standin
+        from qcar.repro import standin
 
         if self.dry_run_parameters == "tuned":
             return models.QuarterCarParams.tuned()

@@ -15,15 +15,15 @@ with the same keys:
 :func:`validate` checks, in order: finite entries, one input and one output
 with the right names, consistent dimensions, the sample period, and the
 stability of the discrete closed loop with the nominal plant (the exact
-zero-order-hold discretisation of :func:`qcar.models.physical_model`, loop
-u = K y as in :mod:`qcar.verify`).  Any failure raises
+zero-order-hold discretisation of :func:`qcar.science.models.physical_model`, loop
+u = K y as in :mod:`qcar.science.verify`).  Any failure raises
 :class:`ControllerFileError` naming the field.
 
 Examples
 --------
 >>> import tempfile, pathlib
 >>> import control as ct
->>> from qcar import models
+>>> from qcar.science import models
 >>> from qcar.hardware import controllers
 >>> folder, p = pathlib.Path(tempfile.mkdtemp()), models.QuarterCarParams.tuned()
 >>> spring_damper = ct.ss(ct.tf([-50.0, 0.0], [1e-4, 0.02, 1.0])) + ct.ss([], [], [], [[-200.0]])
@@ -49,7 +49,9 @@ import control as ct
 import numpy as np
 import yaml
 
-from .. import experiment, models
+from qcar.sim import experiment
+
+from qcar.science import models
 
 FORMAT = "qcar-controller/1"
 # Spectral-radius bound of the discrete closed loop; 1 - 1e-9 keeps round-off on the unit circle out.

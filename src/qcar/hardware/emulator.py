@@ -1,7 +1,7 @@
 """The target side of the rig protocol on loopback, with the MuJoCo rig behind it.
 
 The emulator is what a lab's real-time target does (PROTOCOL.md), with
-:class:`qcar.experiment.MujocoBackend` as the rig: it answers HELLO, then
+:class:`qcar.sim.experiment.MujocoBackend` as the rig: it answers HELLO, then
 ticks at the sample rate (real time × ``speed``; ``speed=0`` is lockstep,
 each tick waiting for its command), sends a MEASUREMENT at every tick, applies
 each COMMAND over its sample, and keeps its own watchdog (no valid command
@@ -30,12 +30,14 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from .. import experiment, models, rig
-from . import protocol as P
-from .backend import SIGNALS as _SAMPLE_SIGNALS   # the signals of a sample group, in protocol.SAMPLE_FIELDS order
-from .faults import FaultConfig, FaultPlan
-from .realtime import loop_settings
-from .transport import Transport, UdpTransport
+from qcar.sim import experiment, rig
+
+from qcar.science import models
+from qcar.hardware import protocol as P
+from qcar.hardware.backend import SIGNALS as _SAMPLE_SIGNALS   # the signals of a sample group, in protocol.SAMPLE_FIELDS order
+from qcar.hardware.faults import FaultConfig, FaultPlan
+from qcar.hardware.realtime import loop_settings
+from qcar.hardware.transport import Transport, UdpTransport
 
 TARGET_NAME = "qcar-emulator"
 

@@ -22,7 +22,9 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .. import experiment, models
+from qcar.sim import experiment
+
+from qcar.science import models
 
 
 class FaultConfigError(ValueError):

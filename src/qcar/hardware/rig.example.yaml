@@ -21,7 +21,7 @@ safety:                      # no defaults: a missing field is an error and noth
   limits:
     upper_force_N:
       value: 137.0
-      source: "XTB38 continuous force, lower end of the range (thesis §4.1.1; qcar.rig.force_limit)"
+      source: "XTB38 continuous force, lower end of the range (thesis §4.1.1; qcar.sim.rig.force_limit)"
     upper_stroke_m:
       value: 0.05
       source: "params.yaml rig.stroke_m (the thesis does not state the travel; measure your rig's end stops)"

@@ -11,7 +11,7 @@
   a measured stroke or stroke velocity exceeds its effective limit.  The same
   wrapper runs the dry run on the linear model, so the prediction includes
   the ramp and the clamp.
-* :func:`dry_run`: the experiment on :class:`qcar.experiment.LinearBackend`
+* :func:`dry_run`: the experiment on :class:`qcar.sim.experiment.LinearBackend`
   first; :class:`DryRunRefused` if the predicted force, stroke or velocity
   exceeds a limit with margin.
 * :class:`EmergencyStop`: Ctrl-C (SIGINT) and, on a tty, the keys ``q``,
@@ -43,7 +43,9 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .. import experiment, models
+from qcar.sim import experiment
+
+from qcar.science import models
 
 LIMITS = {
     "upper_force_N": "largest upper-motor force command magnitude [N]",

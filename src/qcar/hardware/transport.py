@@ -28,7 +28,7 @@ import socket
 import time
 from typing import Any
 
-from .protocol import MAX_DATAGRAM
+from qcar.hardware.protocol import MAX_DATAGRAM
 
 LOOPBACK = "127.0.0.1"
 

@@ -1,0 +1,110 @@
+"""Where a stage's "real system" data come from: a lab's hardware recordings, else the MuJoCo rig.
+
+The thesis's measurements are not available, so by default the stages that
+compare models with measured data run the experiment on the MuJoCo rig fitted
+to Table 4.1 and label it as a stand-in.  A lab that runs the experiments on
+its own rig (``python -m qcar run <experiment> --backend hardware``) puts the
+recording folders under ``data/recordings/<experiment>/``; every complete
+recording there whose ``meta.json`` names the hardware backend is then used
+instead, and the figures and results say so.
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> from qcar.repro import datasource
+>>> datasource.hardware_recordings("sine_sum", root=pathlib.Path(tempfile.mkdtemp()))
+[]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from qcar.repro import paths
+
+from qcar.sim import recording
+
+HARDWARE = "hardware"
+MUJOCO_LABEL = "MuJoCo rig fitted to Table 4.1 (stand-in for the real system)"
+
+
+@dataclass
+class Measured:
+    """The recordings a stage treats as the real system, and what they are."""
+
+    kind: str                       # "hardware" or "mujoco"
+    label: str                      # for figure legends and results
+    recordings: list[recording.Recording]
+    folders: list[str] = field(default_factory=list)
+
+    def describe(self) -> dict[str, Any]:
+        return {"kind": self.kind, "label": self.label, "n_recordings": len(self.recordings), "folders": self.folders}
+
+
+def hardware_recordings(experiment: str, root: Path | None = None,
+                        signals: tuple[str, ...] = ()) -> list[tuple[Path, recording.Recording]]:
+    """Complete hardware recordings of ``experiment`` under ``root/<experiment>``, sorted by folder name.
+
+    ``signals`` are the measured signals the caller reads: a rig without one
+    of those sensors is refused, naming it.
+
+    A folder there that is not a complete hardware recording is an error (the
+    message names it), not silently skipped: a simulated or aborted run mixed
+    into the lab's data would be passed off as measured.
+    """
+    base = (paths.RECORDINGS if root is None else Path(root)) / experiment
+    if not base.is_dir():
+        return []
+    out = []
+    for meta in sorted(base.rglob("meta.json")):
+        rec = recording.read(meta.parent)
+        backend = rec.meta.get("backend", {}).get("backend")
+        if backend != HARDWARE:
+            raise recording.RecordingError(f"{meta}: field 'backend.backend' is {backend!r}; only {HARDWARE!r} "
+                                           f"recordings belong in {base}")
+        if rec.meta.get("status") != "complete":
+            raise recording.RecordingError(f"{meta}: field 'status' is {rec.meta.get('status')!r} "
+                                           f"(reason {rec.meta.get('reason')!r}); move aborted runs out of {base}")
+        kind = rec.meta.get("experiment", {}).get("inputs", {}).get("kind")
+        if kind != experiment:
+            raise recording.RecordingError(f"{meta}: field 'experiment.inputs.kind' is {kind!r}; only {experiment!r} "
+                                           f"recordings belong in {base}")
+        # A column that is NaN throughout is a sensor the rig does not have (the hardware backend
+        # writes it so); NaN in part of a column is a sample lost on the link.
+        lost = {k: int(np.count_nonzero(~np.isfinite(v))) for k, v in rec.signals.items()
+                if not np.all(np.isnan(v))}
+        if any(lost.values()):
+            raise recording.RecordingError(f"{meta.parent}: {max(lost.values())} sample(s) lost on the link "
+                                           f"(non-finite in {sorted(k for k, n in lost.items() if n)}); the analysis "
+                                           "needs complete records: repeat the run or move it out")
+        missing = [x for x in signals if x not in rec.signals or np.all(np.isnan(rec.signals[x]))]
+        if missing:
+            raise recording.RecordingError(f"{meta.parent}: the rig did not measure {missing}, which this stage needs")
+        out.append((meta.parent, rec))
+    rates = {float(r.meta["experiment"]["sample_rate_Hz"]) for _, r in out}
+    if len(rates) > 1:
+        raise recording.RecordingError(f"{base}: the recordings have different sample rates {sorted(rates)} Hz")
+    return out
+
+
+def measured(experiment: str, simulate, minimum: int = 1, root: Path | None = None,
+             signals: tuple[str, ...] = ()) -> Measured:
+    """Hardware recordings of ``experiment`` if there are any, else ``simulate()`` (a list of recordings).
+
+    ``minimum`` is how many recordings the stage needs (e.g. 2 for separate
+    identification and validation records); ``signals`` the measured signals
+    it reads (a rig without that sensor is refused, naming it).
+    """
+    found = hardware_recordings(experiment, root, signals)
+    if found:
+        if len(found) < minimum:
+            raise recording.RecordingError(f"{(paths.RECORDINGS if root is None else Path(root)) / experiment}: "
+                                           f"{len(found)} hardware recording(s), this stage needs {minimum}")
+        rel = [str(p.relative_to(paths.ROOT)) if p.is_relative_to(paths.ROOT) else str(p) for p, _ in found]
+        return Measured(HARDWARE, f"rig recordings ({len(found)} in data/recordings/{experiment})",
+                        [r for _, r in found], rel)
+    return Measured("mujoco", MUJOCO_LABEL, list(simulate()))

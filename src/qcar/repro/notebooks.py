@@ -1,0 +1,287 @@
+"""Executing the jupytext notebooks of ``notebooks/`` and rendering them, byte for byte reproducibly.
+
+The notebooks are percent-format ``.py`` files (jupytext).  :func:`execute`
+runs one in a fresh IPython kernel (nbclient) with the working directory set
+to the repository root; :func:`normalise` removes everything that changes
+between two runs (timings, random cell ids, kernel versions) and refuses
+outputs that would (memory addresses in a repr); :func:`to_html` renders the
+executed notebook with markdown-it-py and Pygments (no nbconvert), with the
+LaTeX left for MathJax.  Inside a notebook, :func:`setup` applies the project's
+figure style and returns whether the fast variant was asked for
+(``QCAR_NOTEBOOK_FAST=1``, used by the tests).
+
+Examples
+--------
+>>> import nbformat
+>>> nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
+>>> nb.cells[0].outputs = [nbformat.v4.new_output("execute_result", {"text/plain": "2"}, execution_count=1)]
+>>> nb.cells[0].metadata["execution"] = {"iopub.execute_input": "2026-01-01T00:00:00Z"}
+>>> clean = normalise(nb, name="demo")
+>>> clean.cells[0].id, dict(clean.cells[0].metadata)
+('demo-1', {})
+>>> "<pre" in to_html(clean, title="demo")
+True
+"""
+
+from __future__ import annotations
+
+import base64
+import copy
+import html
+import os
+import re
+from pathlib import Path
+from typing import Any
+
+import nbformat
+
+from qcar.repro import paths
+
+FAST_ENV = "QCAR_NOTEBOOK_FAST"
+KERNEL = "python3"
+MATHJAX = "https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-chtml.js"
+# A repr with a memory address differs between runs: refuse it rather than strip it.
+_ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")
+_ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
+
+
+class NotebookOutputError(ValueError):
+    """An output that would make the executed notebook differ between runs."""
+
+
+def sources() -> list[Path]:
+    """The notebook sources, ``notebooks/*.py``, in name order."""
+    return sorted(paths.NOTEBOOKS.glob("*.py"))
+
+
+def fast() -> bool:
+    """Whether the fast (test) variant is asked for: ``QCAR_NOTEBOOK_FAST=1``."""
+    return os.environ.get(FAST_ENV, "") not in ("", "0")
+
+
+def setup() -> bool:
+    """Call at the top of a notebook: project figure style, stable PNGs; returns :func:`fast`.
+
+    Sets the inline backend to PNG without the ``Software`` metadata entry and
+    applies :data:`qcar.repro.plotting.STYLE` globally, so inline figures look like
+    the pipeline's and their bytes do not depend on the matplotlib build.
+    """
+    import matplotlib
+    import numpy as np
+
+    from qcar.repro import plotting
+
+    matplotlib.rcParams.update(plotting.STYLE)
+    np.set_printoptions(precision=6, suppress=False, linewidth=100)
+    try:
+        from IPython import get_ipython
+        ip = get_ipython()
+    except ImportError:  # pragma: no cover - IPython is a dependency
+        ip = None
+    if ip is not None:
+        ip.run_line_magic("matplotlib", "inline")
+        ip.run_line_magic("config", "InlineBackend.figure_formats = ['png']")
+        ip.run_line_magic("config", "InlineBackend.print_figure_kwargs = "
+                                    "{'bbox_inches': 'tight', 'metadata': {'Software': None}}")
+        matplotlib.rcParams.update(plotting.STYLE)
+    return fast()
+
+
+def read(path: Path) -> nbformat.NotebookNode:
+    """A jupytext percent-format ``.py`` notebook as an nbformat v4 notebook."""
+    import jupytext
+    return jupytext.read(path)
+
+
+def execute(nb: nbformat.NotebookNode, *, fast_variant: bool, timeout_s: float = 600.0,
+            cwd: Path = paths.ROOT) -> nbformat.NotebookNode:
+    """Run every cell in a fresh kernel; raises ``nbclient.exceptions.CellExecutionError`` on an error."""
+    from nbclient import NotebookClient
+
+    nb = copy.deepcopy(nb)
+    saved = os.environ.get(FAST_ENV)
+    os.environ[FAST_ENV] = "1" if fast_variant else "0"
+    os.environ.setdefault("MPLBACKEND", "agg")
+    try:
+        NotebookClient(nb, kernel_name=KERNEL, timeout=timeout_s, allow_errors=False,
+                       resources={"metadata": {"path": str(cwd)}}).execute()
+    finally:
+        if saved is None:
+            os.environ.pop(FAST_ENV, None)
+        else:
+            os.environ[FAST_ENV] = saved
+    return nb
+
+
+def normalise(nb: nbformat.NotebookNode, *, name: str) -> nbformat.NotebookNode:
+    """A copy without run-dependent fields: cell ids ``<name>-<i>``, no cell or kernel metadata.
+
+    Raises :class:`NotebookOutputError` if an output text holds a memory
+    address (end the line with ``;`` or call ``plt.show()``).
+    """
+    nb = copy.deepcopy(nb)
+    nb.metadata = nbformat.from_dict({
+        "kernelspec": {"display_name": "Python 3", "language": "python", "name": KERNEL},
+        "language_info": {"name": "python"},
+    })
+    for i, cell in enumerate(nb.cells, start=1):
+        cell.id = f"{name}-{i}"
+        cell.metadata = nbformat.from_dict({})
+        if "outputs" in cell:
+            cell.outputs = _coalesce_streams(cell.outputs)
+        for out in cell.get("outputs", []):
+            if "metadata" in out:
+                out.metadata = nbformat.from_dict({})
+            texts = [out.get("text", "")] + [v for k, v in out.get("data", {}).items() if k.startswith("text/")]
+            for t in texts:
+                t = "".join(t) if isinstance(t, list) else t
+                if _ADDRESS.search(t):
+                    raise NotebookOutputError(f"{name}, cell {i}: output has a memory address: "
+                                              f"{_ADDRESS.search(t).group(0)!r} in {t[:120]!r}")
+    nbformat.validate(nb)
+    return nb
+
+
+def _markdown():
+    from markdown_it import MarkdownIt
+    from mdit_py_plugins.dollarmath import dollarmath_plugin
+
+    md = MarkdownIt("commonmark", {"html": True}).use(dollarmath_plugin).enable("table")
+    md.add_render_rule("math_inline", lambda self, t, i, o, e: f"\\({html.escape(t[i].content)}\\)")
+    md.add_render_rule("math_block", lambda self, t, i, o, e: f"<div class=\"math\">\\[{html.escape(t[i].content)}\\]</div>\n")
+    md.add_render_rule("math_block_label", lambda self, t, i, o, e: f"<div class=\"math\">\\[{html.escape(t[i].content)}\\]</div>\n")
+    return md
+
+
+def _join(x: Any) -> str:
+    return "".join(x) if isinstance(x, list) else str(x)
+
+
+def _output_html(out: dict[str, Any], md) -> str:
+    kind = out.get("output_type")
+    if kind == "stream":
+        cls = "stderr" if out.get("name") == "stderr" else "stdout"
+        return f"<pre class=\"output {cls}\">{html.escape(_ANSI.sub('', _join(out.get('text', ''))))}</pre>\n"
+    if kind == "error":
+        tb = _ANSI.sub("", "\n".join(out.get("traceback", [])))
+        return f"<pre class=\"output error\">{html.escape(tb)}</pre>\n"
+    data = out.get("data", {})
+    if "image/png" in data:
+        b64 = _join(data["image/png"]).replace("\n", "")
+        base64.b64decode(b64, validate=True)
+        return f"<img class=\"output\" alt=\"figure\" src=\"data:image/png;base64,{b64}\">\n"
+    if "text/html" in data:
+        return f"<div class=\"output html\">{_join(data['text/html'])}</div>\n"
+    if "text/markdown" in data:
+        return f"<div class=\"output markdown\">{md.render(_join(data['text/markdown']))}</div>\n"
+    if "text/plain" in data:
+        return f"<pre class=\"output\">{html.escape(_join(data['text/plain']))}</pre>\n"
+    return ""
+
+
+CSS = """
+body { max-width: 60rem; margin: 2rem auto; padding: 0 1rem; font-family: Georgia, serif; line-height: 1.5; color: #222; }
+pre, code { font-family: Menlo, Consolas, monospace; font-size: 0.85rem; }
+.cell { margin: 1rem 0; }
+.input .highlight { background: #f6f8fa; border-left: 3px solid #4a7ab5; padding: 0.4rem 0.8rem; overflow-x: auto; }
+.input .highlight pre { margin: 0; }
+pre.output { background: #fff; border-left: 3px solid #ccc; padding: 0.4rem 0.8rem; overflow-x: auto; margin: 0.3rem 0; }
+pre.stderr { border-left-color: #d9a400; }
+pre.error { border-left-color: #c00; }
+img.output { max-width: 100%; }
+table { border-collapse: collapse; margin: 0.5rem 0; }
+th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; text-align: left; }
+.prompt { color: #888; font-size: 0.75rem; font-family: Menlo, Consolas, monospace; }
+"""
+
+
+def to_html(nb: nbformat.NotebookNode, *, title: str) -> str:
+    """A self-contained HTML page of an executed notebook (figures inline, MathJax for the LaTeX)."""
+    from pygments import highlight
+    from pygments.formatters import HtmlFormatter
+    from pygments.lexers import PythonLexer
+
+    md = _markdown()
+    fmt = HtmlFormatter(cssclass="highlight")
+    parts = []
+    for cell in nb.cells:
+        src = _join(cell.source)
+        if cell.cell_type == "markdown":
+            parts.append(f"<div class=\"cell markdown\">\n{md.render(src)}</div>\n")
+        elif cell.cell_type == "code":
+            count = cell.get("execution_count")
+            prompt = f"<div class=\"prompt\">In [{count if count is not None else ' '}]:</div>\n"
+            body = "".join(_output_html(o, md) for o in cell.get("outputs", []))
+            parts.append(f"<div class=\"cell code\">\n{prompt}<div class=\"input\">{highlight(src, PythonLexer(), fmt)}</div>\n"
+                         f"{body}</div>\n")
+        else:
+            parts.append(f"<pre class=\"raw\">{html.escape(src)}</pre>\n")
+    return (
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+        f"<title>{html.escape(title)}</title>\n<style>{CSS}{fmt.get_style_defs('.highlight')}\n</style>\n"
+        f"<script id=\"MathJax-script\" async src=\"{MATHJAX}\"></script>\n</head>\n<body>\n"
+        + "".join(parts) + "</body>\n</html>\n"
+    )
+
+
+def write(nb: nbformat.NotebookNode, ipynb: Path, html_path: Path, *, title: str) -> None:
+    """Write the executed notebook (sorted-key JSON) and its HTML rendering."""
+    ipynb.parent.mkdir(parents=True, exist_ok=True)
+    ipynb.write_text(nbformat.writes(nb) + "\n", encoding="utf-8")
+    html_path.write_text(to_html(nb, title=title), encoding="utf-8")
+
+
+def claims_table(ids_or_prefixes: list[str]) -> str:
+    """A Markdown table of the ledger rows (``results/claims.json``) whose id starts with one of the prefixes.
+
+    The verdicts are the ones ``analysis/claims.py`` computed; nothing is re-judged here.
+    """
+    from qcar.repro import results
+
+    rows = [r for r in results.read_json(paths.CLAIMS_JSON)["claims"]
+            if any(r["id"].startswith(p) for p in ids_or_prefixes)]
+
+    from qcar.repro.claims import _short as short, range_text   # the ledger's own formats (as in the report)
+
+    def reproduced(r: dict) -> str:
+        if r.get("surrogate_value") is not None:
+            return f"{short(r['surrogate_value'])} (simulated surrogate)"
+        return short(r["reproduced_value"])
+
+    return results.markdown_table(["claim", "source", "thesis", "reproduced", "range the inputs allow", "verdict"],
+                                  [[r["id"], r["source"], short(r["thesis_value"]), reproduced(r), range_text(r),
+                                    f"**{r['verdict']}**"] for r in rows])
+
+
+def val(x: Any) -> Any:
+    """A result leaf's value: ``x["value"]`` for the ``{"value", "note"}`` form the stages write, else ``x``."""
+    return x["value"] if isinstance(x, dict) and "value" in x else x
+
+
+def title(src: Path) -> str:
+    """The notebook's title: its first Markdown heading (``# ...``), else the file name."""
+    for cell in read(src).cells:
+        if cell.cell_type == "markdown":
+            for line in cell.source.splitlines():
+                if line.startswith("# "):
+                    return line[2:].strip()
+    return src.stem
+
+
+def _coalesce_streams(outputs: list) -> list:
+    """Merge consecutive stream outputs of the same stream.
+
+    The kernel flushes stdout on a timer, so where one ``print`` ends and the
+    next message starts depends on timing; the merged text does not.
+    """
+    merged: list = []
+    for out in outputs:
+        if (out.get("output_type") == "stream" and merged and merged[-1].get("output_type") == "stream"
+                and merged[-1].get("name") == out.get("name")):
+            merged[-1]["text"] = _join(merged[-1]["text"]) + _join(out["text"])
+        else:
+            merged.append(copy.deepcopy(out))
+    for out in merged:
+        if out.get("output_type") == "stream":
+            out["text"] = _join(out["text"])
+    return merged

@@ -1,0 +1,94 @@
+"""Reading and writing the pipeline's result files, deterministically.
+
+Result files are JSON with sorted keys and floats rounded to 10 significant
+digits, so that last-bit differences between BLAS builds do not change the
+bytes DVC hashes.  Infinite values are written as the string ``"inf"`` (strict
+JSON has no infinity); NaN is refused, since a NaN result is a bug.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from qcar.repro import paths
+
+SIGNIFICANT_DIGITS = 10
+
+
+def _clean(obj: Any, where: str = "$") -> Any:
+    if isinstance(obj, dict):
+        return {str(k): _clean(v, f"{where}.{k}") for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v, f"{where}[{i}]") for i, v in enumerate(obj)]
+    if isinstance(obj, np.ndarray):
+        return _clean(obj.tolist(), where)
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        x = float(obj)
+        if math.isnan(x):
+            raise ValueError(f"refusing to write NaN at {where}")
+        if math.isinf(x):
+            return "inf" if x > 0 else "-inf"
+        return float(f"{x:.{SIGNIFICANT_DIGITS}g}")
+    if isinstance(obj, complex):
+        raise TypeError(f"complex value at {where}: store real and imaginary parts separately")
+    return obj
+
+
+def write_json(path: Path, payload: dict[str, Any]) -> Path:
+    """Write ``payload`` as stable JSON; create the folder; return the path."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = json.dumps(_clean(payload), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def read_json(path: Path) -> dict[str, Any]:
+    """Read a result file written by :func:`write_json`."""
+    with open(path, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def write_text(path: Path, text: str) -> Path:
+    """Write a text result (Markdown table) with a trailing newline."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text.rstrip("\n") + "\n", encoding="utf-8")
+    return path
+
+
+def as_float(x: Any) -> float:
+    """Inverse of the JSON encoding for numbers (``"inf"`` -> ``math.inf``)."""
+    if isinstance(x, str) and x in ("inf", "-inf"):
+        return math.inf if x == "inf" else -math.inf
+    return float(x)
+
+
+def params(section: str | None = None) -> dict[str, Any]:
+    """The pipeline parameters from ``params.yaml`` (one section, or all)."""
+    with open(paths.PARAMS, encoding="utf-8") as fh:
+        data = yaml.safe_load(fh)
+    if section is None:
+        return data
+    if section not in data:
+        raise KeyError(f"params.yaml has no section {section!r}; sections: {sorted(data)}")
+    return data[section]
+
+
+def markdown_table(header: list[str], rows: list[list[Any]]) -> str:
+    """A GitHub-flavoured Markdown table."""
+    def fmt(v: Any) -> str:
+        if isinstance(v, float):
+            return "∞" if math.isinf(v) else f"{v:.6g}"
+        return str(v).replace("|", "\\|")
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
+    return "\n".join(lines)

@@ -1,0 +1,58 @@
+"""ISO 2631-1 frequency weighting W_k (vertical whole-body vibration) and the weighted RMS.
+
+W_k is the product of a band limit (second-order high-pass at f1 and low-pass
+at f2, Butterworth, Q = 1/√2), an acceleration-velocity transition
+(f3, f4, Q4) and an upward step (f5, Q5, f6, Q6), with the parameters of
+ISO 2631-1:1997, Annex A, Table A.2 (and its amendment 2010):
+f1 = 0.4 Hz, f2 = 100 Hz, f3 = f4 = 12.5 Hz, Q4 = 0.63, f5 = 2.37 Hz,
+Q5 = 0.91, f6 = 3.35 Hz, Q6 = 0.91.  Beyond the thesis: the comfort figure
+of the controller comparison (§6.2's future work).
+
+Examples
+--------
+>>> import numpy as np
+>>> from qcar.science import iso2631
+>>> W = iso2631.wk()
+>>> g = iso2631.gain(W, np.array([0.1, 5.0, 1000.0]))
+>>> bool(g[0] < 0.1 and 0.9 < g[1] < 1.2 and g[2] < 0.01)
+True
+"""
+
+from __future__ import annotations
+
+import math
+
+import control as ct
+import numpy as np
+from scipy import signal
+
+WK = {"f1_Hz": 0.4, "f2_Hz": 100.0, "f3_Hz": 12.5, "f4_Hz": 12.5, "Q4": 0.63,
+      "f5_Hz": 2.37, "Q5": 0.91, "f6_Hz": 3.35, "Q6": 0.91}
+SOURCE = "ISO 2631-1:1997, Annex A, Table A.2 (weighting W_k)"
+
+
+def wk(params: dict[str, float] = WK) -> ct.TransferFunction:
+    """W_k(s) as a continuous transfer function (acceleration in, weighted acceleration out)."""
+    w = {k: 2 * math.pi * v for k, v in params.items() if k.endswith("_Hz")}
+    w1, w2, w3, w4, w5, w6 = (w[f"f{i}_Hz"] for i in range(1, 7))
+    q1 = q2 = 1 / math.sqrt(2)
+    s = ct.tf("s")
+    hp = s**2 / (s**2 + w1 / q1 * s + w1**2)
+    lp = 1 / (1 + s / (q2 * w2) + (s / w2) ** 2)
+    tr = (1 + s / w3) / (1 + s / (params["Q4"] * w4) + (s / w4) ** 2)
+    st = ((1 + s / (params["Q5"] * w5) + (s / w5) ** 2) / (1 + s / (params["Q6"] * w6) + (s / w6) ** 2)) * (w5 / w6) ** 2
+    return ct.minreal(hp * lp * tr * st, verbose=False)
+
+
+def gain(W: ct.TransferFunction, f_Hz: np.ndarray) -> np.ndarray:
+    """|W(j 2π f)|."""
+    return np.abs(np.asarray(W(1j * 2 * math.pi * np.asarray(f_Hz, dtype=float))))
+
+
+def weighted_rms(acc_m_s2: np.ndarray, sample_rate_Hz: float, W: ct.TransferFunction | None = None) -> float:
+    """RMS of the W_k-weighted acceleration [m/s²] (filter discretised by Tustin, from rest)."""
+    W = wk() if W is None else W
+    num, den = np.asarray(W.num[0][0], dtype=float), np.asarray(W.den[0][0], dtype=float)
+    b, a = signal.bilinear(num, den, fs=sample_rate_Hz)
+    y = signal.lfilter(b, a, np.asarray(acc_m_s2, dtype=float))
+    return float(np.sqrt(np.mean(y**2)))

@@ -1,0 +1,159 @@
+"""The thesis's experiments as :class:`qcar.sim.experiment.Experiment` definitions.
+
+Each factory takes the experiment's own settings (a ``params.yaml`` section
+or keyword arguments) and returns experiments that run unchanged on any
+backend.  Thesis numbers (the 48 frequencies, five repeats, 9 s, 20 sines,
+4-5 cm) come from the transcription; the rest (amplitudes, sample rate,
+seeds) are this replication's choices and live in ``params.yaml``.
+
+Examples
+--------
+>>> from qcar.sim import catalog
+>>> runs = catalog.sine_test(amplitude_m=0.01, sample_rate_Hz=1000.0, seed=1)
+>>> len(runs), runs[0].duration_s, runs[0].meta["frequency_rad_s"]
+(240, 9.0, 3.0)
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import numpy as np
+
+from qcar.sim import experiment, signals
+
+from qcar.science import thesis
+from qcar.sim.experiment import Experiment, Limits
+
+EXPERIMENTS = ("sine_test", "step", "sine_sum", "road_test")
+
+
+def _sine_test_design() -> tuple[list[float], int, float]:
+    freqs = [float(w) for w in thesis.value("sine_test.table_4_1")["frequency_rad_s"]]
+    return freqs, int(thesis.value("sine_test.repeats")), float(thesis.value("sine_test.duration_s"))
+
+
+def sine_test(*, amplitude_m: float, sample_rate_Hz: float, seed: int,
+              frequencies_rad_s: list[float] | None = None, limits: Limits | None = None) -> list[Experiment]:
+    """§4.3.2: a road sine at each Table 4.1 frequency, five repeats of 9 s each (240 runs).
+
+    Run r of frequency i has seed ``seed + 1000 i + r`` (sensor noise differs
+    between repeats, as on the rig).
+    """
+    freqs, repeats, duration = _sine_test_design()
+    if frequencies_rad_s is not None:
+        freqs = [float(w) for w in frequencies_rad_s]
+    t = signals.time_vector(duration, sample_rate_Hz)
+    runs = []
+    for i, w in enumerate(freqs):
+        road = signals.sine(t, amplitude_m, w)
+        for r in range(repeats):
+            runs.append(Experiment(
+                name=f"sine_test_w{w:g}_r{r + 1}", sample_rate_Hz=float(sample_rate_Hz), road_m=road,
+                seed=int(seed) + 1000 * i + r, limits=limits,
+                meta={"kind": "sine_test", "frequency_rad_s": w, "repeat": r + 1, "amplitude_m": float(amplitude_m),
+                      "source": "§4.3.2"}))
+    return runs
+
+
+def ratio_2norm(x_s: np.ndarray, x_r: np.ndarray) -> float:
+    """The thesis's sine-test ratio ||x_s||_2 / ||x_r||_2 over the whole run (§4.3.2)."""
+    den = float(np.linalg.norm(x_r))
+    if den == 0:
+        raise experiment.ExperimentError("ratio_2norm: the road signal is all zero")
+    return float(np.linalg.norm(x_s)) / den
+
+
+def sine_test_table(recordings: list[Any], signal: str = "body_displacement_m",
+                    road: str = "road_displacement_m") -> dict[str, list[float]]:
+    """Mean, standard deviation and repeats of the ratio at each frequency, in run order."""
+    by_w: dict[float, list[float]] = {}
+    for rec in recordings:
+        w = rec.meta["experiment"]["inputs"]["frequency_rad_s"]
+        by_w.setdefault(w, []).append(ratio_2norm(rec.signals[signal], rec.signals[road]))
+    ws = list(by_w)
+    return {"frequency_rad_s": ws, "ratio_mean": [float(np.mean(by_w[w])) for w in ws],
+            "ratio_std": [float(np.std(by_w[w], ddof=1)) if len(by_w[w]) > 1 else 0.0 for w in ws],
+            "ratio_repeats": [by_w[w] for w in ws]}
+
+
+def steady_state_table(recordings: list[Any], settle_fraction: float = 0.5, signal: str = "body_displacement_m",
+                       road: str = "road_displacement_m") -> dict[str, list[float]]:
+    """What a careful experimenter adds to §4.3.2: the steady-state gain and phase at the excitation
+    frequency, from a least-squares phasor fit over whole periods after ``settle_fraction`` of each
+    run (transient removed), with the spread over repeats."""
+    from qcar.sim.sweep import fit_phasor
+
+    by_w: dict[float, list[complex]] = {}
+    for rec in recordings:
+        w = rec.meta["experiment"]["inputs"]["frequency_rad_s"]
+        t = rec.time_s
+        start = int(settle_fraction * t.size)
+        period = 2 * np.pi / w
+        n_per = int(np.floor((t[-1] - t[start]) / period))
+        stop = start + max(2, int(round(n_per * period / (t[1] - t[0]))))
+        g = fit_phasor(t[start:stop], rec.signals[signal][start:stop], w) / \
+            fit_phasor(t[start:stop], rec.signals[road][start:stop], w)
+        by_w.setdefault(w, []).append(g)
+    ws = list(by_w)
+    return {"frequency_rad_s": ws,
+            "gain_mean": [float(np.mean(np.abs(by_w[w]))) for w in ws],
+            "gain_std": [float(np.std(np.abs(by_w[w]), ddof=1)) if len(by_w[w]) > 1 else 0.0 for w in ws],
+            "phase_deg_mean": [float(np.degrees(np.mean(np.unwrap(np.angle(by_w[w]))))) for w in ws]}
+
+
+def step(*, amplitude_m: float, start_s: float, duration_s: float, sample_rate_Hz: float,
+         hold_s: float | None = None, seed: int = 0, limits: Limits | None = None,
+         rise_s: float = 0.0) -> Experiment:
+    """§4.3.1: the passive rig (no upper-motor force) under a road step (``rise_s``: see signals.step)."""
+    t = signals.time_vector(duration_s, sample_rate_Hz)
+    meta = {"kind": "step", "amplitude_m": float(amplitude_m), "start_s": float(start_s),
+            "hold_s": hold_s, "source": "§4.3.1, Fig. 4.5"}
+    if rise_s:
+        meta["rise_s"] = float(rise_s)
+    return Experiment(
+        name="step", sample_rate_Hz=float(sample_rate_Hz),
+        road_m=signals.step(t, amplitude_m, start_s, hold_s, rise_s=rise_s),
+        seed=int(seed), limits=limits, meta=meta)
+
+
+def sine_sum(*, duration_s: float, sample_rate_Hz: float, seed: int, n_sines: int,
+             band_rad_s: tuple[float, float], road_peak_m: float, force_peak_N: float,
+             limits: Limits | None = None) -> Experiment:
+    """§4.4: random-frequency, random-phase sums of sines on both motors (Fig. 4.11).
+
+    The road and the force get independent draws (seeds ``seed`` and ``seed + 1``).
+    """
+    t = signals.time_vector(duration_s, sample_rate_Hz)
+    road, road_info = signals.road_profile(t, seed=seed, n_sines=n_sines, band_rad_s=band_rad_s, peak_m=road_peak_m)
+    f, f_info = signals.sine_sum(t, seed=seed + 1, n_sines=n_sines, band_rad_s=band_rad_s)
+    f, k = signals.scale_to_peak(f, force_peak_N)
+    return Experiment(
+        name=f"sine_sum_seed{seed}", sample_rate_Hz=float(sample_rate_Hz), road_m=road, force_N=f, seed=int(seed),
+        limits=limits,
+        meta={"kind": "sine_sum", "road": road_info, "force": dict(f_info, scale_N=k, peak_N=float(force_peak_N)),
+              "source": "§4.4, Fig. 4.11"})
+
+
+def road_profiles(*, duration_s: float, sample_rate_Hz: float, seeds: tuple[int, int],
+                  band_rad_s: tuple[float, float], peak_m: float) -> list[tuple[np.ndarray, dict[str, Any]]]:
+    """§5.2, Fig. 5.3: the two road profiles, random sums of twenty sines scaled to ``peak_m``."""
+    n = int(thesis.value("road_profiles.n_sines"))
+    t = signals.time_vector(duration_s, sample_rate_Hz)
+    return [signals.road_profile(t, seed=s, n_sines=n, band_rad_s=band_rad_s, peak_m=peak_m) for s in seeds]
+
+
+def sine_sum_from(settings: Mapping[str, Any], seed: int, limits: Limits | None = None) -> Experiment:
+    """:func:`sine_sum` from a settings mapping (a ``params.yaml`` section: duration_s, sample_rate_Hz,
+    n_sines, band_rad_s, road_peak_m, force_peak_N) and a seed."""
+    return sine_sum(duration_s=settings["duration_s"], sample_rate_Hz=settings["sample_rate_Hz"], seed=int(seed),
+                    n_sines=settings["n_sines"], band_rad_s=tuple(settings["band_rad_s"]),
+                    road_peak_m=settings["road_peak_m"], force_peak_N=settings["force_peak_N"], limits=limits)
+
+
+def road_test(road_m: np.ndarray, *, sample_rate_Hz: float, controller: experiment.DiscreteController | None,
+              name: str, seed: int = 0, limits: Limits | None = None, meta: Mapping[str, Any] | None = None) -> Experiment:
+    """§5.2/§5.3: a road profile with the H∞ controller in the loop (or open loop if None)."""
+    return Experiment(name=name, sample_rate_Hz=float(sample_rate_Hz), road_m=road_m, controller=controller,
+                      seed=int(seed), limits=limits,
+                      meta=dict(meta or {}, kind="road_test", closed_loop=controller is not None, source="§5.2-5.3"))
