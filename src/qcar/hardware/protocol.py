@@ -38,6 +38,11 @@ import zlib
 from dataclasses import dataclass, fields
 from typing import ClassVar, Union
 
+__all__ = ["MAGIC", "VERSION", "HEADER", "CRC", "NAME_BYTES", "MAX_DATAGRAM", "SAMPLE_FIELDS", "MESSAGES",
+           "TEST_VECTORS", "Message", "ProtocolError", "PacketType", "CommandFlag", "Status", "Valid", "Capability",
+           "StopReason", "Hello", "HelloAck", "Command", "Measurement", "Stop", "Header", "packet_size", "encode",
+           "decode"]
+
 MAGIC = b"QCAR"
 VERSION = 1
 HEADER = struct.Struct("<4sBBHIIQ")
@@ -47,7 +52,16 @@ MAX_DATAGRAM = 512       # every version-1 packet is smaller; receivers may reje
 
 
 class ProtocolError(ValueError):
-    """A datagram is not a valid version-1 packet; ``field`` names what is wrong."""
+    """A datagram is not a valid version-1 packet; ``field`` names what is wrong.
+
+    Parameters
+    ----------
+    field : str
+        The header or payload field that failed its check (``"crc32"``,
+        ``"length"``, a payload field name, ...); kept as :attr:`field`.
+    message : str
+        What is wrong with it; the exception text is ``"<field>: <message>"``.
+    """
 
     def __init__(self, field: str, message: str) -> None:
         super().__init__(f"{field}: {message}")
@@ -55,6 +69,8 @@ class ProtocolError(ValueError):
 
 
 class PacketType(enum.IntEnum):
+    """The header's ``type`` byte: which message the payload holds."""
+
     HELLO = 1
     HELLO_ACK = 2
     COMMAND = 3
@@ -83,7 +99,13 @@ class Status(enum.IntFlag):
 
     @classmethod
     def faults(cls) -> "Status":
-        """Bits after which the host must stop the run."""
+        """Bits after which the host must stop the run.
+
+        Returns
+        -------
+        Status
+            ``DRIVE_FAULT | LIMIT_SWITCH | ESTOP | WATCHDOG_TRIPPED`` (status bits 0-3).
+        """
         return cls.DRIVE_FAULT | cls.LIMIT_SWITCH | cls.ESTOP | cls.WATCHDOG_TRIPPED
 
 
@@ -106,6 +128,8 @@ class Capability(enum.IntFlag):
 
 
 class StopReason(enum.IntEnum):
+    """STOP.reason codes (also HELLO_ACK.status when a session is refused)."""
+
     COMPLETE = 0
     HOST_ABORT = 1
     EMERGENCY_STOP = 2
@@ -138,7 +162,13 @@ class _Message:
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
-        """Field names in wire order (cached: this runs twice per sample)."""
+        """Field names in wire order (cached: this runs twice per sample).
+
+        Returns
+        -------
+        tuple of str
+            The dataclass field names, in the order of :attr:`FORMAT`.
+        """
         cached = cls.__dict__.get("_names")
         if cached is None:
             cached = tuple(f.name for f in fields(cls))
@@ -146,6 +176,20 @@ class _Message:
         return cached
 
     def pack(self) -> bytes:
+        """The payload bytes of this message (no header, no CRC).
+
+        Returns
+        -------
+        bytes
+            ``FORMAT.size`` bytes, text fields NUL-padded to :data:`NAME_BYTES`.
+
+        Raises
+        ------
+        ProtocolError
+            A real field is not finite, a text field is longer than
+            :data:`NAME_BYTES` UTF-8 bytes, or a field does not fit its
+            wire type.
+        """
         values = []
         for name in self.names():
             v = getattr(self, name)
@@ -161,6 +205,23 @@ class _Message:
 
     @classmethod
     def unpack(cls, payload: bytes) -> "_Message":
+        """The message held by ``payload``.
+
+        Parameters
+        ----------
+        payload : bytes
+            Exactly ``FORMAT.size`` bytes (the caller checks the length).
+
+        Returns
+        -------
+        _Message
+            An instance of ``cls``.
+
+        Raises
+        ------
+        ProtocolError
+            A real field is not finite, or a text field is not valid UTF-8.
+        """
         raw = cls.FORMAT.unpack(payload)
         if not cls.TEXT and all(map(math.isfinite, raw)):   # the per-sample fast path
             return cls(*raw)
@@ -175,7 +236,26 @@ class _Message:
 
 @dataclass(frozen=True)
 class Hello(_Message):
-    """Host → target: start a session (the session id is in the header)."""
+    """Host → target: start a session (the session id is in the header).
+
+    Parameters
+    ----------
+    sample_rate_Hz : float
+        The tick rate the host expects [Hz].
+    n_samples : int
+        Samples of the experiment proper (ramp-out commands may follow).
+    seed : int
+        Seed of simulated sensor noise (emulators only; a rig ignores it).
+    host_watchdog_s : float
+        Informational: the host stops after this long without a measurement [s].
+    upper_force_limit_N : float
+        The host's effective force limit [N]; the target clamps to the smaller
+        of this and its own.
+    flags : int
+        :attr:`CommandFlag.ROAD_FORCE` if the road motor will be force-commanded, else 0.
+    experiment_id : str
+        The experiment's name, at most :data:`NAME_BYTES` UTF-8 bytes.
+    """
 
     TYPE = PacketType.HELLO
     FORMAT = struct.Struct("<dIQddI32s")
@@ -191,7 +271,28 @@ class Hello(_Message):
 
 @dataclass(frozen=True)
 class HelloAck(_Message):
-    """Target → host: accept (status 0) or refuse a session, and state the target's limits."""
+    """Target → host: accept (status 0) or refuse a session, and state the target's limits.
+
+    Parameters
+    ----------
+    status : int
+        0 accepted, else a :class:`StopReason` code (``REFUSED``; a STOP with
+        the reason text follows).
+    capabilities : int
+        :class:`Capability` bits.
+    sample_rate_Hz : float
+        The tick rate the target will run [Hz] (must equal HELLO's).
+    upper_force_limit_N : float
+        The target's own force clamp [N].
+    upper_stroke_m : float
+        The target's stroke limit of x_s - x_u [m] (informational).
+    road_stroke_m : float
+        The road motor's travel limit [m] (informational; 0 if the target has none to state).
+    target_watchdog_s : float
+        The target's command watchdog [s].
+    target_name : str
+        The target's name, at most :data:`NAME_BYTES` UTF-8 bytes.
+    """
 
     TYPE = PacketType.HELLO_ACK
     FORMAT = struct.Struct("<IIddddd32s")
@@ -208,7 +309,20 @@ class HelloAck(_Message):
 
 @dataclass(frozen=True)
 class Command(_Message):
-    """Host → target, once per sample k (sequence = k): hold these over [t_k, t_{k+1})."""
+    """Host → target, once per sample k (sequence = k): hold these over [t_k, t_{k+1}).
+
+    Parameters
+    ----------
+    road_position_m : float
+        Road-motor position set-point x_r [m] (deviation from rest).
+    road_force_N : float
+        Road-motor force [N], used only with :attr:`CommandFlag.ROAD_FORCE`.
+    upper_force_N : float
+        Upper-motor force [N]; positive pushes the body up and the unsprung mass down.
+    flags : int
+        :class:`CommandFlag` bits (without ``ENABLE`` the target applies zero
+        force and holds the road).
+    """
 
     TYPE = PacketType.COMMAND
     FORMAT = struct.Struct("<dddI")
@@ -232,6 +346,34 @@ class Measurement(_Message):
     sampled right after command k-1 took effect (``Capability.POST_COMMAND_SAMPLE``),
     with the force applied over [t_{k-1}, t_k).  ``prev2_*``: sample k-2 again,
     so one lost packet loses no recorded sample.
+
+    Parameters
+    ----------
+    tick_road_position_m, tick_deflection_m : float
+        Road position and upper-motor encoder deflection x_s - x_u at t_k [m];
+        the deflection is the host's feedback for command k.
+    tick_body_position_m, tick_unsprung_position_m : float
+        x_s and x_u at t_k [m] (0 if not measured, see ``valid``).
+    prev_road_position_m, prev_deflection_m : float
+        Sample group k-1: road position and deflection [m].
+    prev_body_acceleration_m_s2 : float
+        Sample group k-1: body acceleration [m/s²], gravity removed (0 at rest).
+    prev_applied_force_N : float
+        Sample group k-1: the upper-motor force held over [t_{k-1}, t_k) [N].
+    prev_body_position_m, prev_unsprung_position_m : float
+        Sample group k-1: x_s and x_u [m].
+    prev2_road_position_m, prev2_deflection_m : float
+        Sample group k-2: road position and deflection [m].
+    prev2_body_acceleration_m_s2 : float
+        Sample group k-2: body acceleration [m/s²], gravity removed.
+    prev2_applied_force_N : float
+        Sample group k-2: the upper-motor force held over [t_{k-2}, t_{k-1}) [N].
+    prev2_body_position_m, prev2_unsprung_position_m : float
+        Sample group k-2: x_s and x_u [m].
+    status : int
+        :class:`Status` bits (target state at the sampling instant).
+    valid : int
+        :class:`Valid` bits: which optional fields and sample groups hold data.
     """
 
     TYPE = PacketType.MEASUREMENT
@@ -256,13 +398,33 @@ class Measurement(_Message):
     valid: int = 0
 
     def group(self, which: str) -> tuple[float, ...]:
-        """The six sample-group values ``which`` ("prev" or "prev2") in :data:`SAMPLE_FIELDS` order."""
+        """The six sample-group values ``which`` ("prev" or "prev2") in :data:`SAMPLE_FIELDS` order.
+
+        Parameters
+        ----------
+        which : str
+            ``"prev"`` (sample k-1) or ``"prev2"`` (sample k-2).
+
+        Returns
+        -------
+        tuple of float
+            Road position [m], deflection [m], body acceleration [m/s²],
+            applied force [N], body position [m], unsprung position [m].
+        """
         return tuple(getattr(self, name) for name in _GROUP_NAMES[which])
 
 
 @dataclass(frozen=True)
 class Stop(_Message):
-    """Either direction: end the session (the target ramps nothing: it zeroes force and answers STOP)."""
+    """Either direction: end the session (the target ramps nothing: it zeroes force and answers STOP).
+
+    Parameters
+    ----------
+    reason : int
+        A :class:`StopReason` code.
+    text : str
+        Short human-readable reason, at most :data:`NAME_BYTES` UTF-8 bytes.
+    """
 
     TYPE = PacketType.STOP
     FORMAT = struct.Struct("<I32s")
@@ -277,6 +439,21 @@ MESSAGES: dict[PacketType, type] = {m.TYPE: m for m in (Hello, HelloAck, Command
 
 @dataclass(frozen=True)
 class Header:
+    """The decoded header fields of a packet (magic, version and length are checked, not kept).
+
+    Parameters
+    ----------
+    type : PacketType
+        Which message the payload holds.
+    session : int
+        Session id chosen by the host in HELLO.
+    sequence : int
+        Sample index k for COMMAND and MEASUREMENT, else 0.
+    timestamp_ns : int
+        Sender's monotonic clock [ns] (a MEASUREMENT's: the sampling instant,
+        counted from HELLO_ACK).
+    """
+
     type: PacketType
     session: int
     sequence: int
@@ -284,11 +461,46 @@ class Header:
 
 
 def packet_size(kind: PacketType) -> int:
+    """The size of a whole datagram of type ``kind``.
+
+    Parameters
+    ----------
+    kind : PacketType
+        The packet type.
+
+    Returns
+    -------
+    int
+        Header + payload + CRC [bytes] (e.g. 56 for a COMMAND).
+    """
     return HEADER.size + MESSAGES[kind].FORMAT.size + CRC.size
 
 
 def encode(msg: Message, *, session: int, sequence: int, timestamp_ns: int) -> bytes:
-    """One datagram for ``msg``; raises :class:`ProtocolError` on a non-finite or oversized field."""
+    """One datagram for ``msg``: header, payload and CRC-32.
+
+    Parameters
+    ----------
+    msg : Message
+        The payload.
+    session : int
+        Session id, in [0, 2**32).
+    sequence : int
+        Sample index k (COMMAND, MEASUREMENT) or 0, in [0, 2**32).
+    timestamp_ns : int
+        Sender's monotonic clock [ns], in [0, 2**64).
+
+    Returns
+    -------
+    bytes
+        The datagram, :func:`packet_size` bytes.
+
+    Raises
+    ------
+    ProtocolError
+        A header field is not an integer in its range, or (from
+        ``msg.pack``) a payload field is non-finite or oversized.
+    """
     payload = msg.pack()
     for name, v, bits in (("session", session, 32), ("sequence", sequence, 32), ("timestamp_ns", timestamp_ns, 64)):
         if not isinstance(v, int) or not 0 <= v < 2 ** bits:
@@ -299,7 +511,24 @@ def encode(msg: Message, *, session: int, sequence: int, timestamp_ns: int) -> b
 
 
 def decode(data: bytes) -> tuple[Header, Message]:
-    """Parse one datagram; every check names the field it failed on (see :class:`ProtocolError`)."""
+    """Parse one datagram; every check names the field it failed on (see :class:`ProtocolError`).
+
+    Parameters
+    ----------
+    data : bytes
+        One received datagram.
+
+    Returns
+    -------
+    tuple of (Header, Message)
+        The header fields and the payload message.
+
+    Raises
+    ------
+    ProtocolError
+        The length, magic, version, type, payload_length or crc32 check
+        fails, a real field is not finite or a text field is not UTF-8.
+    """
     if len(data) < HEADER.size + CRC.size:
         raise ProtocolError("length", f"{len(data)} bytes is shorter than header + CRC ({HEADER.size + CRC.size})")
     if len(data) > MAX_DATAGRAM:
