@@ -30,6 +30,8 @@ from typing import Any
 
 from qcar.hardware.protocol import MAX_DATAGRAM
 
+__all__ = ["LOOPBACK", "TransportError", "Transport", "UdpTransport", "MemoryTransport"]
+
 LOOPBACK = "127.0.0.1"
 
 
@@ -38,23 +40,54 @@ class TransportError(OSError):
 
 
 class Transport(abc.ABC):
-    """One datagram per message, unreliable, unordered (UDP semantics)."""
+    """One datagram per message, unreliable, unordered (UDP semantics).
+
+    Attributes
+    ----------
+    stats : dict of str to int
+        Counters of the link (at least ``sent``, ``received`` and
+        ``foreign_dropped``); :meth:`describe` reports them.
+    """
 
     stats: dict[str, int]
 
     @abc.abstractmethod
     def send(self, data: bytes) -> None:
-        """Send one datagram to the peer (never blocks for long; loss is allowed)."""
+        """Send one datagram to the peer (never blocks for long; loss is allowed).
+
+        Parameters
+        ----------
+        data : bytes
+            The datagram.
+        """
 
     @abc.abstractmethod
     def recv(self, timeout_s: float) -> bytes | None:
-        """One datagram from the peer, or None if none arrived within ``timeout_s`` (0: poll)."""
+        """One datagram from the peer, or None if none arrived within ``timeout_s`` (0: poll).
+
+        Parameters
+        ----------
+        timeout_s : float
+            Longest wait [s]; 0 returns at once.
+
+        Returns
+        -------
+        bytes or None
+            The datagram, or None on timeout.
+        """
 
     @abc.abstractmethod
     def close(self) -> None:
         """Release the link; further use raises."""
 
     def describe(self) -> dict[str, Any]:
+        """The link's kind and counters, for a recording's metadata.
+
+        Returns
+        -------
+        dict
+            ``{"transport": <class name>, **stats}``.
+        """
         return {"transport": type(self).__name__, **self.stats}
 
     def __enter__(self) -> "Transport":
@@ -86,6 +119,12 @@ class UdpTransport(Transport):
         :meth:`lock_peer` is called with.
     allow_remote : bool
         Permit a non-loopback ``local`` address.
+
+    Raises
+    ------
+    TransportError
+        ``local`` is not loopback and ``allow_remote`` is false, or the
+        address cannot be bound.
     """
 
     def __init__(self, local: tuple[str, int] = (LOOPBACK, 0), peer: tuple[str, int] | None = None,
@@ -106,6 +145,7 @@ class UdpTransport(Transport):
 
     @property
     def local_address(self) -> tuple[str, int]:
+        """The bound address and port (the actual port when 0 was asked for); kept after :meth:`close`."""
         return self._local
 
     @property
@@ -114,10 +154,28 @@ class UdpTransport(Transport):
         return self._last_sender
 
     def lock_peer(self, address: tuple[str, int] | None) -> None:
-        """Accept datagrams from ``address`` only from now on (emulator: after a valid HELLO); None unlocks."""
+        """Accept datagrams from ``address`` only from now on (emulator: after a valid HELLO); None unlocks.
+
+        Parameters
+        ----------
+        address : (str, int) or None
+            The new peer (also where :meth:`send` sends), or None to accept any sender.
+        """
         self.peer = address
 
     def send(self, data: bytes) -> None:
+        """Send one datagram to the peer; an OS send error counts as a lost packet (``stats["send_errors"]``).
+
+        Parameters
+        ----------
+        data : bytes
+            The datagram.
+
+        Raises
+        ------
+        TransportError
+            No peer address is set yet.
+        """
         if self.peer is None:
             raise TransportError("UdpTransport.send: no peer address yet")
         try:
@@ -128,6 +186,18 @@ class UdpTransport(Transport):
             self.stats["send_errors"] = self.stats.get("send_errors", 0) + 1
 
     def recv(self, timeout_s: float) -> bytes | None:
+        """One datagram from the peer within ``timeout_s``; datagrams of other senders are dropped and counted.
+
+        Parameters
+        ----------
+        timeout_s : float
+            Longest wait [s]; 0 (or less) polls.
+
+        Returns
+        -------
+        bytes or None
+            The datagram, or None if none from the peer arrived in time.
+        """
         deadline = time.monotonic() + max(0.0, timeout_s)
         while True:
             remaining = deadline - time.monotonic()
@@ -151,15 +221,31 @@ class UdpTransport(Transport):
             return data
 
     def close(self) -> None:
+        """Close the socket."""
         self._sock.close()
 
     def describe(self) -> dict[str, Any]:
+        """Kind, counters, local and peer address, for a recording's metadata.
+
+        Returns
+        -------
+        dict
+            :meth:`Transport.describe` plus ``local`` and ``peer`` (``[address, port]`` or None).
+        """
         return {**super().describe(), "local": list(self.local_address),
                 "peer": None if self.peer is None else list(self.peer)}
 
 
 class MemoryTransport(Transport):
-    """An in-process pair of queues (unit tests; no sockets, no timing)."""
+    """An in-process pair of queues (unit tests; no sockets, no timing).
+
+    Parameters
+    ----------
+    inbox : queue.Queue of bytes
+        Where :meth:`recv` takes datagrams from.
+    outbox : queue.Queue of bytes
+        Where :meth:`send` puts them (the other end's ``inbox``).
+    """
 
     def __init__(self, inbox: "queue.Queue[bytes]", outbox: "queue.Queue[bytes]") -> None:
         self._in, self._out = inbox, outbox
@@ -168,17 +254,53 @@ class MemoryTransport(Transport):
 
     @classmethod
     def pair(cls) -> tuple["MemoryTransport", "MemoryTransport"]:
+        """Two connected ends: what one sends, the other receives.
+
+        Returns
+        -------
+        tuple of (MemoryTransport, MemoryTransport)
+            The two ends.
+        """
         a: queue.Queue[bytes] = queue.Queue()
         b: queue.Queue[bytes] = queue.Queue()
         return cls(a, b), cls(b, a)
 
     def send(self, data: bytes) -> None:
+        """Put a copy of ``data`` in the other end's inbox (nothing is lost).
+
+        Parameters
+        ----------
+        data : bytes
+            The datagram.
+
+        Raises
+        ------
+        TransportError
+            This end is closed.
+        """
         if self.closed:
             raise TransportError("MemoryTransport is closed")
         self._out.put(bytes(data))
         self.stats["sent"] += 1
 
     def recv(self, timeout_s: float) -> bytes | None:
+        """The next datagram in the inbox, waiting up to ``timeout_s``.
+
+        Parameters
+        ----------
+        timeout_s : float
+            Longest wait [s]; 0 (or less) polls.
+
+        Returns
+        -------
+        bytes or None
+            The datagram, or None if the inbox stayed empty.
+
+        Raises
+        ------
+        TransportError
+            This end is closed.
+        """
         if self.closed:
             raise TransportError("MemoryTransport is closed")
         try:
@@ -189,4 +311,5 @@ class MemoryTransport(Transport):
         return data
 
     def close(self) -> None:
+        """Mark this end closed; later :meth:`send` and :meth:`recv` raise :class:`TransportError`."""
         self.closed = True
