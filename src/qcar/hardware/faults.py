@@ -27,6 +27,9 @@ from qcar.sim import experiment
 from qcar.science import models
 
 
+__all__ = ["FaultConfigError", "FaultConfig", "TickFaults", "FaultPlan"]
+
+
 class FaultConfigError(ValueError):
     """A fault setting is out of range (the message names it)."""
 
@@ -58,6 +61,13 @@ class FaultConfig:
         (a cut cable); its own watchdog then zeroes the force.
     spike_rate, spike_signal, spike_size : float, str, float
         Additive spikes of ``spike_size`` (SI units) on ``spike_signal``.
+
+    Raises
+    ------
+    FaultConfigError
+        A rate is not in [0, 1], a time is negative or not finite, a sample
+        index is negative, ``spike_signal`` is not a signal name or
+        ``spike_size`` is not finite.
     """
 
     seed: int = 0
@@ -94,17 +104,58 @@ class FaultConfig:
 
     @classmethod
     def from_mapping(cls, d: Mapping[str, Any]) -> "FaultConfig":
+        """A fault configuration from a mapping of field names (a ``faults`` YAML section).
+
+        Parameters
+        ----------
+        d : Mapping[str, Any]
+            Field name → value; missing fields keep their (off) default.
+
+        Returns
+        -------
+        FaultConfig
+            The validated configuration.
+
+        Raises
+        ------
+        FaultConfigError
+            ``d`` has a field :class:`FaultConfig` does not know, or (from
+            the constructor) a value out of range.
+        """
         unknown = sorted(set(d) - {f.name for f in fields(cls)})
         if unknown:
             raise FaultConfigError(f"faults: unknown field(s) {unknown}; known: {[f.name for f in fields(cls)]}")
         return cls(**d)
 
     def describe(self) -> dict[str, Any]:
+        """Every field, for a recording's or log's metadata.
+
+        Returns
+        -------
+        dict
+            Field name → value.
+        """
         return asdict(self)
 
 
 @dataclass(frozen=True)
 class TickFaults:
+    """The faults of one tick, as :meth:`FaultPlan.at` drew them.
+
+    Parameters
+    ----------
+    drop : bool
+        The tick's MEASUREMENT is not sent.
+    duplicate : bool
+        The tick's MEASUREMENT is sent twice.
+    reorder : bool
+        The tick's MEASUREMENT is held back and sent after the next one.
+    spike : bool
+        A spike is added to the configured signal at this sample.
+    drop_command : bool
+        The COMMAND for this tick is dropped on arrival.
+    """
+
     drop: bool
     duplicate: bool
     reorder: bool
@@ -113,7 +164,13 @@ class TickFaults:
 
 
 class FaultPlan:
-    """The per-tick decisions of a :class:`FaultConfig`, drawn in sample order."""
+    """The per-tick decisions of a :class:`FaultConfig`, drawn in sample order.
+
+    Parameters
+    ----------
+    cfg : FaultConfig
+        The rates and the seed of the generator.
+    """
 
     def __init__(self, cfg: FaultConfig) -> None:
         self.cfg = cfg
@@ -121,6 +178,18 @@ class FaultPlan:
         self._drawn: list[TickFaults] = []
 
     def at(self, k: int) -> TickFaults:
+        """The faults of tick ``k`` (drawn once, then remembered, so any order of queries agrees).
+
+        Parameters
+        ----------
+        k : int
+            Sample index, >= 0.
+
+        Returns
+        -------
+        TickFaults
+            What happens at tick ``k``.
+        """
         while len(self._drawn) <= k:
             u = self._rng.random(5)
             c = self.cfg

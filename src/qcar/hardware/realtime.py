@@ -28,6 +28,8 @@ import sys
 import threading
 from typing import Iterator
 
+__all__ = ["GIL_SWITCH_INTERVAL_S", "loop_settings"]
+
 GIL_SWITCH_INTERVAL_S = 5e-4
 
 _lock = threading.Lock()
@@ -37,6 +39,17 @@ _saved: tuple[bool, float] | None = None
 
 @contextlib.contextmanager
 def loop_settings() -> Iterator[None]:
+    """Hold the real-time interpreter settings while the ``with`` block runs (see the module docstring).
+
+    The first user collects garbage once, disables the cyclic collector and
+    lowers the GIL switch interval to at most :data:`GIL_SWITCH_INTERVAL_S`;
+    the last user to leave restores both as they were.
+
+    Yields
+    ------
+    None
+        Control to the ``with`` block.
+    """
     global _users, _saved
     with _lock:
         if _users == 0:
