@@ -31,6 +31,8 @@ import yaml
 from qcar.science import models
 from qcar.hardware.safety import SafetyConfig, SafetyConfigError
 
+__all__ = ["FORMAT", "EXAMPLE_PATH", "RigFileError", "EmulatorSettings", "RigAdapterConfig", "from_mapping", "load"]
+
 FORMAT = "qcar-rig/1"
 EXAMPLE_PATH = Path(__file__).with_name("rig.example.yaml")
 
@@ -59,6 +61,37 @@ def _port(d: Mapping[str, Any], where: str) -> int:
 
 @dataclass(frozen=True)
 class EmulatorSettings:
+    """The ``emulator`` section: settings of ``python -m qcar emulate`` (a real rig ignores them).
+
+    Parameters
+    ----------
+    bind_address : str
+        Address the emulator binds.
+    port : int
+        UDP port the emulator listens on, 0..65535.
+    speed : float
+        Tick rate relative to real time: 1 real time, 2 twice as fast, 0
+        lockstep (each tick waits for its command, as fast as the host answers).
+    parameters : str
+        Physical parameters of the emulated rig: ``"tuned"`` or ``"fitted"``.
+    sensors : str
+        ``"standin"`` (the params.yaml sensor noise, seeded by the
+        experiment's seed) or ``"none"`` (noise-free).
+    post_command_sample : bool
+        Sample groups taken right after each command took effect
+        (PROTOCOL.md, Timing); false emulates a target that samples once per tick.
+    target_watchdog_s : float
+        The emulator's command watchdog [s], > 0.
+    lockstep_timeout_s : float
+        Lockstep only: how long a tick waits for its command before holding
+        the previous one [s], > 0.
+
+    Raises
+    ------
+    RigFileError
+        A field has a bad value (the message names ``rig config emulator.<field>``).
+    """
+
     bind_address: str = "127.0.0.1"
     port: int = 47601
     speed: float = 1.0                 # 1: real time; 0: lockstep (as fast as the host answers)
@@ -88,7 +121,31 @@ class EmulatorSettings:
 
 @dataclass(frozen=True)
 class RigAdapterConfig:
-    """A validated rig configuration file."""
+    """A validated rig configuration file (:func:`load`, :func:`from_mapping`).
+
+    Parameters
+    ----------
+    path : str
+        Where the configuration was read from (used in messages and metadata).
+    rig_name : str
+        The ``rig.name`` field (may be empty).
+    rig_address : (str, int)
+        The target's address and UDP port; measurements are accepted from here only.
+    host_bind : (str, int)
+        Address and UDP port this computer binds (port 0: any free one).
+    allow_remote : bool
+        ``host.allow_remote``: whether ``host_bind`` may be a non-loopback address.
+    sample_rate_Hz : float
+        The rate the target ticks at [Hz]; every experiment must use it.
+    handshake_timeout_s : float
+        How long to wait for HELLO_ACK [s].
+    safety : SafetyConfig
+        Limits, margin, ramps and watchdog.
+    dry_run_parameters : str
+        Nominal model of the dry run and controller check: ``"tuned"`` or ``"fitted"``.
+    emulator : EmulatorSettings
+        Settings of ``python -m qcar emulate``.
+    """
 
     path: str
     rig_name: str
@@ -110,13 +167,40 @@ class RigAdapterConfig:
         return standin.fitted_params()
 
     def describe(self) -> dict[str, Any]:
+        """The link and timing settings, for a recording's metadata (the safety section is described by the guard).
+
+        Returns
+        -------
+        dict
+            ``path``, ``rig_name``, ``rig_address``, ``host_bind``,
+            ``sample_rate_Hz``, ``handshake_timeout_s`` and ``dry_run_parameters``.
+        """
         return {"path": self.path, "rig_name": self.rig_name, "rig_address": list(self.rig_address),
                 "host_bind": list(self.host_bind), "sample_rate_Hz": self.sample_rate_Hz,
                 "handshake_timeout_s": self.handshake_timeout_s, "dry_run_parameters": self.dry_run_parameters}
 
 
 def from_mapping(d: Mapping[str, Any], path: str = "rig config") -> RigAdapterConfig:
-    """Validate a parsed rig configuration; every error names the field."""
+    """Validate a parsed rig configuration; every error names the field.
+
+    Parameters
+    ----------
+    d : Mapping[str, Any]
+        The parsed YAML document (``format: qcar-rig/1``).
+    path : str
+        Name of the source, used in messages and kept as :attr:`RigAdapterConfig.path`.
+
+    Returns
+    -------
+    RigAdapterConfig
+        The validated configuration.
+
+    Raises
+    ------
+    RigFileError
+        ``d`` is not a mapping, has the wrong ``format``, misses a field, has
+        an unknown field or a bad value (including a bad ``safety`` section).
+    """
     if not isinstance(d, Mapping):
         raise RigFileError(f"{path}: expected a mapping, got {type(d).__name__}")
     if d.get("format") != FORMAT:
@@ -163,7 +247,24 @@ def from_mapping(d: Mapping[str, Any], path: str = "rig config") -> RigAdapterCo
 
 
 def load(path: Path | str) -> RigAdapterConfig:
-    """Read and validate a rig configuration file."""
+    """Read and validate a rig configuration file.
+
+    Parameters
+    ----------
+    path : Path or str
+        The YAML file (see :data:`EXAMPLE_PATH`).
+
+    Returns
+    -------
+    RigAdapterConfig
+        The validated configuration.
+
+    Raises
+    ------
+    RigFileError
+        The file cannot be read or parsed as YAML, or (from
+        :func:`from_mapping`) its content is invalid.
+    """
     path = Path(path)
     try:
         d = yaml.safe_load(path.read_text(encoding="utf-8"))
