@@ -53,6 +53,9 @@ from qcar.sim import experiment
 
 from qcar.science import models
 
+__all__ = ["FORMAT", "STABILITY_RADIUS", "ControllerFileError", "save", "load", "validate", "nominal_plant",
+           "closed_loop_poles"]
+
 FORMAT = "qcar-controller/1"
 # Spectral-radius bound of the discrete closed loop; 1 - 1e-9 keeps round-off on the unit circle out.
 STABILITY_RADIUS = 1.0 - 1e-9
@@ -63,7 +66,19 @@ class ControllerFileError(ValueError):
 
 
 def save(path: Path, K: ct.StateSpace | experiment.DiscreteController, description: str = "") -> None:
-    """Write a controller file (YAML; floats in repr so the file carries the exact doubles)."""
+    """Write a controller file (YAML; floats in repr so the file carries the exact doubles).
+
+    Parameters
+    ----------
+    path : Path
+        The file to write (overwritten if it exists).
+    K : control.StateSpace or DiscreteController
+        A continuous controller (written with ``method: tustin``, input
+        deflection, output force) or a discrete one (written with its
+        ``dt_s`` and signal names).
+    description : str
+        Free text stored in the file's ``description`` field.
+    """
     if isinstance(K, experiment.DiscreteController):
         d: dict[str, Any] = {"time": "discrete", "dt_s": K.dt_s, "A": K.A, "B": K.B, "C": K.C, "D": K.D,
                              "input": K.input_name, "output": K.output_name}
@@ -110,7 +125,21 @@ def _matrix(d: Mapping[str, Any], name: str, where: str) -> np.ndarray:
 
 
 def nominal_plant(params: models.QuarterCarParams, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Exact ZOH of the physical model from the force to the deflection: (Ad, Bd_force, C_deflection)."""
+    """Exact ZOH of the physical model from the force to the deflection: (Ad, Bd_force, C_deflection).
+
+    Parameters
+    ----------
+    params : QuarterCarParams
+        Physical parameters of :func:`qcar.science.models.physical_model`.
+    dt_s : float
+        Sample period [s].
+
+    Returns
+    -------
+    tuple of (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+        The discrete state matrix (n × n), the column of the discrete input
+        matrix for the actuator force (n × 1) and the deflection output row (1 × n).
+    """
     G = models.physical_model(params, outputs=[models.DEFLECTION])
     Ad, Bd = models.zoh(G, dt_s)
     iu = list(G.input_labels).index(models.FORCE)
@@ -118,14 +147,50 @@ def nominal_plant(params: models.QuarterCarParams, dt_s: float) -> tuple[np.ndar
 
 
 def closed_loop_poles(K: experiment.DiscreteController, params: models.QuarterCarParams) -> np.ndarray:
-    """Eigenvalues of the discrete loop plant (ZOH) + K, u = +K y (the runner's sign)."""
+    """Eigenvalues of the discrete loop plant (ZOH) + K, u = +K y (the runner's sign).
+
+    Parameters
+    ----------
+    K : DiscreteController
+        The controller, deflection in, force out; its ``dt_s`` sets the plant's discretisation.
+    params : QuarterCarParams
+        Physical parameters of the nominal plant.
+
+    Returns
+    -------
+    numpy.ndarray
+        The closed-loop eigenvalues (complex), plant states first.
+    """
     Ad, Bu, Cy = nominal_plant(params, K.dt_s)
     Acl = np.block([[Ad + Bu @ K.D @ Cy, Bu @ K.C], [K.B @ Cy, K.A]])
     return np.linalg.eigvals(Acl)
 
 
 def validate(K: experiment.DiscreteController, params: models.QuarterCarParams, where: str = "controller") -> dict[str, Any]:
-    """Finite, SISO deflection → force, and a stable discrete closed loop with the nominal plant."""
+    """Finite, SISO deflection → force, and a stable discrete closed loop with the nominal plant.
+
+    Parameters
+    ----------
+    K : DiscreteController
+        The controller to check.
+    params : QuarterCarParams
+        Physical parameters of the nominal plant.
+    where : str
+        Prefix of error messages (the file or experiment the controller comes from).
+
+    Returns
+    -------
+    dict
+        ``stable`` (True), ``spectral_radius`` (largest closed-loop
+        eigenvalue magnitude), ``order``, ``dt_s`` [s], ``plant`` (text) and
+        ``params`` (the parameters as a dict).
+
+    Raises
+    ------
+    ControllerFileError
+        An entry is not finite, the input or output is not deflection →
+        force, or the spectral radius is not below :data:`STABILITY_RADIUS`.
+    """
     for name in "ABCD":
         if not np.all(np.isfinite(getattr(K, name))):
             raise ControllerFileError(f"{where}.{name}: every entry must be finite")
@@ -146,7 +211,30 @@ def validate(K: experiment.DiscreteController, params: models.QuarterCarParams, 
 
 
 def load(path: Path, dt_s: float, params: models.QuarterCarParams) -> tuple[experiment.DiscreteController, dict[str, Any]]:
-    """Read, discretise if continuous, and :func:`validate` a controller file."""
+    """Read, discretise if continuous, and :func:`validate` a controller file.
+
+    Parameters
+    ----------
+    path : Path
+        A ``.yaml``, ``.yml`` or ``.npz`` controller file (format in the module docstring).
+    dt_s : float
+        The experiment's sample period [s]; a continuous controller is
+        discretised at it, a discrete one must have it.
+    params : QuarterCarParams
+        Physical parameters of the nominal plant of the stability check.
+
+    Returns
+    -------
+    tuple of (DiscreteController, dict)
+        The controller, and :func:`validate`'s report with ``file`` added.
+
+    Raises
+    ------
+    ControllerFileError
+        The file cannot be read, or a field is missing or wrong (format,
+        matrices, shapes, signal names, time, dt_s, method), or the check of
+        :func:`validate` fails.
+    """
     where = str(path)
     d = _read(Path(path))
     if d.get("format") != FORMAT:
