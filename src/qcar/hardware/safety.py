@@ -47,6 +47,9 @@ from qcar.sim import experiment
 
 from qcar.science import models
 
+__all__ = ["LIMITS", "TIMES", "EXAMPLE", "SafetyConfigError", "SafetyStop", "DryRunRefused", "EmergencyStopped",
+           "SafetyConfig", "envelope", "ramp_out", "check_experiment", "Guard", "dry_run", "EmergencyStop"]
+
 LIMITS = {
     "upper_force_N": "largest upper-motor force command magnitude [N]",
     "upper_stroke_m": "largest measured |x_s - x_u| [m]",
@@ -101,7 +104,27 @@ def _number(value: Any, where: str, *, positive: bool) -> float:
 
 @dataclass(frozen=True)
 class SafetyConfig:
-    """Limits (stated values and sources), margin, ramps and watchdog; see the module docstring."""
+    """Limits (stated values and sources), margin, ramps and watchdog; see the module docstring.
+
+    Build it with :meth:`from_mapping`, which validates every field.
+
+    Parameters
+    ----------
+    limits : Mapping[str, float]
+        Stated limit per name of :data:`LIMITS` (SI units as in the name: N, m, m/s).
+    sources : Mapping[str, str]
+        Where each limit's number comes from, per name of :data:`LIMITS`.
+    margin : float
+        Fraction in [0, 1) taken off every limit (effective = stated × (1 − margin)).
+    ramp_in_s : float
+        Raised-cosine ramp of every command from zero at the start [s] (>= 0).
+    ramp_out_s : float
+        Ramp from the last command to zero after the run [s] (> 0).
+    estop_ramp_s : float
+        Ramp to zero after an emergency stop [s] (> 0).
+    watchdog_s : float
+        The host watchdog: no valid measurement for this long stops the run [s] (> 0).
+    """
 
     limits: Mapping[str, float]
     sources: Mapping[str, str]
@@ -113,7 +136,26 @@ class SafetyConfig:
 
     @classmethod
     def from_mapping(cls, d: Mapping[str, Any], where: str = "safety") -> "SafetyConfig":
-        """Validate a ``safety`` section (see :data:`EXAMPLE`); no field has a default."""
+        """Validate a ``safety`` section (see :data:`EXAMPLE`); no field has a default.
+
+        Parameters
+        ----------
+        d : Mapping[str, Any]
+            ``margin``, ``limits`` (each ``{value, source}``) and the times of :data:`TIMES`.
+        where : str
+            Prefix of error messages (the section's place in its file).
+
+        Returns
+        -------
+        SafetyConfig
+            The validated configuration.
+
+        Raises
+        ------
+        SafetyConfigError
+            ``d`` is not a mapping, a field is missing or unknown, a limit has
+            no source, or a number is out of range.
+        """
         if not isinstance(d, Mapping):
             raise SafetyConfigError(f"{where}: expected a mapping, got {type(d).__name__}")
         if "margin" not in d:
@@ -149,10 +191,28 @@ class SafetyConfig:
         return cls(limits=values, sources=sources, margin=margin, **times)
 
     def effective(self, name: str) -> float:
-        """The limit ``name`` with the margin taken off."""
+        """The limit ``name`` with the margin taken off.
+
+        Parameters
+        ----------
+        name : str
+            A name of :data:`LIMITS`.
+
+        Returns
+        -------
+        float
+            ``limits[name] × (1 − margin)``, in the limit's unit.
+        """
         return self.limits[name] * (1.0 - self.margin)
 
     def describe(self) -> dict[str, Any]:
+        """Every setting and the effective limits, for a recording's metadata.
+
+        Returns
+        -------
+        dict
+            ``margin``, ``limits``, ``sources``, ``effective_limits`` and the times of :data:`TIMES`.
+        """
         return {"margin": self.margin, "limits": dict(self.limits), "sources": dict(self.sources),
                 "effective_limits": {k: self.effective(k) for k in self.limits},
                 **{k: getattr(self, k) for k in TIMES}}
@@ -163,6 +223,20 @@ def envelope(n: int, sample_rate_Hz: float, ramp_s: float) -> np.ndarray:
 
     A raised cosine has zero slope at both ends, so neither motor sees a
     velocity step; w_0 = 0 (the first command is zero) unless ``ramp_s`` is 0.
+
+    Parameters
+    ----------
+    n : int
+        Number of samples.
+    sample_rate_Hz : float
+        Sample rate [Hz]; t_k = k / sample_rate_Hz.
+    ramp_s : float
+        Ramp duration [s]; 0 (or less) gives all ones.
+
+    Returns
+    -------
+    numpy.ndarray
+        The ``n`` weights, in [0, 1].
     """
     t = np.arange(n) / float(sample_rate_Hz)
     if ramp_s <= 0:
@@ -171,7 +245,20 @@ def envelope(n: int, sample_rate_Hz: float, ramp_s: float) -> np.ndarray:
 
 
 def ramp_out(n_tail: int) -> np.ndarray:
-    """Weights of the ramp-out tail, from just below 1 to exactly 0 at its last sample."""
+    """Weights of the ramp-out tail, from just below 1 to exactly 0 at its last sample.
+
+    w_k = (1 + cos(π k / n_tail)) / 2 for k = 1 .. n_tail (a raised cosine).
+
+    Parameters
+    ----------
+    n_tail : int
+        Number of ramp-out samples; below 1 gives an empty tail.
+
+    Returns
+    -------
+    numpy.ndarray
+        The ``n_tail`` weights.
+    """
     if n_tail < 1:
         return np.zeros(0)
     k = np.arange(1, n_tail + 1)
@@ -179,7 +266,24 @@ def ramp_out(n_tail: int) -> np.ndarray:
 
 
 def check_experiment(exp: experiment.Experiment, cfg: SafetyConfig) -> list[str]:
-    """Road-command limits known before the run (stroke and velocity of road_m, ramp applied)."""
+    """Road-command limits known before the run (stroke and velocity of road_m, ramp applied).
+
+    Also checks the road velocity of the ramps that end a run: the ramp-out
+    from the last road command, and the emergency-stop ramp from the
+    largest road excursion.
+
+    Parameters
+    ----------
+    exp : Experiment
+        The experiment (its road profile and sample rate).
+    cfg : SafetyConfig
+        The limits, margin and ramps.
+
+    Returns
+    -------
+    list of str
+        One message per exceeded effective limit; empty if none is.
+    """
     w = envelope(exp.n_samples, exp.sample_rate_Hz, cfg.ramp_in_s)
     road = exp.road_m * w
     vel = np.abs(np.diff(road, prepend=0.0)) * exp.sample_rate_Hz
@@ -281,7 +385,30 @@ def dry_run(exp: experiment.Experiment, cfg: SafetyConfig, params: models.Quarte
 
     The linear backend gets no force clamp of its own, so the prediction
     shows what the commands ask for, not what an actuator would deliver.
-    Returns the predicted peaks (stored in the recording's metadata).
+    The run goes through :class:`Guard` (ramp-in and force clamp applied,
+    the force peak taken before the clamp, nothing stopped), after :func:`check_experiment`.
+
+    Parameters
+    ----------
+    exp : Experiment
+        The experiment to predict.
+    cfg : SafetyConfig
+        The limits, margin and ramps.
+    params : QuarterCarParams
+        Physical parameters of the nominal linear model.
+
+    Returns
+    -------
+    dict
+        ``model``, ``params``, ``predicted_peaks`` (upper force [N], stroke
+        [m], stroke velocity [m/s]), ``effective_limits`` and ``passed``
+        (True); stored in the recording's metadata.
+
+    Raises
+    ------
+    DryRunRefused
+        A road-command limit is exceeded, the linear prediction stopped
+        early, or a predicted peak exceeds its effective limit.
     """
     problems = check_experiment(exp, cfg)
     guard = Guard(experiment.LinearBackend.from_params(params, force_limit_N=math.inf), cfg, enforce=False)
@@ -307,6 +434,16 @@ class EmergencyStop:
     Use as a context manager around a hardware run: it installs the SIGINT
     handler (main thread only) and, if stdin is a tty, a key reader thread,
     and restores both on exit.
+
+    Parameters
+    ----------
+    keys : str
+        Characters that trigger the stop when typed on the terminal
+        (default ``q``, space and Esc).
+    event : threading.Event
+        The flag; set once the stop is triggered.
+    reason : str
+        What triggered the stop (empty until then).
     """
 
     keys: str = "q \x1b"
@@ -314,11 +451,25 @@ class EmergencyStop:
     reason: str = ""
 
     def trigger(self, reason: str) -> None:
+        """Raise the flag (the first reason is kept; later triggers change nothing).
+
+        Parameters
+        ----------
+        reason : str
+            What triggered the stop, e.g. ``"SIGINT (Ctrl-C)"``.
+        """
         if not self.event.is_set():
             self.reason = reason
             self.event.set()
 
     def check(self) -> None:
+        """Raise :class:`EmergencyStopped` if the flag is set, else return.
+
+        Raises
+        ------
+        EmergencyStopped
+            The stop was triggered; the message gives the reason.
+        """
         if self.event.is_set():
             raise EmergencyStopped(f"emergency stop: {self.reason}")
 
