@@ -92,10 +92,27 @@ class HardwareBackend:
     watchdog_s : float
         No valid measurement for this long: zero force, STOP, :class:`WatchdogTripped`.
     force_limit_N : float
-        The effective upper-force limit, told to the target in HELLO.
+        The effective upper-force limit [N], told to the target in HELLO.
     handshake_timeout_s : float
+        How long :meth:`reset` waits for HELLO_ACK [s] (HELLO is sent
+        :data:`HANDSHAKE_TRIES` times within it).
     estop : EmergencyStop, optional
         Checked while waiting for each measurement.
+    rig_name : str
+        The rig's name, reported by :meth:`describe`.
+
+    Attributes
+    ----------
+    session : int or None
+        The current session id (None before the first :meth:`reset`).
+    ack : HelloAck or None
+        The target's HELLO_ACK of the current session.
+    counts : dict of str to int
+        Packet and sample counters (see the module docstring).
+    link_down : bool
+        True once nothing more will be applied by the target (watchdog, target STOP or fault).
+    shutdown : dict
+        How the session was ended (:meth:`finish`, or the watchdog).
     """
 
     name = "hardware"
@@ -189,6 +206,21 @@ class HardwareBackend:
 
     # ------------------------------------------------------------------ Backend protocol
     def reset(self, exp: experiment.Experiment) -> None:
+        """Open a new session for ``exp``: HELLO (with a fresh random session id) until HELLO_ACK, then tick 0.
+
+        Parameters
+        ----------
+        exp : Experiment
+            The experiment; its sample rate must be the rig's.
+
+        Raises
+        ------
+        HandshakeError
+            The experiment's sample rate differs from the rig's, no HELLO_ACK
+            came within ``handshake_timeout_s``, the target refused the
+            session (a non-zero status or a STOP), or it ticks at another rate.
+            (:class:`WatchdogTripped` if the first measurement does not follow.)
+        """
         if not math.isclose(exp.sample_rate_Hz, self.sample_rate_Hz, rel_tol=1e-12):
             raise HandshakeError(f"experiment {exp.name!r}: sample_rate_Hz {exp.sample_rate_Hz} differs from the "
                                  f"rig's {self.sample_rate_Hz} (rig config sample_rate_Hz)")
@@ -247,6 +279,15 @@ class HardwareBackend:
     _ack_session: int | None = None
 
     def feedback(self) -> dict[str, float]:
+        """The controller's input for sample k: the deflection at t_k, before command k.
+
+        Returns
+        -------
+        dict of str to float
+            ``{models.DEFLECTION: x_s - x_u [m]}``: the tick-k reading (the
+            newest one received), or sample k's own reading of t_k if
+            measurement k was lost and k+1 brought it.
+        """
         self._drain()
         k = self._k
         if self._tick > k and k in self._groups:
@@ -256,6 +297,24 @@ class HardwareBackend:
         return {models.DEFLECTION: self._latest.tick_deflection_m}  # type: ignore[union-attr]
 
     def step(self, road_m: float, force_N: float) -> dict[str, float]:
+        """Send command k (unless the target has passed tick k) and wait for sample k.
+
+        Parameters
+        ----------
+        road_m : float
+            Road-motor position command [m].
+        force_N : float
+            Upper-motor force command [N].
+
+        Returns
+        -------
+        dict of str to float
+            Sample k by signal name (:data:`SIGNALS`, SI units): NaN
+            everywhere if measurements k+1 and k+2 were both lost, NaN for
+            the body and unsprung displacements if the target does not
+            measure them.  (:class:`WatchdogTripped` or :class:`RigFault`
+            while waiting stop the run.)
+        """
         k = self._k
         self._drain()
         if self._tick == k:
@@ -289,7 +348,27 @@ class HardwareBackend:
         """Ramp the last command to zero over ``ramp_s`` (one command per tick), then STOP.
 
         Nothing is ramped if the link is already down (watchdog, target STOP):
-        zero force and STOP were sent then.  Returns what was done (for the metadata).
+        zero force and STOP were sent then.  The ramp is not cut short by a
+        raised emergency stop; if it is interrupted otherwise (the link or the
+        target fails), zero force (ESTOP) and STOP are sent.  STOP is resent
+        up to :data:`STOP_ATTEMPTS` times within :data:`STOP_ACK_TIMEOUT_S`
+        until the target answers it.
+
+        Parameters
+        ----------
+        ramp_s : float
+            Ramp duration [s] (a ramp has at least one command).
+        reason : StopReason
+            The STOP's reason code.
+        text : str
+            The STOP's text (its first :data:`~qcar.hardware.protocol.NAME_BYTES` characters are sent).
+
+        Returns
+        -------
+        dict
+            What was done, for the metadata (also kept as :attr:`shutdown`):
+            ``how`` and ``sent_ns``, and after a completed ramp
+            ``stop_acknowledged`` and ``stop_sent``.
         """
         if self.session is None or self.link_down:
             return self.shutdown
@@ -348,6 +427,17 @@ class HardwareBackend:
         return self.shutdown
 
     def describe(self) -> dict[str, Any]:
+        """The backend's account of the session, for the recording's metadata.
+
+        Returns
+        -------
+        dict
+            ``backend``, ``protocol_version``, ``session``, ``rig`` (name,
+            target name, capabilities, the target's limits), ``sample_rate_Hz``,
+            ``watchdog_s``, ``transport``, ``counts``, ``timing`` (what the
+            acceleration samples mean; host turnaround p50, p99 and max [µs])
+            and ``shutdown``.
+        """
         ack = self.ack
         t = np.asarray(self._turnaround_ns, dtype=float) / 1e3
         return {
@@ -444,8 +534,27 @@ class _HardwareWriter(recording.Writer):
 def preflight(exp: experiment.Experiment, cfg: RigAdapterConfig) -> dict[str, Any]:
     """Every check that needs no rig: sample rate, controller (dimensions, closed-loop stability), dry run.
 
-    Raises (:class:`HandshakeError`, :class:`~qcar.hardware.controllers.ControllerFileError`,
-    :class:`~qcar.hardware.safety.DryRunRefused`) before anything is sent.
+    Parameters
+    ----------
+    exp : Experiment
+        The experiment to check.
+    cfg : RigAdapterConfig
+        The rig configuration (sample rate, safety, dry-run parameters).
+
+    Returns
+    -------
+    dict
+        ``dry_run`` (:func:`~qcar.hardware.safety.dry_run`'s report) and, for
+        an experiment with a controller, ``controller_check``
+        (:func:`~qcar.hardware.controllers.validate`'s report).
+
+    Raises
+    ------
+    HandshakeError
+        The experiment's sample rate differs from the rig configuration's.
+        (:class:`~qcar.hardware.controllers.ControllerFileError` and
+        :class:`~qcar.hardware.safety.DryRunRefused` come from the checks it
+        calls.)  Nothing has been sent when any of them is raised.
     """
     if not math.isclose(exp.sample_rate_Hz, cfg.sample_rate_Hz, rel_tol=1e-12):
         raise HandshakeError(f"experiment {exp.name!r}: sample_rate_Hz {exp.sample_rate_Hz} differs from the rig "
@@ -470,6 +579,41 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
     meta.json says how it ended (``status``, ``reason``, ``backend.shutdown``).
     ``progress(n, counts)`` is called every ``block`` samples with the
     packet counters (the CLI's live summary).
+
+    Parameters
+    ----------
+    exp : Experiment
+        The experiment.
+    cfg : RigAdapterConfig
+        The rig configuration (addresses, sample rate, safety).
+    folder : Path
+        The new recording's folder; it must not exist.
+    transport : Transport, optional
+        The link to the target; default a :class:`~qcar.hardware.transport.UdpTransport`
+        from ``cfg`` (closed at the end; a given transport is left open).
+    progress : callable, optional
+        ``progress(n, counts)``: samples done and the backend's counters.
+    estop : EmergencyStop, optional
+        Checked every sample; when triggered the run ends with the
+        ``estop_ramp_s`` ramp and STOP (reason EMERGENCY_STOP).
+    extra_meta : dict, optional
+        Added to the recording's meta.json.
+    block : int
+        Samples per block written to the recording (and between ``progress`` calls).
+
+    Returns
+    -------
+    Recording
+        The completed recording (meta with the checks and the backend's account).
+
+    Raises
+    ------
+    RecordingError
+        ``folder`` already exists.  The errors of :func:`preflight` are
+        raised before anything is sent; those of the run
+        (:class:`HardwareError`, :class:`SafetyStop`,
+        :class:`~qcar.hardware.safety.EmergencyStopped`, ...) are re-raised
+        after the ramp-out and the recording are finished.
     """
     checks = preflight(exp, cfg)
     if Path(folder).exists():
@@ -521,5 +665,5 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
     return rec
 
 
-__all__ = ["HardwareBackend", "HardwareError", "HandshakeError", "WatchdogTripped", "RigFault", "SafetyStop",
-           "preflight", "run_experiment"]
+__all__ = ["SIGNALS", "HANDSHAKE_TRIES", "STOP_ACK_TIMEOUT_S", "STOP_ATTEMPTS", "HardwareBackend", "HardwareError",
+           "HandshakeError", "WatchdogTripped", "RigFault", "SafetyStop", "preflight", "run_experiment"]

@@ -39,6 +39,8 @@ from qcar.hardware.faults import FaultConfig, FaultPlan
 from qcar.hardware.realtime import loop_settings
 from qcar.hardware.transport import Transport, UdpTransport
 
+__all__ = ["TARGET_NAME", "SessionLog", "Emulator", "log_summary"]
+
 TARGET_NAME = "qcar-emulator"
 
 
@@ -48,7 +50,43 @@ def _now_ns() -> int:
 
 @dataclass
 class SessionLog:
-    """What the emulator did in one session (times: ``time.monotonic_ns``)."""
+    """What the emulator did in one session (times: ``time.monotonic_ns``).
+
+    Parameters
+    ----------
+    session : int
+        The session id of the HELLO.
+    hello : Hello
+        The HELLO that opened the session.
+    samples : dict of int to dict
+        Sample k as sent (signal name → value, SI units; spikes included).
+    applied : list of (int, float, float, str)
+        Per tick: k, road position [m] and upper force [N] applied, and how:
+        ``"ok"``, ``"disabled"`` (no ENABLE, or ESTOP: zero force), ``"held"``
+        (no command in time: the previous one kept), ``"watchdog"`` (zero
+        force) or ``"stop"`` (STOP from the host: zero force).
+    commands : list of (int, int, int, Command)
+        Each COMMAND accepted: arrival time [ns], the host's timestamp [ns],
+        its sequence number and the command.
+    sent : list of (int, int, str)
+        Each MEASUREMENT: k, time [ns] and fate (``"sent"``, ``"duplicated"``,
+        ``"held back"``, ``"dropped"``).
+    tick_ns : list of int
+        When tick k was sampled [ns].
+    spikes : list of int
+        Samples that carry an injected spike.
+    events : list of str
+        Stalls, a dead link, the target watchdog, in order.
+    counts : dict of str to int
+        ``malformed``, ``stale_commands``, ``late_commands``,
+        ``dropped_commands`` and ``foreign_session`` packets.
+    end_reason : str
+        How the session ended (empty while it runs).
+    watchdog_tick : int or None
+        The tick at which the target watchdog tripped, if it did.
+    done : threading.Event
+        Set when the session has ended.
+    """
 
     session: int
     hello: P.Hello
@@ -77,10 +115,15 @@ class Emulator:
     sensors : SensorModel, optional
         Simulated sensors, seeded per session by HELLO.seed.
     transport : Transport, optional
-        Default: UDP on ``bind`` accepting the first HELLO's sender only.
+        Default: UDP on ``bind``.  A transport without a fixed peer is locked
+        to each session's host (the HELLO's sender) while that session lasts.
+    bind : (str, int)
+        Address and port of the default UDP transport (port 0: any free one;
+        see :attr:`address`); ignored when ``transport`` is given.
     speed : float
         1 real time, 2 twice as fast, 0 lockstep.
     faults : FaultConfig, optional
+        Faults to inject; default none.
     target_watchdog_s : float
         Zero force and STOP after this long without a valid command.
     lockstep_timeout_s : float
@@ -90,6 +133,13 @@ class Emulator:
         convention; bit-exact with MujocoBackend), or emulate a target that
         samples once per tick, whose acceleration of sample k carries the direct
         term of command k-1 (PROTOCOL.md, Timing).
+    name : str
+        Target name sent in HELLO_ACK.
+
+    Raises
+    ------
+    ValueError
+        ``speed`` is negative or not finite.
     """
 
     def __init__(self, cfg: rig.RigConfig, sensors: experiment.SensorModel | None = None,
@@ -119,14 +169,29 @@ class Emulator:
     # ------------------------------------------------------------------ lifecycle
     @property
     def address(self) -> tuple[str, int]:
+        """The address and port the emulator's transport is bound to (a UDP transport only)."""
         return self.transport.local_address  # type: ignore[attr-defined]
 
     def start(self) -> "Emulator":
+        """Run :meth:`serve` in a daemon thread.
+
+        Returns
+        -------
+        Emulator
+            This emulator (so ``with Emulator(...).start()`` and ``emu = Emulator(...).start()`` work).
+        """
         self._thread = threading.Thread(target=self.serve, name="qcar-emulator", daemon=True)
         self._thread.start()
         return self
 
     def stop(self, timeout_s: float = 5.0) -> None:
+        """End :meth:`serve` (a running session stops at its next tick) and close the transport.
+
+        Parameters
+        ----------
+        timeout_s : float
+            Longest wait for the serving thread to finish [s].
+        """
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout_s)
@@ -139,7 +204,16 @@ class Emulator:
         self.stop()
 
     def serve(self, max_sessions: int | None = None) -> None:
-        """Answer HELLOs and run sessions until :meth:`stop` (or ``max_sessions``)."""
+        """Answer HELLOs and run sessions until :meth:`stop` (or ``max_sessions``).
+
+        Packets other than HELLO between sessions are counted
+        (``counts["ignored_idle"]``, or ``counts["malformed"]``) and dropped.
+
+        Parameters
+        ----------
+        max_sessions : int or None
+            Return once this many sessions (:attr:`sessions`) have been run; None: until :meth:`stop`.
+        """
         while not self._stop.is_set() and (max_sessions is None or len(self.sessions) < max_sessions):
             data = self.transport.recv(0.05)
             if data is None:
@@ -409,7 +483,21 @@ class Emulator:
 
 
 def log_summary(log: SessionLog) -> dict[str, Any]:
-    """A session log as JSON-ready data (times in ns of ``time.monotonic_ns``, comparable across processes)."""
+    """A session log as JSON-ready data (times in ns of ``time.monotonic_ns``, comparable across processes).
+
+    Parameters
+    ----------
+    log : SessionLog
+        The session's log.
+
+    Returns
+    -------
+    dict
+        ``session``, ``experiment_id``, ``n_samples`` (samples measured),
+        ``end_reason``, ``events``, ``counts``, ``spikes``, ``tick_ns``,
+        ``sent``, ``commands`` (arrival ns, host timestamp ns, sequence,
+        upper force [N]), ``applied`` and ``watchdog_tick``.
+    """
     return {"session": log.session, "experiment_id": log.hello.experiment_id, "n_samples": len(log.samples),
             "end_reason": log.end_reason, "events": log.events, "counts": log.counts, "spikes": log.spikes,
             "tick_ns": log.tick_ns, "sent": log.sent,
