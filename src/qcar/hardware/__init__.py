@@ -10,6 +10,10 @@ Modules, one concept each:
 ``backend``      :class:`~qcar.hardware.backend.HardwareBackend`, the Backend protocol over a transport
 ``faults``       deterministic fault injection for the emulator
 ``emulator``     the target side of the protocol with the MuJoCo rig behind it
+``realtime``     interpreter settings (garbage collector, GIL interval) held during a real-time loop
 
 See ``README.md`` in this folder ("Running on your rig").
 """
+
+# The API is in the submodules (import them by name); the package itself defines nothing.
+__all__: list[str] = []
