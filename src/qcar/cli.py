@@ -140,6 +140,35 @@ def _summary(recs: list[recording.Recording]) -> str:
 
 def run(name: str, backend_name: str, config: Path | None, out: Path | None, parameters: str,
         progress: bool = True) -> list[recording.Recording]:
+    """``run <experiment> --backend <simulated backend>``: run, record under ``out``, print a summary.
+
+    Parameters
+    ----------
+    name : str
+        The experiment, a key of :data:`DEFAULTS`.
+    backend_name : str
+        A simulated backend, one of :data:`SIMULATED`.
+    config : Path or None
+        ``--config``: YAML overriding some of the experiment's params.yaml settings.
+    out : Path or None
+        ``--out``: the folder of the recordings (one subfolder per
+        experiment); it must not exist.  None: ``recordings/<name>-<backend>-<UTC time>``.
+    parameters : str
+        ``--parameters``: the rig's physical parameters, ``"tuned"`` or ``"fitted"``.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    list of Recording
+        One recording per experiment, as written.
+
+    Raises
+    ------
+    CliError
+        ``out`` exists (and, from the helpers, a bad ``--config``,
+        ``--parameters`` or backend name).
+    """
     settings = _settings(name, config)
     exps = build_experiments(name, settings)
     backend = make_backend(backend_name, parameters)
@@ -195,7 +224,43 @@ def _live(bar: Any) -> Any:
 
 def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: Path, dry_run_only: bool,
                  controller_file: Path | None = None, progress: bool = True) -> list[recording.Recording]:
-    """``run <experiment> --backend hardware``: checks and dry runs first, then each experiment on the rig."""
+    """``run <experiment> --backend hardware``: checks and dry runs first, then each experiment on the rig.
+
+    Every experiment passes :func:`qcar.hardware.backend.preflight` before
+    anything is sent; the series then runs over one UDP link, one session per
+    experiment, with an emergency stop armed (Ctrl-C; q, space, Esc on a terminal).
+
+    Parameters
+    ----------
+    name : str
+        The experiment, a key of :data:`DEFAULTS`.
+    config : Path or None
+        ``--config``: YAML overriding some of the experiment's params.yaml settings.
+    out : Path or None
+        ``--out``: the folder of the recordings; it must not exist.  None:
+        ``recordings/<name>-hardware-<UTC time>``.
+    rig_config : Path
+        ``--rig-config``: the rig configuration file (:mod:`qcar.hardware.config`).
+    dry_run_only : bool
+        ``--dry-run-only``: stop after the checks and dry runs (nothing is sent).
+    controller_file : Path or None
+        ``--controller-file``: a controller file for ``road_test``
+        (:mod:`qcar.hardware.controllers`), validated before use.
+    progress : bool
+        Show a progress bar with the live packet counters.
+
+    Returns
+    -------
+    list of Recording
+        One recording per experiment run; empty with ``dry_run_only``.
+
+    Raises
+    ------
+    CliError
+        ``out`` exists (and, from the helpers, a bad ``--config`` or
+        ``--controller-file``).  The errors of the rig configuration, the
+        checks and the run itself come from :mod:`qcar.hardware`.
+    """
     from qcar.hardware import backend as hw_backend, config as hw_config, safety, transport
 
     hw_cfg = hw_config.load(rig_config)
@@ -236,7 +301,35 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
 
 def emulate(rig_config: Path, speed: float | None, faults: Path | None, port: int | None, sessions: int | None,
             log: Path | None) -> int:
-    """``emulate``: serve the rig protocol with the MuJoCo rig until Ctrl-C (or ``sessions`` sessions)."""
+    """``emulate``: serve the rig protocol with the MuJoCo rig until Ctrl-C (or ``sessions`` sessions).
+
+    Prints the address, then one line per session at the end.
+
+    Parameters
+    ----------
+    rig_config : Path
+        ``--rig-config``: the rig configuration; its ``emulator`` section sets the emulator up.
+    speed : float or None
+        ``--speed``: overrides ``emulator.speed`` (1 real time, 0 lockstep).
+    faults : Path or None
+        ``--faults``: YAML of :class:`qcar.hardware.faults.FaultConfig` fields.
+    port : int or None
+        ``--port``: overrides ``emulator.port``.
+    sessions : int or None
+        ``--sessions``: return after this many sessions; None: until Ctrl-C.
+    log : Path or None
+        ``--log``: write the session logs (:func:`qcar.hardware.emulator.log_summary`) to this JSON file.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    CliError
+        The ``--faults`` file cannot be read as YAML.
+    """
     from qcar.hardware import config as hw_config, emulator, faults as hw_faults, transport
 
     cfg = hw_config.load(rig_config)
@@ -272,6 +365,27 @@ def emulate(rig_config: Path, speed: float | None, faults: Path | None, port: in
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m qcar``: parse the command line and run ``list``, ``run`` or ``emulate``.
+
+    Errors are printed to stderr as one line, not raised.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after the program name; None: ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 done, 2 bad input or a refused dry run, 3 a
+        hardware run stopped (link, rig fault, safety limit), 130 an emergency stop.
+
+    Raises
+    ------
+    CliError
+        Only internally, for a bad combination of options; it is caught and
+        reported (exit status 2), like every other bad-input error.
+    """
     ap = argparse.ArgumentParser(prog="qcar", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
     sub.add_parser("list", help="list experiments and backends")
@@ -336,6 +450,9 @@ def main(argv: Sequence[str] | None = None) -> int:
               file=sys.stderr)
         return 130
     return 0
+
+
+__all__ = ["CliError", "build_experiments", "make_backend", "run", "run_hardware", "emulate", "main"]
 
 
 if __name__ == "__main__":
