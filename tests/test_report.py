@@ -8,9 +8,13 @@ from html.parser import HTMLParser
 import pytest
 import yaml
 
-from qcar.repro import paths, report, results
+from qcar.repro import paths, results
+from qcar.repro.report import blocks, document, pdf, placeholders
+from qcar.repro.report.placeholders import ReportError, fmt, resolve
+from qcar.repro.report.sources import Sources
+from qcar.science import thesis
 
-TEMPLATE_TEXT = report.TEMPLATE.read_text(encoding="utf-8")
+TEMPLATE_TEXT = document.TEMPLATE.read_text(encoding="utf-8")
 
 
 class _Page(HTMLParser):
@@ -65,7 +69,7 @@ def _parse(page: str) -> _Page:
 
 @pytest.fixture(scope="module")
 def page() -> str:
-    return report.render(TEMPLATE_TEXT)
+    return document.render(TEMPLATE_TEXT)
 
 
 def _check_claim_table(parsed: _Page, ledger: dict) -> None:
@@ -86,7 +90,7 @@ def test_claim_table_is_claims_json_row_for_row(page):
 
 def test_committed_report_matches_claims_json():
     """Like the README's verdict block: the committed HTML must be rebuilt when claims.json changes."""
-    committed = report.HTML_OUT.read_text(encoding="utf-8")
+    committed = document.HTML_OUT.read_text(encoding="utf-8")
     _check_claim_table(_parse(committed), results.read_json(paths.CLAIMS_JSON))
 
 
@@ -97,15 +101,15 @@ def test_hardware_table_lists_exactly_the_needs_hardware_claims(page):
 
 
 def test_every_placeholder_of_the_template_resolves():
-    src = report.Sources()
-    found = report.placeholders(TEMPLATE_TEXT)
+    src = Sources()
+    found = placeholders.placeholders(TEMPLATE_TEXT)
     assert len(found) > 100
     for line, body in found:
-        key, spec = report.split_placeholder(body)
-        if key.partition(":")[0] in report.BLOCK_KINDS:
-            assert report.block(key, src), (line, key)
+        key, spec = placeholders.split_placeholder(body)
+        if key.partition(":")[0] in placeholders.BLOCK_KINDS:
+            assert blocks.block(key, src), (line, key)
         else:
-            report.fmt(report.resolve(key, src), spec)   # raises with the key named
+            fmt(resolve(key, src), spec)   # raises with the key named
 
 
 @pytest.mark.parametrize("body,named", [
@@ -120,24 +124,24 @@ def test_every_placeholder_of_the_template_resolves():
 ])
 def test_unknown_key_is_an_error_naming_key_file_and_line(body, named):
     text = "# T\n\nline one\n\nvalue " + body + "\n" if not body.startswith(("{{ figure", "{{ table")) else "# T\n\nline one\n\n" + body + "\n"
-    with pytest.raises(report.ReportError) as exc:
-        report.render(text, "paper/some_template.md")
+    with pytest.raises(ReportError) as exc:
+        document.render(text, "paper/some_template.md")
     msg = str(exc.value)
     assert named in msg and "paper/some_template.md:5" in msg, msg
 
 
 def test_values_and_formats():
-    src = report.Sources()
+    src = Sources()
     hinf = results.read_json(paths.result("tab_5_hinf_norms"))["values"]
-    assert report.resolve("r:tab_5_hinf_norms:mathematical.closed_loop_peak_gain", src) == \
+    assert resolve("r:tab_5_hinf_norms:mathematical.closed_loop_peak_gain", src) == \
         hinf["mathematical"]["closed_loop_peak_gain"]["value"]
     ledger = results.read_json(paths.CLAIMS_JSON)
     first = ledger["claims"][0]
-    assert report.resolve(f"claim:{first['id']}", src) == first["verdict"]
-    assert report.resolve(f"claim:{first['id']}.reproduced", src) == first["reproduced_value"]
-    assert report.resolve("count:total", src) == ledger["total"]
-    assert report.fmt("inf", ".3g") == "∞"
-    out = report.render("# T\n\nx {{ calc: [thesis:tuned_parameters.m_s_kg] / [thesis:tuned_parameters.m_u_kg] | .2f }}\n")
+    assert resolve(f"claim:{first['id']}", src) == first["verdict"]
+    assert resolve(f"claim:{first['id']}.reproduced", src) == first["reproduced_value"]
+    assert resolve("count:total", src) == ledger["total"]
+    assert fmt("inf", ".3g") == "∞"
+    out = document.render("# T\n\nx {{ calc: [thesis:tuned_parameters.m_s_kg] / [thesis:tuned_parameters.m_u_kg] | .2f }}\n")
     assert "x 2.00" in out
 
 
@@ -153,8 +157,8 @@ def test_figures_are_embedded_and_every_figure_is_in_the_report(page):
 
 
 def test_build_is_deterministic(tmp_path):
-    a = report.build(out=tmp_path / "a.html").read_bytes()
-    b = report.build(out=tmp_path / "b.html").read_bytes()
+    a = document.build(out=tmp_path / "a.html").read_bytes()
+    b = document.build(out=tmp_path / "b.html").read_bytes()
     assert a == b
     assert b"\r\n" not in a
 
@@ -163,7 +167,7 @@ def test_paper_stage_depends_on_everything_the_template_reads():
     stage = yaml.safe_load(paths.DVC_YAML.read_text())["stages"]["paper"]
     deps = set(stage["deps"])
     assert {"analysis/paper.py", "src/qcar", "paper/replication.md", "requirements.lock"} <= deps  # versions table
-    missing = report.referenced_files(TEMPLATE_TEXT) - deps
+    missing = placeholders.referenced_files(TEMPLATE_TEXT) - deps
     assert not missing, f"add to the paper stage's deps in dvc.yaml: {sorted(missing)}"
     sections = set(re.findall(r"\{\{[^}]*?params:([A-Za-z0-9_]+)", TEMPLATE_TEXT))
     assert sections <= set(stage.get("params", [])), sections
@@ -172,7 +176,7 @@ def test_paper_stage_depends_on_everything_the_template_reads():
 
 def test_template_types_no_numbers():
     """Outside placeholders, code and references (§, Fig., eq., ...), the prose holds no number."""
-    s = report.PLACEHOLDER.sub(" ", TEMPLATE_TEXT)
+    s = placeholders.PLACEHOLDER.sub(" ", TEMPLATE_TEXT)
     s = re.sub(r"```.*?```", " ", s, flags=re.S)
     s = re.sub(r"`[^`]*`", " ", s)
     s = re.sub(r"\]\([^)]*\)", "]", s)
@@ -199,7 +203,7 @@ def test_readme_commands_are_the_reports_and_ci_s():
 @pytest.mark.skipif(not paths.THESIS_TEXT.exists(), reason="thesis text not beside this checkout")
 def test_captions_are_the_thesis_captions():
     text = paths.THESIS_TEXT.read_text(encoding="utf-8")
-    caps = {k: v for k, v in report.thesis.value("captions").items() if k != "source"}
+    caps = {k: v for k, v in thesis.value("captions").items() if k != "source"}
     assert len(caps) >= 30
     for key, node in caps.items():
         number = key.removeprefix("fig_").replace("_", ".")
@@ -207,5 +211,5 @@ def test_captions_are_the_thesis_captions():
 
 
 def test_pdf_step_never_fails(tmp_path):
-    msg = report.build_pdf(tmp_path / "missing.html", tmp_path / "x.pdf", timeout_s=30)
+    msg = pdf.build_pdf(tmp_path / "missing.html", tmp_path / "x.pdf", timeout_s=30)
     assert msg.startswith(("PDF skipped", "PDF written"))
