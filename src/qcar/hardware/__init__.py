@@ -1,5 +1,8 @@
 """Run the experiments of :mod:`qcar.sim.catalog` on a real rig, safely, and on its loopback emulator.
 
+Layer rule: imports :mod:`qcar.science` and :mod:`qcar.sim` only, never
+:mod:`qcar.repro` (``tests/test_layers.py``).
+
 Modules, one concept each:
 
 ``protocol``     the versioned wire protocol (``PROTOCOL.md`` is its specification)
@@ -8,8 +11,11 @@ Modules, one concept each:
 ``safety``       limits with margin, ramps, watchdog settings, dry run, emergency stop
 ``controllers``  controller files, validated before use
 ``backend``      :class:`~qcar.hardware.backend.HardwareBackend`, the Backend protocol over a transport
+``realtime``     interpreter settings for a soft real-time loop, held while a run lasts
 ``faults``       deterministic fault injection for the emulator
 ``emulator``     the target side of the protocol with the MuJoCo rig behind it
 
 See ``README.md`` in this folder ("Running on your rig").
 """
+
+__all__: list[str] = []

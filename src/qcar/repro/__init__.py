@@ -1,0 +1,25 @@
+"""The reproduction tooling: the pipeline's paths and result files, the claims ledger, the report, notebooks, figures.
+
+Layer rule: on top of the library, it may import :mod:`qcar.science`,
+:mod:`qcar.sim` and :mod:`qcar.hardware`, but not the application
+(:mod:`qcar.cli`) (``tests/test_layers.py``).  Third-party packages only this
+layer needs are the ``repro`` extra of ``pyproject.toml``; its modules import
+them where they are used, so that the rest of qcar runs without them.
+
+Modules
+-------
+``paths``        every path the project reads or writes, defined once
+``results``      the pipeline's result files (deterministic JSON) and ``params.yaml``
+``claims``       the claims ledger (``paper/claims.yaml`` -> ``results/claims.json``)
+``standin``      the simulated stand-ins for the lab rig that the stages share
+``datasource``   where a stage's "real system" data come from: a lab's recordings, else the MuJoCo rig
+``plotting``     figure conventions: the ``agg`` backend and byte-stable PNGs
+``notebooks``    executing and rendering the jupytext notebooks, reproducibly
+``report``       the replication report (a package: sources, placeholders, markup, tables, figures,
+                 blocks, document, pdf)
+
+Planned: ``mjcfdoc`` (the documentation of the MuJoCo rig's files),
+``pipeline`` (the pipeline's stages), ``roadtests`` (the road-test stages).
+"""
+
+__all__: list[str] = []
