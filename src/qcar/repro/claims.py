@@ -72,6 +72,10 @@ from qcar.repro import paths, results
 
 from qcar.science import precision, thesis
 
+__all__ = ["CATEGORIES", "KINDS", "README_END", "README_START", "RANGE_SOURCES", "REQUIRED", "SEARCH_MARGIN",
+           "VERDICTS", "Claim", "LedgerError", "build", "evaluate", "load", "lookup", "lookup_node",
+           "markdown", "printed_verdict", "range_text", "readme_block", "summary_line", "verdict_of"]
+
 VERDICTS = ("reproduced", "partially", "not_reproduced", "inconclusive", "needs_hardware", "not_attempted")
 KINDS = ("scalar", "vector", "polynomial", "boolean", "interval", "hardware")
 CATEGORIES = ("thesis", "check")
@@ -86,7 +90,47 @@ class LedgerError(ValueError):
 
 @dataclass(frozen=True)
 class Claim:
-    """One entry of ``paper/claims.yaml`` (see the module docstring)."""
+    """One entry of ``paper/claims.yaml`` (see the module docstring).
+
+    Attributes
+    ----------
+    id : str
+        Unique id (dotted, e.g. ``hinf.tuned.closed_loop``).
+    source : str
+        Where the thesis says it (section, figure, table, equation).
+    statement : str
+        The claim in words.
+    unit : str
+        The unit of its values (SI), or ``-``.
+    kind : str
+        One of :data:`KINDS`: how the values are compared.
+    thesis_ref : str or None
+        Key path of the thesis value in the transcription (``thesis.yaml``).
+    thesis_result : str or None
+        Instead: the path of the thesis value in the stage's result (a value the
+        thesis defines only through a formula or a table).
+    stage : str or None
+        The stage whose ``results/<stage>.json`` holds the reproduced value.
+    result : str or None
+        Its path in the stage's ``values``.
+    tolerance : dict
+        ``rel`` and/or ``abs`` (required for numerical kinds with a stage,
+        unless ``from_printed``).
+    tolerance_reason : str
+        Why that tolerance (required with one).
+    planned_in : str or None
+        For a claim without a stage: where it will be checked.
+    note : str
+        Free text shown in the ledger.
+    category : str
+        One of :data:`CATEGORIES`: a claim of the thesis, or a replication check.
+    from_printed : bool
+        Judge the thesis's rounding set against the range the stage computed
+        over the rounding set of its printed inputs.
+    range_from : str or None
+        One of :data:`RANGE_SOURCES`: the stage's ``range`` stands for that
+        uncertainty instead.
+    """
 
     id: str
     source: str
@@ -107,7 +151,25 @@ class Claim:
 
 
 def load(path: Path = paths.CLAIMS_YAML) -> list[Claim]:
-    """Parse and validate the ledger; raise :class:`LedgerError` on the first problem."""
+    """Parse and validate the ledger.
+
+    Parameters
+    ----------
+    path : Path
+        The ledger (``paper/claims.yaml``).
+
+    Returns
+    -------
+    list of Claim
+        The claims, in the file's order.
+
+    Raises
+    ------
+    LedgerError
+        On the first malformed claim (the message names the claim and the field).
+    qcar.science.thesis.ThesisKeyError
+        If a ``thesis_ref`` is not in the transcription.
+    """
     with open(path, encoding="utf-8") as fh:
         raw = yaml.safe_load(fh)
     if not isinstance(raw, dict) or not isinstance(raw.get("claims"), list):
@@ -167,7 +229,29 @@ def load(path: Path = paths.CLAIMS_YAML) -> list[Claim]:
 
 
 def lookup(payload: dict[str, Any], path: str, where: str) -> tuple[Any, str]:
-    """Value and note at a dotted path of a stage's ``values`` (list indices allowed)."""
+    """Value and note at a dotted path of a stage's ``values`` (list indices allowed).
+
+    Parameters
+    ----------
+    payload : dict
+        A result file's ``values``.
+    path : str
+        The dotted path.
+    where : str
+        The claim id, for the error message.
+
+    Returns
+    -------
+    value : Any
+        The value (a ``{value, note}`` leaf's value).
+    note : str
+        The leaf's note (empty when there is none).
+
+    Raises
+    ------
+    LedgerError
+        If the path does not exist (raised by :func:`lookup_node`).
+    """
     current = lookup_node(payload, path, where)
     if isinstance(current, dict) and "value" in current:
         return current["value"], str(current.get("note", ""))
@@ -175,7 +259,27 @@ def lookup(payload: dict[str, Any], path: str, where: str) -> tuple[Any, str]:
 
 
 def lookup_node(payload: dict[str, Any], path: str, where: str) -> Any:
-    """The node at a dotted path of a stage's ``values`` (a ``{value, note, range}`` leaf stays whole)."""
+    """The node at a dotted path of a stage's ``values`` (a ``{value, note, range}`` leaf stays whole).
+
+    Parameters
+    ----------
+    payload : dict
+        A result file's ``values``.
+    path : str
+        The dotted path (list indices allowed).
+    where : str
+        The claim id, for the error message.
+
+    Returns
+    -------
+    Any
+        The node.
+
+    Raises
+    ------
+    LedgerError
+        If the path does not exist (the message names the failing part).
+    """
     current: Any = payload
     for part in path.split("."):
         if isinstance(current, dict) and part in current:
@@ -209,6 +313,30 @@ def verdict_of(kind: str, thesis_value: Any, reproduced: Any, tol: dict[str, flo
     The relative error is ``|r - t| / |t|`` for scalars (``None`` when t = 0 or
     r is infinite), the largest element-wise one for vectors, and the fraction
     of elements within tolerance is what decides a vector's verdict.
+
+    Parameters
+    ----------
+    kind : str
+        The claim's kind (``scalar``, ``vector``, ``polynomial``, ``boolean``, ``interval``).
+    thesis_value : Any
+        The thesis value (an ``[lo, hi]`` pair for ``interval``).
+    reproduced : Any
+        The reproduced value (a list of booleans: one statement checked several ways).
+    tol : dict
+        ``rel`` and/or ``abs``.
+
+    Returns
+    -------
+    verdict : str
+        One of :data:`VERDICTS`.
+    error : float or None
+        The scalar's relative error, or the fraction of elements within
+        tolerance (vectors, polynomials, booleans checked several ways).
+
+    Raises
+    ------
+    LedgerError
+        If the thesis and reproduced values have different numbers of elements.
     """
     if kind == "boolean":
         # A list of booleans is one statement checked several ways (e.g. two metrics).
@@ -276,7 +404,32 @@ def _search_margin(result_node: Any, lo: np.ndarray, hi: np.ndarray) -> np.ndarr
 
 
 def printed_verdict(claim: Claim, thesis_value: Any, thesis_node: Any, result_node: Any) -> str:
-    """Verdict of a ``from_printed`` claim from the thesis's set and the reproduced range."""
+    """Verdict of a ``from_printed`` (or ``range_from``) claim from the thesis's set and the reproduced range.
+
+    Parameters
+    ----------
+    claim : Claim
+        The claim.
+    thesis_value : Any
+        The thesis value.
+    thesis_node : Any
+        The thesis value's node in the stage's result (for ``thesis_result``
+        claims; it may carry its own ``range``), else None.
+    result_node : Any
+        The reproduced value's node, with its ``range`` (and optionally
+        ``range_exact``, ``range_first_order``, ``range_outer``, ``infinite_members``).
+
+    Returns
+    -------
+    str
+        One of :data:`VERDICTS`.
+
+    Raises
+    ------
+    LedgerError
+        If the node has no ``range``, or the thesis's and the reproduced sets
+        differ in size.
+    """
     r_lo, r_hi = _range_pair(result_node, claim.id)
     infinite = bool(isinstance(result_node, dict) and result_node.get("infinite_members"))
     if claim.kind == "boolean":
@@ -368,7 +521,20 @@ def _flips_inside_thesis_rounding(claim: Claim, reproduced: Any) -> bool:
 
 
 def evaluate(claim: Claim, results_dir: Path = paths.RESULTS) -> dict[str, Any]:
-    """One row of ``results/claims.json``."""
+    """One row of ``results/claims.json``: the claim's values, verdict and note.
+
+    Parameters
+    ----------
+    claim : Claim
+        The claim.
+    results_dir : Path
+        The folder of the stages' result files.
+
+    Returns
+    -------
+    dict
+        The row.
+    """
     row: dict[str, Any] = {
         "id": claim.id, "category": claim.category, "source": claim.source, "statement": claim.statement,
         "unit": claim.unit, "kind": claim.kind, "stage": claim.stage, "tolerance": claim.tolerance or None,
@@ -426,7 +592,21 @@ def evaluate(claim: Claim, results_dir: Path = paths.RESULTS) -> dict[str, Any]:
 
 
 def build(claims: list[Claim] | None = None, results_dir: Path = paths.RESULTS) -> dict[str, Any]:
-    """Evaluate every claim; the content of ``results/claims.json``."""
+    """Evaluate every claim: the content of ``results/claims.json``.
+
+    Parameters
+    ----------
+    claims : list of Claim, optional
+        The claims (the ledger's, :func:`load`, when None).
+    results_dir : Path
+        The folder of the stages' result files.
+
+    Returns
+    -------
+    dict
+        ``claims`` (the rows), ``counts`` and ``total`` of the thesis's claims
+        by verdict, ``check_counts`` and ``total_checks`` of the replication checks.
+    """
     rows = [evaluate(c, results_dir) for c in (claims if claims is not None else load())]
     counts = {v: sum(r["verdict"] == v and r["category"] == "thesis" for r in rows) for v in VERDICTS}
     checks = {v: sum(r["verdict"] == v and r["category"] == "check" for r in rows) for v in VERDICTS}
@@ -451,7 +631,19 @@ def _short(v: Any) -> str:
 
 
 def range_text(row: dict[str, Any]) -> str:
-    """The reproduced range (and the fraction, where given) of a row, short."""
+    """The reproduced range (and the fraction, where given) of a row, short.
+
+    Parameters
+    ----------
+    row : dict
+        A row of ``results/claims.json``.
+
+    Returns
+    -------
+    str
+        ``[lo, hi]`` (or the set of booleans, or the number of element ranges),
+        with the fraction in brackets; ``-`` without a range.
+    """
     r = row.get("reproduced_range")
     if r is None:
         return "-"
@@ -469,7 +661,20 @@ def range_text(row: dict[str, Any]) -> str:
 
 
 def summary_line(counts: dict[str, int], noun: str = "claims") -> str:
-    """One line of verdict counts, for the README and the report."""
+    """One line of verdict counts, for the README and the report.
+
+    Parameters
+    ----------
+    counts : dict
+        Count per verdict (every one of :data:`VERDICTS`).
+    noun : str
+        What is counted (``claims``, ``checks``).
+
+    Returns
+    -------
+    str
+        E.g. ``"99 claims: 32 reproduced, ..."`` (``not_attempted`` only when non-zero).
+    """
     total = sum(counts.values())
     return f"{total} {noun}: " + ", ".join(f"{counts[v]} {v}" for v in VERDICTS if counts[v] or v != "not_attempted")
 
@@ -485,7 +690,18 @@ def _rows(ledger: dict[str, Any], category: str) -> list[list[str]]:
 
 
 def markdown(ledger: dict[str, Any]) -> str:
-    """``results/claims.md``: the claim-by-claim tables (thesis claims, then replication checks)."""
+    """``results/claims.md``: the claim-by-claim tables (thesis claims, then replication checks).
+
+    Parameters
+    ----------
+    ledger : dict
+        The content of ``results/claims.json`` (:func:`build`).
+
+    Returns
+    -------
+    str
+        The Markdown document.
+    """
     return ("# Claims ledger\n\nGenerated from `paper/claims.yaml` and the stage results by "
             "`analysis/claims.py`; do not edit.\n\n"
             "## Claims of the thesis\n\n" + summary_line(ledger["counts"]) + "\n\n"
@@ -501,7 +717,18 @@ README_END = "<!-- verdicts:end -->"
 
 
 def readme_block(ledger: dict[str, Any]) -> str:
-    """The README's generated verdict summary, between its markers."""
+    """The README's generated verdict summary, between its markers.
+
+    Parameters
+    ----------
+    ledger : dict
+        The content of ``results/claims.json`` (:func:`build`).
+
+    Returns
+    -------
+    str
+        The block, :data:`README_START` to :data:`README_END` included.
+    """
     counts, checks = ledger["counts"], ledger["check_counts"]
     lines = [README_START, "", "| verdict | claims of the thesis | replication checks |", "|---|---|---|"]
     lines += [f"| {v} | {counts[v]} | {checks[v]} |" for v in VERDICTS]

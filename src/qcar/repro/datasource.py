@@ -28,13 +28,27 @@ from qcar.repro import paths
 
 from qcar.sim import recording
 
+__all__ = ["HARDWARE", "MUJOCO_LABEL", "Measured", "hardware_recordings", "measured"]
+
 HARDWARE = "hardware"
 MUJOCO_LABEL = "MuJoCo rig fitted to Table 4.1 (stand-in for the real system)"
 
 
 @dataclass
 class Measured:
-    """The recordings a stage treats as the real system, and what they are."""
+    """The recordings a stage treats as the real system, and what they are.
+
+    Attributes
+    ----------
+    kind : str
+        ``"hardware"`` (a lab's recordings) or ``"mujoco"`` (the simulated stand-in).
+    label : str
+        What they are, for figure legends and results.
+    recordings : list of qcar.sim.recording.Recording
+        The recordings.
+    folders : list of str
+        The recording folders (relative to the checkout where inside it); empty for the stand-in.
+    """
 
     kind: str                       # "hardware" or "mujoco"
     label: str                      # for figure legends and results
@@ -42,6 +56,13 @@ class Measured:
     folders: list[str] = field(default_factory=list)
 
     def describe(self) -> dict[str, Any]:
+        """What the data are, for a stage's result file.
+
+        Returns
+        -------
+        dict
+            ``kind``, ``label``, ``n_recordings`` and ``folders``.
+        """
         return {"kind": self.kind, "label": self.label, "n_recordings": len(self.recordings), "folders": self.folders}
 
 
@@ -49,12 +70,31 @@ def hardware_recordings(experiment: str, root: Path | None = None,
                         signals: tuple[str, ...] = ()) -> list[tuple[Path, recording.Recording]]:
     """Complete hardware recordings of ``experiment`` under ``root/<experiment>``, sorted by folder name.
 
-    ``signals`` are the measured signals the caller reads: a rig without one
-    of those sensors is refused, naming it.
-
     A folder there that is not a complete hardware recording is an error (the
     message names it), not silently skipped: a simulated or aborted run mixed
     into the lab's data would be passed off as measured.
+
+    Parameters
+    ----------
+    experiment : str
+        The experiment's name in :mod:`qcar.sim.catalog` (the recordings' ``experiment.inputs.kind``).
+    root : Path, optional
+        The folder of recordings (``data/recordings`` when None).
+    signals : tuple of str
+        The measured signals the caller reads: a rig without one of those
+        sensors is refused, naming it.
+
+    Returns
+    -------
+    list of (Path, qcar.sim.recording.Recording)
+        Each recording's folder and content; empty when there is no such folder.
+
+    Raises
+    ------
+    qcar.sim.recording.RecordingError
+        If a recording there is not from the hardware backend, not complete, of
+        another experiment, has lost samples or lacks one of ``signals``, or if
+        the recordings' sample rates differ.
     """
     base = (paths.RECORDINGS if root is None else Path(root)) / experiment
     if not base.is_dir():
@@ -93,11 +133,33 @@ def hardware_recordings(experiment: str, root: Path | None = None,
 
 def measured(experiment: str, simulate, minimum: int = 1, root: Path | None = None,
              signals: tuple[str, ...] = ()) -> Measured:
-    """Hardware recordings of ``experiment`` if there are any, else ``simulate()`` (a list of recordings).
+    """Hardware recordings of ``experiment`` if there are any, else ``simulate()``.
 
-    ``minimum`` is how many recordings the stage needs (e.g. 2 for separate
-    identification and validation records); ``signals`` the measured signals
-    it reads (a rig without that sensor is refused, naming it).
+    Parameters
+    ----------
+    experiment : str
+        The experiment's name in :mod:`qcar.sim.catalog`.
+    simulate : callable
+        Called without arguments when there are no hardware recordings; returns
+        the stand-in's recordings (an iterable of :class:`qcar.sim.recording.Recording`).
+    minimum : int
+        How many recordings the stage needs (e.g. 2 for separate identification
+        and validation records).
+    root : Path, optional
+        The folder of recordings (``data/recordings`` when None).
+    signals : tuple of str
+        The measured signals the stage reads (a rig without that sensor is refused, naming it).
+
+    Returns
+    -------
+    Measured
+        The recordings and what they are.
+
+    Raises
+    ------
+    qcar.sim.recording.RecordingError
+        If there are hardware recordings but fewer than ``minimum``, or one of
+        them is refused (see :func:`hardware_recordings`).
     """
     found = hardware_recordings(experiment, root, signals)
     if found:

@@ -31,11 +31,15 @@ import html
 import os
 import re
 from pathlib import Path
-from typing import Any
-
-import nbformat
+from typing import TYPE_CHECKING, Any
 
 from qcar.repro import paths
+
+if TYPE_CHECKING:   # the repro extra, imported where used (qcar.repro's rule)
+    import nbformat
+
+__all__ = ["CSS", "FAST_ENV", "KERNEL", "MATHJAX", "NotebookOutputError", "claims_table", "execute", "fast",
+           "normalise", "read", "setup", "sources", "title", "to_html", "val", "write"]
 
 FAST_ENV = "QCAR_NOTEBOOK_FAST"
 KERNEL = "python3"
@@ -50,12 +54,24 @@ class NotebookOutputError(ValueError):
 
 
 def sources() -> list[Path]:
-    """The notebook sources, ``notebooks/*.py``, in name order."""
+    """The notebook sources, ``notebooks/*.py``, in name order.
+
+    Returns
+    -------
+    list of Path
+        The files.
+    """
     return sorted(paths.NOTEBOOKS.glob("*.py"))
 
 
 def fast() -> bool:
-    """Whether the fast (test) variant is asked for: ``QCAR_NOTEBOOK_FAST=1``."""
+    """Whether the fast (test) variant is asked for: ``QCAR_NOTEBOOK_FAST=1``.
+
+    Returns
+    -------
+    bool
+        True unless the variable is unset, empty or ``0``.
+    """
     return os.environ.get(FAST_ENV, "") not in ("", "0")
 
 
@@ -65,6 +81,11 @@ def setup() -> bool:
     Sets the inline backend to PNG without the ``Software`` metadata entry and
     applies :data:`qcar.repro.plotting.STYLE` globally, so inline figures look like
     the pipeline's and their bytes do not depend on the matplotlib build.
+
+    Returns
+    -------
+    bool
+        Whether the fast variant was asked for.
     """
     import matplotlib
     import numpy as np
@@ -88,14 +109,47 @@ def setup() -> bool:
 
 
 def read(path: Path) -> nbformat.NotebookNode:
-    """A jupytext percent-format ``.py`` notebook as an nbformat v4 notebook."""
+    """A jupytext percent-format ``.py`` notebook as an nbformat v4 notebook.
+
+    Parameters
+    ----------
+    path : Path
+        The notebook source.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The notebook, not executed.
+    """
     import jupytext
     return jupytext.read(path)
 
 
 def execute(nb: nbformat.NotebookNode, *, fast_variant: bool, timeout_s: float = 600.0,
             cwd: Path = paths.ROOT) -> nbformat.NotebookNode:
-    """Run every cell in a fresh kernel; raises ``nbclient.exceptions.CellExecutionError`` on an error."""
+    """Run every cell in a fresh kernel, with ``QCAR_NOTEBOOK_FAST`` set for the run.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The notebook (not changed; a copy is executed).
+    fast_variant : bool
+        Whether to run the fast (test) variant.
+    timeout_s : float
+        Time limit per cell, in seconds.
+    cwd : Path
+        The kernel's working directory (the checkout).
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The executed copy.
+
+    Raises
+    ------
+    nbclient.exceptions.CellExecutionError
+        If a cell raises (raised by nbclient).
+    """
     from nbclient import NotebookClient
 
     nb = copy.deepcopy(nb)
@@ -116,9 +170,29 @@ def execute(nb: nbformat.NotebookNode, *, fast_variant: bool, timeout_s: float =
 def normalise(nb: nbformat.NotebookNode, *, name: str) -> nbformat.NotebookNode:
     """A copy without run-dependent fields: cell ids ``<name>-<i>``, no cell or kernel metadata.
 
-    Raises :class:`NotebookOutputError` if an output text holds a memory
-    address (end the line with ``;`` or call ``plt.show()``).
+    Consecutive outputs of one stream are merged (where the kernel splits them
+    depends on timing).
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The executed notebook.
+    name : str
+        The notebook's name, the prefix of the cell ids.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The normalised, validated copy.
+
+    Raises
+    ------
+    NotebookOutputError
+        If an output text holds a memory address (end the line with ``;`` or
+        call ``plt.show()``).
     """
+    import nbformat
+
     nb = copy.deepcopy(nb)
     nb.metadata = nbformat.from_dict({
         "kernelspec": {"display_name": "Python 3", "language": "python", "name": KERNEL},
@@ -196,7 +270,20 @@ th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; text-align: left; }
 
 
 def to_html(nb: nbformat.NotebookNode, *, title: str) -> str:
-    """A self-contained HTML page of an executed notebook (figures inline, MathJax for the LaTeX)."""
+    """A self-contained HTML page of an executed notebook (figures inline, MathJax for the LaTeX).
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The executed notebook.
+    title : str
+        The page title.
+
+    Returns
+    -------
+    str
+        The HTML page.
+    """
     from pygments import highlight
     from pygments.formatters import HtmlFormatter
     from pygments.lexers import PythonLexer
@@ -225,7 +312,21 @@ def to_html(nb: nbformat.NotebookNode, *, title: str) -> str:
 
 
 def write(nb: nbformat.NotebookNode, ipynb: Path, html_path: Path, *, title: str) -> None:
-    """Write the executed notebook (sorted-key JSON) and its HTML rendering."""
+    """Write the executed notebook (sorted-key JSON) and its HTML rendering.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The executed, normalised notebook.
+    ipynb : Path
+        The ``.ipynb`` file to write (its folder is created).
+    html_path : Path
+        The HTML file to write.
+    title : str
+        The page title.
+    """
+    import nbformat
+
     ipynb.parent.mkdir(parents=True, exist_ok=True)
     ipynb.write_text(nbformat.writes(nb) + "\n", encoding="utf-8")
     html_path.write_text(to_html(nb, title=title), encoding="utf-8")
@@ -235,6 +336,16 @@ def claims_table(ids_or_prefixes: list[str]) -> str:
     """A Markdown table of the ledger rows (``results/claims.json``) whose id starts with one of the prefixes.
 
     The verdicts are the ones ``analysis/claims.py`` computed; nothing is re-judged here.
+
+    Parameters
+    ----------
+    ids_or_prefixes : list of str
+        Claim ids, or prefixes of them.
+
+    Returns
+    -------
+    str
+        The table (claim, source, thesis, reproduced, range, verdict).
     """
     from qcar.repro import results
 
@@ -254,12 +365,34 @@ def claims_table(ids_or_prefixes: list[str]) -> str:
 
 
 def val(x: Any) -> Any:
-    """A result leaf's value: ``x["value"]`` for the ``{"value", "note"}`` form the stages write, else ``x``."""
+    """A result leaf's value: ``x["value"]`` for the ``{"value", "note"}`` form the stages write, else ``x``.
+
+    Parameters
+    ----------
+    x : Any
+        A node of a result file's values.
+
+    Returns
+    -------
+    Any
+        Its value.
+    """
     return x["value"] if isinstance(x, dict) and "value" in x else x
 
 
 def title(src: Path) -> str:
-    """The notebook's title: its first Markdown heading (``# ...``), else the file name."""
+    """The notebook's title: its first Markdown heading (``# ...``), else the file name.
+
+    Parameters
+    ----------
+    src : Path
+        The notebook source.
+
+    Returns
+    -------
+    str
+        The title.
+    """
     for cell in read(src).cells:
         if cell.cell_type == "markdown":
             for line in cell.source.splitlines():

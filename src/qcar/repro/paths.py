@@ -11,6 +11,10 @@ from pathlib import Path
 
 from qcar.science.thesis import THESIS_DATA
 
+__all__ = ["ANALYSIS", "CLAIMS_JSON", "CLAIMS_MD", "CLAIMS_YAML", "DATA", "DVC_YAML", "FIGURES", "NOTEBOOKS",
+           "NOTEBOOKS_EXECUTED", "PACKAGE", "PAPER", "PARAMS", "README", "RECORDINGS", "RESULTS", "ROOT",
+           "THESIS_TEXT", "figure", "result"]
+
 PACKAGE = THESIS_DATA.parent.parent
 DATA = THESIS_DATA.parent
 
@@ -57,10 +61,36 @@ THESIS_TEXT = ROOT.parent / "shared" / "thesis" / "thesis.txt"
 
 
 def result(name: str, suffix: str = ".json") -> Path:
-    """Path of an analysis stage's result file, ``results/<name><suffix>``."""
+    """Path of an analysis stage's result file, ``results/<name><suffix>``.
+
+    Parameters
+    ----------
+    name : str
+        The stage name.
+    suffix : str
+        The file suffix (``.json``; ``.md`` for a stage's Markdown table).
+
+    Returns
+    -------
+    Path
+        The path (which need not exist).
+    """
     return RESULTS / f"{name}{suffix}"
 
 
 def figure(name: str, suffix: str = ".png") -> Path:
-    """Path of a figure file, ``figures/<name><suffix>``."""
+    """Path of a figure file, ``figures/<name><suffix>``.
+
+    Parameters
+    ----------
+    name : str
+        The figure's name (its stage's).
+    suffix : str
+        The file suffix.
+
+    Returns
+    -------
+    Path
+        The path (which need not exist).
+    """
     return FIGURES / f"{name}{suffix}"

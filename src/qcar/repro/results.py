@@ -18,6 +18,8 @@ import yaml
 
 from qcar.repro import paths
 
+__all__ = ["SIGNIFICANT_DIGITS", "as_float", "markdown_table", "params", "read_json", "write_json", "write_text"]
+
 SIGNIFICANT_DIGITS = 10
 
 
@@ -45,7 +47,27 @@ def _clean(obj: Any, where: str = "$") -> Any:
 
 
 def write_json(path: Path, payload: dict[str, Any]) -> Path:
-    """Write ``payload`` as stable JSON; create the folder; return the path."""
+    """Write ``payload`` as stable JSON (sorted keys, 10 significant digits, ``"inf"``), creating the folder.
+
+    Parameters
+    ----------
+    path : Path
+        The file to write.
+    payload : dict
+        The content: nested dicts, lists, numbers (NumPy ones too), strings, booleans, None.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    ValueError
+        If the payload holds a NaN (the message names where).
+    TypeError
+        If it holds a complex number (raised while cleaning the payload).
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     text = json.dumps(_clean(payload), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
     path.write_text(text, encoding="utf-8")
@@ -53,27 +75,78 @@ def write_json(path: Path, payload: dict[str, Any]) -> Path:
 
 
 def read_json(path: Path) -> dict[str, Any]:
-    """Read a result file written by :func:`write_json`."""
+    """Read a result file written by :func:`write_json`.
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+
+    Returns
+    -------
+    dict
+        Its content (infinities stay the strings ``"inf"``/``"-inf"``; see :func:`as_float`).
+    """
     with open(path, encoding="utf-8") as fh:
         return json.load(fh)
 
 
 def write_text(path: Path, text: str) -> Path:
-    """Write a text result (Markdown table) with a trailing newline."""
+    """Write a text result (Markdown table) with exactly one trailing newline, creating the folder.
+
+    Parameters
+    ----------
+    path : Path
+        The file to write.
+    text : str
+        The text.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text.rstrip("\n") + "\n", encoding="utf-8")
     return path
 
 
 def as_float(x: Any) -> float:
-    """Inverse of the JSON encoding for numbers (``"inf"`` -> ``math.inf``)."""
+    """Inverse of the JSON encoding for numbers (``"inf"`` -> ``math.inf``).
+
+    Parameters
+    ----------
+    x : Any
+        A number, or ``"inf"``/``"-inf"``, or anything :class:`float` accepts.
+
+    Returns
+    -------
+    float
+        The number.
+    """
     if isinstance(x, str) and x in ("inf", "-inf"):
         return math.inf if x == "inf" else -math.inf
     return float(x)
 
 
 def params(section: str | None = None) -> dict[str, Any]:
-    """The pipeline parameters from ``params.yaml`` (one section, or all)."""
+    """The pipeline parameters from ``params.yaml`` (one section, or all).
+
+    Parameters
+    ----------
+    section : str, optional
+        The top-level section (all of the file when None).
+
+    Returns
+    -------
+    dict
+        The section's (or the file's) content.
+
+    Raises
+    ------
+    KeyError
+        If ``params.yaml`` has no such section (the message lists those it has).
+    """
     with open(paths.PARAMS, encoding="utf-8") as fh:
         data = yaml.safe_load(fh)
     if section is None:
@@ -84,7 +157,21 @@ def params(section: str | None = None) -> dict[str, Any]:
 
 
 def markdown_table(header: list[str], rows: list[list[Any]]) -> str:
-    """A GitHub-flavoured Markdown table."""
+    """A GitHub-flavoured Markdown table.
+
+    Parameters
+    ----------
+    header : list of str
+        Column titles.
+    rows : list of list
+        Cells; floats are written with 6 significant digits (∞ for infinities),
+        anything else with ``str`` and ``|`` escaped.
+
+    Returns
+    -------
+    str
+        The table, without a trailing newline.
+    """
     def fmt(v: Any) -> str:
         if isinstance(v, float):
             return "∞" if math.isinf(v) else f"{v:.6g}"
