@@ -157,7 +157,7 @@ def test_importing_a_layer_loads_no_module_of_a_higher_layer(layer: str) -> None
     assert not higher, f"importing qcar.{layer} loads modules of higher layers: {higher}"
 
 
-@pytest.mark.parametrize("layer", LAYERS)
+@pytest.mark.parametrize("layer", [layer for layer in LAYERS if forbidden(layer)])
 def test_no_import_statement_of_a_layer_reaches_a_higher_layer(layer: str) -> None:
     files = files_of(layer)
     assert files
