@@ -38,10 +38,32 @@ import numpy as np
 
 from qcar.science.models import QuarterCarParams
 
+__all__ = [
+    "SecondOrder", "kinetic_energy", "potential_energy", "dissipation_energy", "active_force_term",
+    "lagrange", "net_forces", "newton", "state_space", "printed_eq_4_22", "printed_eq_4_31",
+    "printed_eq_4_34", "printed_z_T_eq_4_40", "zeta_eq_2_9", "zeta_eq_2_13", "zeta_eq_2_14",
+    "amplitude_eq_2_22", "phase_eq_2_23", "transmissibility_eq_2_30",
+    "force_transmissibility_eq_2_32",
+]
+
 
 @dataclass(frozen=True)
 class SecondOrder:
-    """``M q'' + C q' + K q = E_road x_r + E_force F`` with ``q = [x_s, x_u]``."""
+    """``M q'' + C q' + K q = E_road x_r + E_force F`` with ``q = [x_s, x_u]``.
+
+    Parameters
+    ----------
+    M : numpy.ndarray
+        2×2 mass matrix [kg].
+    C : numpy.ndarray
+        2×2 damping matrix [N·s/m].
+    K : numpy.ndarray
+        2×2 stiffness matrix [N/m].
+    E_road : numpy.ndarray
+        Length-2 road-displacement coupling [N/m].
+    E_force : numpy.ndarray
+        Length-2 actuator-force coupling [-].
+    """
 
     M: np.ndarray
     C: np.ndarray
@@ -50,7 +72,14 @@ class SecondOrder:
     E_force: np.ndarray
 
     def matrices(self) -> dict[str, np.ndarray]:
-        """The five coefficient arrays by name."""
+        """The five coefficient arrays by name.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``"M"``, ``"C"``, ``"K"``, ``"E_road"``, ``"E_force"`` (the arrays
+            themselves, not copies).
+        """
         return {"M": self.M, "C": self.C, "K": self.K, "E_road": self.E_road, "E_force": self.E_force}
 
 
@@ -58,22 +87,76 @@ class SecondOrder:
 
 
 def kinetic_energy(p: QuarterCarParams, qd: np.ndarray) -> float:
-    """Eq. 4.2: ``KE = ½ m_s x_s'² + ½ m_u x_u'²``."""
+    """Eq. 4.2: ``KE = ½ m_s x_s'² + ½ m_u x_u'²``.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+    qd : numpy.ndarray
+        Velocities ``[x_s', x_u']`` [m/s].
+
+    Returns
+    -------
+    float
+        Kinetic energy [J].
+    """
     return 0.5 * p.m_s * qd[0] ** 2 + 0.5 * p.m_u * qd[1] ** 2
 
 
 def potential_energy(p: QuarterCarParams, q: np.ndarray, x_r: float) -> float:
-    """Eq. 4.3: ``PE = ½ k_s (x_s - x_u)² + ½ k_t (x_u - x_r)²``."""
+    """Eq. 4.3: ``PE = ½ k_s (x_s - x_u)² + ½ k_t (x_u - x_r)²``.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+    q : numpy.ndarray
+        Positions ``[x_s, x_u]`` [m].
+    x_r : float
+        Road displacement [m].
+
+    Returns
+    -------
+    float
+        Potential energy stored in the suspension spring and the tyre [J].
+    """
     return 0.5 * p.k_s * (q[0] - q[1]) ** 2 + 0.5 * p.k_t * (q[1] - x_r) ** 2
 
 
 def dissipation_energy(p: QuarterCarParams, qd: np.ndarray) -> float:
-    """Rayleigh's function ``DE = ½ c (x_s' - x_u')²``, whose gradient is eq. 4.14."""
+    """Rayleigh's function ``DE = ½ c (x_s' - x_u')²``, whose gradient is eq. 4.14.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+    qd : numpy.ndarray
+        Velocities ``[x_s', x_u']`` [m/s].
+
+    Returns
+    -------
+    float
+        Rayleigh dissipation function [W], half the dissipated power.
+    """
     return 0.5 * p.c * (qd[0] - qd[1]) ** 2
 
 
 def active_force_term(q: np.ndarray, F: float) -> float:
-    """The term eq. 4.19 adds to KE: ``F (x_s - x_u)``; ``-∂/∂q`` of it enters eq. 4.1."""
+    """The term eq. 4.19 adds to KE: ``F (x_s - x_u)``; ``-∂/∂q`` of it enters eq. 4.1.
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        Positions ``[x_s, x_u]`` [m].
+    F : float
+        Actuator force [N].
+
+    Returns
+    -------
+    float
+        ``F (x_s - x_u)`` [J].
+    """
     return F * (q[0] - q[1])
 
 
@@ -96,6 +179,19 @@ def lagrange(p: QuarterCarParams, h: float = 1e-3) -> SecondOrder:
     (the active term sits in KE, so ``-∂KE/∂q`` moves it to the right-hand
     side with a plus sign).  Every derivative is a finite difference of the
     scalar energy functions above, not a formula typed in.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+    h : float
+        Finite-difference step (in the coordinates' own units, m or m/s); any
+        step is exact up to round-off because the energies are quadratic.
+
+    Returns
+    -------
+    SecondOrder
+        The derived ``M``, ``C``, ``K``, ``E_road``, ``E_force``.
     """
     M = _hessian(lambda v: kinetic_energy(p, v), 2, h)
     C = _hessian(lambda v: dissipation_energy(p, v), 2, h)
@@ -112,6 +208,24 @@ def net_forces(p: QuarterCarParams, q: np.ndarray, qd: np.ndarray, x_r: float, F
     Element laws: spring ``k (x_2 - x_1)`` (eq. 2.1), damper ``c (x_2' - x_1')``
     (eq. 2.7), both acting to restore; the actuator pushes the body up (+F)
     and the unsprung mass down (-F), as in eq. 4.30-4.32.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+    q : numpy.ndarray
+        Positions ``[x_s, x_u]`` [m].
+    qd : numpy.ndarray
+        Velocities ``[x_s', x_u']`` [m/s].
+    x_r : float
+        Road displacement [m].
+    F : float
+        Actuator force [N].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``[force on the body, force on the unsprung mass]`` [N].
     """
     spring = p.k_s * (q[0] - q[1])
     damper = p.c * (qd[0] - qd[1])
@@ -125,6 +239,19 @@ def newton(p: QuarterCarParams, h: float = 1e-3) -> SecondOrder:
     The net force is linear, so central first differences give its Jacobians
     exactly: ``K = -∂f/∂q``, ``C = -∂f/∂q'``, ``E_road = ∂f/∂x_r``,
     ``E_force = ∂f/∂F``; ``M = diag(m_s, m_u)`` (point masses).
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+    h : float
+        Finite-difference step (m, m/s or N by coordinate); exact up to
+        round-off for any step because the forces are linear.
+
+    Returns
+    -------
+    SecondOrder
+        The derived ``M``, ``C``, ``K``, ``E_road``, ``E_force``.
     """
     z2 = np.zeros(2)
 
@@ -140,7 +267,25 @@ def newton(p: QuarterCarParams, h: float = 1e-3) -> SecondOrder:
 
 
 def state_space(eom: SecondOrder) -> tuple[np.ndarray, np.ndarray]:
-    """``(A, B)`` with states ``[x_s, x_u, x_s', x_u']`` and inputs ``[x_r, F]`` (eq. 4.24)."""
+    """``(A, B)`` with states ``[x_s, x_u, x_s', x_u']`` and inputs ``[x_r, F]`` (eq. 4.24).
+
+    Parameters
+    ----------
+    eom : SecondOrder
+        Equations of motion; ``M`` must be invertible.
+
+    Returns
+    -------
+    A : numpy.ndarray
+        4×4 state matrix ``[[0, I], [-M⁻¹K, -M⁻¹C]]``.
+    B : numpy.ndarray
+        4×2 input matrix ``[[0], [M⁻¹ [E_road, E_force]]]``.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If ``M`` is singular.
+    """
     Minv = np.linalg.inv(eom.M)
     A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Minv @ eom.K, -Minv @ eom.C]])
     B = np.vstack([np.zeros((2, 2)), Minv @ np.column_stack([eom.E_road, eom.E_force])])
@@ -163,6 +308,16 @@ def printed_eq_4_22(p: QuarterCarParams) -> SecondOrder:
 
     4.22: ``m_s x_s'' + c x_s' - c x_u' - k_s x_u + k_s x_s - F = 0``;
     4.23: ``m_u x_u'' + c x_u' - c x_s' - k_t x_r + (k_s+k_t) x_u - k_s x_s + F = 0``.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+
+    Returns
+    -------
+    SecondOrder
+        The printed coefficients moved to ``M q'' + C q' + K q = E_road x_r + E_force F``.
     """
     s, u, ks, kt, c = p.m_s, p.m_u, p.k_s, p.k_t, p.c
     return _rows(p, [
@@ -177,6 +332,16 @@ def printed_eq_4_31(p: QuarterCarParams) -> SecondOrder:
     4.31: ``m_s x_s'' = k_s (x_s - x_u) - c (x_s' - x_u') + F``;
     4.33: ``m_u x_u'' = k_s (x_u - x_s) - c (x_u' - x_s') - k_t (x_u - x_r) - F``.
     Moved to the form ``M q'' + C q' + K q = ...``.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+
+    Returns
+    -------
+    SecondOrder
+        The printed coefficients, sign errors included.
     """
     s, u, ks, kt, c = p.m_s, p.m_u, p.k_s, p.k_t, p.c
     return _rows(p, [
@@ -190,6 +355,16 @@ def printed_eq_4_34(p: QuarterCarParams) -> SecondOrder:
 
     4.34: ``m_s x_s'' = -c x_s' + c x_u' - k_s x_s + k_s x_u - F``;
     4.35: ``m_u x_u'' = c x_s' - c x_u' + k_s x_s - (k_s+k_t) x_u + k_t x_r + F``.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses m_s, m_u [kg], stiffnesses k_s, k_t [N/m] and damping c [N·s/m].
+
+    Returns
+    -------
+    SecondOrder
+        The printed coefficients moved to ``M q'' + C q' + K q = E_road x_r + E_force F``.
     """
     s, u, ks, kt, c = p.m_s, p.m_u, p.k_s, p.k_t, p.c
     return _rows(p, [
@@ -199,7 +374,18 @@ def printed_eq_4_34(p: QuarterCarParams) -> SecondOrder:
 
 
 def printed_z_T_eq_4_40(p: QuarterCarParams) -> np.ndarray:
-    """Eq. 4.40's output row for ``x_s'' + (x_s - x_u)``, as printed: ``[(-k_s+m_s)/m_s, (k_s-m_s)/m_s, 0, 0]``."""
+    """Eq. 4.40's output row for ``x_s'' + (x_s - x_u)``, as printed: ``[(-k_s+m_s)/m_s, (k_s-m_s)/m_s, 0, 0]``.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Uses m_s [kg] and k_s [N/m].
+
+    Returns
+    -------
+    numpy.ndarray
+        Length-4 row over the states ``[x_s, x_u, x_s', x_u']``.
+    """
     return np.array([(-p.k_s + p.m_s) / p.m_s, (p.k_s - p.m_s) / p.m_s, 0.0, 0.0])
 
 
@@ -207,39 +393,136 @@ def printed_z_T_eq_4_40(p: QuarterCarParams) -> np.ndarray:
 
 
 def zeta_eq_2_9(m: float, k: float, c: float) -> float:
-    """Eq. 2.9 with 2.11: ``ζ = c / c_c``, ``c_c = 2 m sqrt(k/m)``."""
+    """Eq. 2.9 with 2.11: ``ζ = c / c_c``, ``c_c = 2 m sqrt(k/m)``.
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    k : float
+        Stiffness [N/m].
+    c : float
+        Viscous damping [N·s/m].
+
+    Returns
+    -------
+    float
+        Damping ratio ζ [-].
+    """
     return float(c / (2.0 * m * np.sqrt(k / m)))
 
 
 def zeta_eq_2_13(m: float, k: float, c: float) -> float:
-    """Eq. 2.13 as printed: ``ζ_s = c_s / sqrt(m_s k_s)``."""
+    """Eq. 2.13 as printed: ``ζ_s = c_s / sqrt(m_s k_s)``.
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    k : float
+        Stiffness [N/m].
+    c : float
+        Viscous damping [N·s/m].
+
+    Returns
+    -------
+    float
+        The printed ratio, twice eq. 2.9's ζ [-].
+    """
     return float(c / np.sqrt(m * k))
 
 
 def zeta_eq_2_14(m_s: float, m_u: float, c_s: float, c_t: float, zeta_s: float) -> float:
-    """Eq. 2.14 as printed: ``ζ_u = (m_s c_t) / (m_u c_s) ζ_s``."""
+    """Eq. 2.14 as printed: ``ζ_u = (m_s c_t) / (m_u c_s) ζ_s``.
+
+    Parameters
+    ----------
+    m_s, m_u : float
+        Sprung and unsprung mass [kg].
+    c_s, c_t : float
+        Suspension and tyre damping [N·s/m].
+    zeta_s : float
+        Sprung-mass damping ratio [-].
+
+    Returns
+    -------
+    float
+        Unsprung-mass damping ratio ζ_u [-].
+    """
     return float(m_s * c_t / (m_u * c_s) * zeta_s)
 
 
 def amplitude_eq_2_22(r: np.ndarray, zeta: float) -> np.ndarray:
-    """Eq. 2.22: ``x k / f_0 = 1 / sqrt((1 - r²)² + (2 ζ r)²)``."""
+    """Eq. 2.22: ``x k / f_0 = 1 / sqrt((1 - r²)² + (2 ζ r)²)``.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Frequency ratio ω/ω_n [-].
+    zeta : float
+        Damping ratio [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Dimensionless amplitude ``x k / f_0``, same shape as ``r``.
+    """
     r = np.asarray(r, dtype=float)
     return 1.0 / np.sqrt((1 - r**2) ** 2 + (2 * zeta * r) ** 2)
 
 
 def phase_eq_2_23(r: np.ndarray, zeta: float) -> np.ndarray:
-    """Eq. 2.23 with the lag sign of eq. 2.24-2.26: ``φ = -atan2(2 ζ r, 1 - r²)`` [rad]."""
+    """Eq. 2.23 with the lag sign of eq. 2.24-2.26: ``φ = -atan2(2 ζ r, 1 - r²)`` [rad].
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Frequency ratio ω/ω_n [-].
+    zeta : float
+        Damping ratio [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Phase in (-π, 0] [rad], same shape as ``r``.
+    """
     r = np.asarray(r, dtype=float)
     return -np.arctan2(2 * zeta * r, 1 - r**2)
 
 
 def transmissibility_eq_2_30(r: np.ndarray, zeta: float) -> np.ndarray:
-    """Eq. 2.30: ``TR_d = sqrt(1 + (2ζr)²) / sqrt((1 - r²)² + (2ζr)²)``."""
+    """Eq. 2.30: ``TR_d = sqrt(1 + (2ζr)²) / sqrt((1 - r²)² + (2ζr)²)``.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Frequency ratio ω/ω_n [-].
+    zeta : float
+        Damping ratio [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Displacement transmissibility [-], same shape as ``r``.
+    """
     r = np.asarray(r, dtype=float)
     return np.sqrt(1 + (2 * zeta * r) ** 2) / np.sqrt((1 - r**2) ** 2 + (2 * zeta * r) ** 2)
 
 
 def force_transmissibility_eq_2_32(r: np.ndarray, zeta: float) -> np.ndarray:
-    """Eq. 2.32: ``TR_f = TR_d r²``."""
+    """Eq. 2.32: ``TR_f = TR_d r²``.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Frequency ratio ω/ω_n [-].
+    zeta : float
+        Damping ratio [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Force transmissibility [-], same shape as ``r``.
+    """
     r = np.asarray(r, dtype=float)
     return transmissibility_eq_2_30(r, zeta) * r**2
