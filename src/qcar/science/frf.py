@@ -20,9 +20,41 @@ import scipy.signal
 
 from qcar.science import norms
 
+__all__ = [
+    "channel", "response", "tf_coefficients", "pad", "fit_percent", "rms_log_error_db",
+    "local_maxima", "Peak", "peak",
+]
+
 
 def channel(sys: ct.StateSpace, output: str, input: str) -> ct.StateSpace:
-    """The SISO channel ``input -> output`` selected by signal name."""
+    """The SISO channel ``input -> output`` selected by signal name.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A labelled system (``input_labels``/``output_labels``).
+    output : str
+        Output signal name, e.g. ``models.ACCELERATION``.
+    input : str
+        Input signal name, e.g. ``models.ROAD``.
+
+    Returns
+    -------
+    control.StateSpace
+        The 1×1 subsystem ``sys[output, input]`` (same states, same ``dt``).
+
+    Raises
+    ------
+    ValueError
+        If ``output`` or ``input`` is not one of the system's signal names.
+
+    Examples
+    --------
+    >>> from qcar.science import models
+    >>> G = models.physical_model(models.QuarterCarParams.tuned())
+    >>> channel(G, models.ACCELERATION, models.ROAD).output_labels
+    ['body_acceleration_m_s2']
+    """
     if output not in sys.output_labels:
         raise ValueError(f"output: {output!r} is not one of {sys.output_labels}")
     if input not in sys.input_labels:
@@ -31,7 +63,30 @@ def channel(sys: ct.StateSpace, output: str, input: str) -> ct.StateSpace:
 
 
 def response(sys: ct.StateSpace, w_rad_s: np.ndarray, output: str, input: str) -> np.ndarray:
-    """Complex frequency response of one channel at ``w_rad_s`` [rad/s]."""
+    """Complex frequency response of one channel at ``w_rad_s`` [rad/s].
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A labelled system (``input_labels``/``output_labels``).
+    output : str
+        Output signal name, e.g. ``models.ACCELERATION``.
+    input : str
+        Input signal name, e.g. ``models.ROAD``.
+    w_rad_s : numpy.ndarray
+        Frequencies [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex ``G(jω)`` (or ``G(e^{jωdt})`` for a discrete system), one per
+        frequency, in the units of output per unit of input.
+
+    Raises
+    ------
+    ValueError
+        From :func:`channel` for an unknown signal name.
+    """
     return norms.frequency_response(channel(sys, output, input), w_rad_s)[:, 0, 0]
 
 
@@ -39,7 +94,31 @@ def tf_coefficients(sys: ct.StateSpace, output: str, input: str) -> tuple[np.nda
     """Numerator and monic denominator (descending powers of s) of one channel.
 
     The numerator is padded to the denominator's length, so index ``k`` of both
-    refers to the same power of s.
+    refers to the same power of s.  Numerator coefficients below ``1e-12`` times
+    the largest are set to zero (``scipy.signal.ss2tf`` leaves round-off where
+    they are structurally zero).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A labelled system (``input_labels``/``output_labels``).
+    output : str
+        Output signal name, e.g. ``models.ACCELERATION``.
+    input : str
+        Input signal name, e.g. ``models.ROAD``.
+
+    Returns
+    -------
+    num : numpy.ndarray
+        Numerator coefficients, highest power first, same length as ``den``.
+    den : numpy.ndarray
+        Monic denominator coefficients, highest power first (length n + 1 for n
+        states).
+
+    Raises
+    ------
+    ValueError
+        From :func:`channel` for an unknown signal name.
     """
     g = channel(sys, output, input)
     num, den = scipy.signal.ss2tf(np.asarray(g.A, float), np.asarray(g.B, float),
@@ -55,7 +134,30 @@ def tf_coefficients(sys: ct.StateSpace, output: str, input: str) -> tuple[np.nda
 
 
 def pad(coeffs, length: int) -> np.ndarray:
-    """Left-pad a coefficient list with zeros to ``length`` (same powers of s)."""
+    """Left-pad a coefficient list with zeros to ``length`` (same powers of s).
+
+    Parameters
+    ----------
+    coeffs : array_like
+        Polynomial coefficients, highest power first.
+    length : int
+        Length wanted.
+
+    Returns
+    -------
+    numpy.ndarray
+        Float array of length ``length`` ending with ``coeffs``.
+
+    Raises
+    ------
+    ValueError
+        If ``coeffs`` is longer than ``length``.
+
+    Examples
+    --------
+    >>> pad([1, 2], 4)
+    array([0., 0., 1., 2.])
+    """
     c = np.asarray(coeffs, dtype=float)
     if len(c) > length:
         raise ValueError(f"coefficient list of length {len(c)} longer than {length}")
@@ -63,7 +165,26 @@ def pad(coeffs, length: int) -> np.ndarray:
 
 
 def fit_percent(measured: np.ndarray, predicted: np.ndarray) -> float:
-    """Normalised fit, ``100 (1 - ||m - p|| / ||m - mean(m)||)`` (MATLAB ``compare``)."""
+    """Normalised fit, ``100 (1 - ||m - p|| / ||m - mean(m)||)`` (MATLAB ``compare``).
+
+    Parameters
+    ----------
+    measured : numpy.ndarray
+        Measured signal or curve.
+    predicted : numpy.ndarray
+        Model prediction, same shape.
+
+    Returns
+    -------
+    float
+        Fit [%]: 100 for a perfect prediction, 0 for one no better than the
+        mean, negative for worse.
+
+    Raises
+    ------
+    ValueError
+        If the two arrays differ in shape.
+    """
     m = np.asarray(measured, dtype=float)
     p = np.asarray(predicted, dtype=float)
     if m.shape != p.shape:
@@ -72,7 +193,31 @@ def fit_percent(measured: np.ndarray, predicted: np.ndarray) -> float:
 
 
 def rms_log_error_db(measured: np.ndarray, predicted: np.ndarray) -> float:
-    """RMS of ``20 log10(p / m)`` [dB]: a scale-free misfit of magnitude curves."""
+    """RMS of ``20 log10(p / m)`` [dB]: a scale-free misfit of magnitude curves.
+
+    Parameters
+    ----------
+    measured : numpy.ndarray
+        Measured magnitudes (strictly positive).
+    predicted : numpy.ndarray
+        Model magnitudes (strictly positive), broadcastable against ``measured``.
+
+    Returns
+    -------
+    float
+        Root-mean-square log-magnitude error [dB].
+
+    Raises
+    ------
+    ValueError
+        If any magnitude is zero or negative.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> round(rms_log_error_db(np.ones(3), 10 * np.ones(3)), 12)
+    20.0
+    """
     m = np.asarray(measured, dtype=float)
     p = np.asarray(predicted, dtype=float)
     if np.any(m <= 0) or np.any(p <= 0):
@@ -81,7 +226,23 @@ def rms_log_error_db(measured: np.ndarray, predicted: np.ndarray) -> float:
 
 
 def local_maxima(x: np.ndarray, y: np.ndarray) -> list[tuple[float, float]]:
-    """Interior local maxima ``(x_k, y_k)`` of a sampled curve, in order of x."""
+    """Interior local maxima ``(x_k, y_k)`` of a sampled curve, in order of x.
+
+    A sample is a maximum when it is strictly larger than both neighbours; the
+    end samples never are.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Abscissae (e.g. frequencies [rad/s]).
+    y : numpy.ndarray
+        Ordinates, same length.
+
+    Returns
+    -------
+    list of (float, float)
+        ``(x_k, y_k)`` of each strict interior local maximum.
+    """
     y = np.asarray(y, dtype=float)
     return [(float(x[k]), float(y[k])) for k in range(1, len(y) - 1) if y[k] > y[k - 1] and y[k] > y[k + 1]]
 
@@ -123,6 +284,18 @@ def peak(magnitude: Callable[[np.ndarray], np.ndarray], w_grid_rad_s: np.ndarray
         Increasing frequencies [rad/s] (at least three).
     xtol_rad_s : float
         Absolute tolerance on the maximiser [rad/s].
+
+    Returns
+    -------
+    Peak
+        The maximiser [rad/s] and the value there.  When the largest grid
+        sample is an end of the grid, that sample with ``interior=False``.
+
+    Raises
+    ------
+    ValueError
+        If the grid is not one-dimensional, increasing and at least three long,
+        or ``magnitude`` does not return one finite value per grid frequency.
 
     Examples
     --------
