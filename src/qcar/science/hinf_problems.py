@@ -43,12 +43,42 @@ import numpy as np
 
 from qcar.science import plant
 
+__all__ = [
+    "DATA", "Problem", "sp_example_2_11", "sp_example_3_8", "sp_example_2_11_discrete",
+    "slicot_sb10fd", "slicot_sb10dd", "octave_hinfsyn", "all_problems",
+]
+
 DATA = Path(__file__).resolve().parents[3] / "tests" / "data"
 
 
 @dataclass
 class Problem:
-    """A published H∞ problem."""
+    """A published H∞ problem.
+
+    Parameters
+    ----------
+    name : str
+        Short label (used in test ids and benchmark tables).
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``; the last ``nmeas`` outputs are
+        measurements, the last ``ncon`` inputs controls.
+    nmeas : int
+        Number of measured outputs y.
+    ncon : int
+        Number of control inputs u.
+    published_gamma : float or None
+        The published optimal γ (closed-loop H∞ norm of w -> z); None when the
+        source prints none (fixed-γ examples).
+    digits : int or None
+        Decimal places of ``published_gamma`` in the source; None when not given.
+    source : str
+        Bibliographic source of the problem and its result.
+    fixed_gamma : float or None
+        The γ of a fixed-γ example (SLICOT SB10DD/FD); None otherwise.
+    extra : dict of str to Any
+        Further published results: ``"closed_loop_poles"`` (complex array) for
+        SB10FD, ``"controller"`` (control.StateSpace) for SB10DD and Octave.
+    """
 
     name: str
     P: ct.StateSpace
@@ -62,7 +92,13 @@ class Problem:
 
     @property
     def published_tolerance(self) -> float:
-        """Half a unit of the last published digit."""
+        """Half a unit of the last published digit.
+
+        Returns
+        -------
+        float
+            ``0.5 * 10**-digits``, or NaN when ``digits`` is None.
+        """
         return 0.5 * 10.0 ** -self.digits if self.digits is not None else float("nan")
 
 
@@ -75,7 +111,29 @@ def sp_example_2_11(design: int = 1) -> Problem:
 
     Design 1: W_P = (s/M + ω_B)/(s + ω_B A), M = 1.5, ω_B = 10, A = 1e-4;
     published γ = 1.37.  Design 2: W_P = (s/M^½ + ω_B)²/(s + ω_B A^½)²
-    (the book's weight; python-control's example uses A instead of A^½).
+    (the book's weight; python-control's example uses A instead of A^½);
+    published γ = 2.21.
+
+    Parameters
+    ----------
+    design : int
+        1 or 2.
+
+    Returns
+    -------
+    Problem
+        The ``control.augw`` plant (3 states for G plus the weight's), one
+        measurement, one control, with the published γ to 2 decimals.
+
+    Raises
+    ------
+    ValueError
+        If ``design`` is not 1 or 2.
+
+    Examples
+    --------
+    >>> sp_example_2_11(design=2).published_gamma
+    2.21
     """
     s = _s()
     g = 200 / (10 * s + 1) / (0.05 * s + 1) ** 2
@@ -104,6 +162,22 @@ def sp_example_3_8(design: int = 1) -> Problem:
     W_P = diag(w_P1, w_P2), w_Pi = (s/M + ω_Bi)/(s + ω_Bi A), M = 1.5,
     A = 1e-4; designs 1-3 use (ω_B1, ω_B2) = (0.25, 0.25), (0.25, 25),
     (25, 0.25) with published γ = 2.80, 2.92, 6.73.
+
+    Parameters
+    ----------
+    design : int
+        1, 2 or 3.
+
+    Returns
+    -------
+    Problem
+        The ``control.augw`` plant with two measurements and two controls, and
+        the published γ to 2 decimals.
+
+    Raises
+    ------
+    ValueError
+        If ``design`` is not 1, 2 or 3.
     """
     wbs = {1: (0.25, 0.25), 2: (0.25, 25.0), 3: (25.0, 0.25)}
     gams = {1: 2.80, 2: 2.92, 3: 6.73}
@@ -125,6 +199,17 @@ def sp_example_2_11_discrete(dt: float = 0.01) -> Problem:
     Tustin maps the imaginary axis onto the unit circle, so every closed-loop
     H∞ norm, and the optimal γ, are exactly those of the continuous problem
     (1.37), for any sampling time.
+
+    Parameters
+    ----------
+    dt : float
+        Sampling time [s].
+
+    Returns
+    -------
+    Problem
+        The discrete plant (``P.dt == dt``) with the continuous problem's
+        published γ and digits.
     """
     p = sp_example_2_11(1)
     Pd = ct.c2d(p.P, dt, method="tustin")
@@ -151,6 +236,18 @@ def slicot_sb10fd() -> Problem:
 
     Published: the central controller at γ = 15 and the closed-loop poles
     (tests/data/SB10FD.res); no optimal γ is printed.
+
+    Returns
+    -------
+    Problem
+        ``published_gamma`` None, ``fixed_gamma`` 15 (read from SB10FD.dat),
+        ``extra["closed_loop_poles"]`` the 12 printed closed-loop poles.
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``tests/data/SB10FD.dat`` is not present (the data ship with the
+        repository, not with an installed package).
     """
     d = _read_slicot("SB10FD")
     P = ct.ss(d["A"], d["B"], d["C"], d["D"])
@@ -167,6 +264,17 @@ def slicot_sb10dd() -> Problem:
 
     Published: the controller (AK, BK, CK, DK) at γ = 111.294 (SB10DD.res).
     The sampling time is not part of the problem (any dt > 0; 1 here).
+
+    Returns
+    -------
+    Problem
+        ``published_gamma`` None, ``fixed_gamma`` 111.294 (read from
+        SB10DD.dat), ``extra["controller"]`` the printed controller (dt = 1).
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``tests/data/SB10DD.dat`` is not present.
     """
     d = _read_slicot("SB10DD")
     P = ct.ss(d["A"], d["B"], d["C"], d["D"], 1.0)
@@ -194,6 +302,11 @@ def octave_hinfsyn() -> Problem:
     which also uses SB10AD").  Analytic: x̂' = -x̂ + u + (y - x̂) gives
     e = x - x̂ with e' = -2e independent of w, and u = -x̂ makes z = e, so
     the w -> z map is zero and the infimum of γ is 0.
+
+    Returns
+    -------
+    Problem
+        ``published_gamma`` 0, ``extra["controller"]`` Octave's controller.
     """
     P = ct.ss([[-1.0]], [[1.0, 1.0]], [[1.0], [1.0]], [[0.0, 1.0], [1.0, 0.0]])
     return Problem("Octave/python-control hinfsyn test", P, 1, 1, 0.0, None,
@@ -202,6 +315,18 @@ def octave_hinfsyn() -> Problem:
 
 
 def all_problems() -> list[Problem]:
-    """Every problem above, in a fixed order."""
+    """Every problem above, in a fixed order.
+
+    Returns
+    -------
+    list of Problem
+        S&P 2.11 designs 1-2, S&P 3.8 designs 1-3, the Tustin S&P 2.11, SLICOT
+        SB10FD and SB10DD, Octave's ``hinfsyn`` plant.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the SLICOT example data under ``tests/data`` are not present.
+    """
     return [sp_example_2_11(1), sp_example_2_11(2), sp_example_3_8(1), sp_example_3_8(2), sp_example_3_8(3),
             sp_example_2_11_discrete(), slicot_sb10fd(), slicot_sb10dd(), octave_hinfsyn()]
