@@ -46,6 +46,13 @@ import control as ct
 import numpy as np
 from scipy import linalg, optimize, signal
 
+__all__ = [
+    "MODAL_COND_MAX", "IdentificationError", "IdentificationWarning", "as_signals", "min_samples",
+    "IdentifiedModel", "n4sid", "nfoursid_model", "simulate_matrices", "simulate", "oe_refine",
+    "initial_state", "average_abs_error", "fit_percent", "decimate", "etfe", "spectral_frf",
+    "tone_frf", "spectral_frf_mimo", "pole_error", "sampled_band_error",
+]
+
 # Above this eigenvector condition number the modal simulation could lose digits
 # (a nearly defective A); the state recursion is used instead.
 MODAL_COND_MAX = 1e6
@@ -188,6 +195,33 @@ def _hankel(x: np.ndarray, start: int, rows: int, cols: int) -> np.ndarray:
 
 @dataclass
 class IdentifiedModel:
+    """A discrete state-space model identified from data, with its initial state.
+
+    ``x⁺ = A x + B u``, ``y = C x + D u`` at sample time ``dt``, in the units of
+    the data it was identified from.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        n×n state matrix.
+    B : numpy.ndarray
+        n×m input matrix.
+    C : numpy.ndarray
+        l×n output matrix.
+    D : numpy.ndarray
+        l×m feedthrough (zeros when identified without feedthrough).
+    x0 : numpy.ndarray
+        Initial state (length n) that best explains the identification record.
+    dt : float
+        Sample time [s].
+    singular_values : numpy.ndarray
+        Singular values of the subspace step (:func:`n4sid`; empty for
+        :func:`nfoursid_model`).
+    info : dict of str to Any
+        Notes of the method: e.g. ``"spectral_radius"``, ``"method"``, and the
+        costs and solver report of :func:`oe_refine`.
+    """
+
     A: np.ndarray
     B: np.ndarray
     C: np.ndarray
@@ -198,6 +232,19 @@ class IdentifiedModel:
     info: dict[str, Any] = field(default_factory=dict)
 
     def ss(self, inputs: list[str] | None = None, outputs: list[str] | None = None) -> ct.StateSpace:
+        """The model as a discrete ``control.StateSpace`` (sample time ``dt``).
+
+        Parameters
+        ----------
+        inputs, outputs : list of str, optional
+            Signal names for the returned system (control's defaults when None
+            or empty).
+
+        Returns
+        -------
+        control.StateSpace
+            ``(A, B, C, D, dt)``; the initial state is not part of it.
+        """
         kw = {}
         if inputs:
             kw["inputs"] = inputs
@@ -406,7 +453,29 @@ def nfoursid_model(u: np.ndarray, y: np.ndarray, *, horizon: int, order: int, dt
 
     ``normalise`` scales every channel to unit variance first (what
     :func:`n4sid` does inside) and undoes it on B, C, D.  x0 is fitted by
-    least squares as for :func:`n4sid`.
+    least squares as for :func:`n4sid`.  The data are not checked as
+    :func:`n4sid` checks them.
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Inputs, samples × channels.
+    y : numpy.ndarray
+        Outputs, samples × channels.
+    horizon : int
+        Block rows of the Hankel matrices (``nfoursid``'s ``num_block_rows``).
+    order : int
+        State dimension n.
+    dt : float
+        Sample time [s].
+    normalise : bool
+        Scale every channel to unit variance before identification.
+
+    Returns
+    -------
+    IdentifiedModel
+        ``singular_values`` empty; ``info["method"]`` says whether the signals
+        were normalised.
     """
     import pandas as pd
     from nfoursid.nfoursid import NFourSID
@@ -475,6 +544,26 @@ def simulate_matrices(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray
     Python loop on 4 states); a nearly defective A (eigenvector condition
     number above :data:`MODAL_COND_MAX`) takes the plain state recursion.
 
+    Parameters
+    ----------
+    A : numpy.ndarray
+        n×n state matrix.
+    B : numpy.ndarray
+        n×m input matrix.
+    C : numpy.ndarray
+        l×n output matrix.
+    D : numpy.ndarray
+        l×m feedthrough.
+    u : numpy.ndarray
+        Inputs, N samples × m channels (a 1-D array is one channel).
+    x0 : numpy.ndarray, optional
+        Initial state; zero when None.
+
+    Returns
+    -------
+    numpy.ndarray
+        Outputs, N × l (real).
+
     Examples
     --------
     >>> import numpy as np
@@ -504,7 +593,22 @@ def simulate_matrices(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray
 
 
 def simulate(sys: ct.StateSpace, u: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
-    """Outputs (N×l) of a discrete model for inputs u (N×m) from x0."""
+    """Outputs (N×l) of a discrete model for inputs u (N×m) from x0.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        Discrete model (its ``dt`` is not used: one step per sample).
+    u : numpy.ndarray
+        Inputs, N samples × m channels.
+    x0 : numpy.ndarray, optional
+        Initial state; zero when None.
+
+    Returns
+    -------
+    numpy.ndarray
+        Outputs, N × l, as :func:`simulate_matrices`.
+    """
     return simulate_matrices(np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.C), np.asarray(sys.D), u, x0)
 
 
@@ -627,7 +731,22 @@ def oe_refine(model: IdentifiedModel, u: np.ndarray, y: np.ndarray, *, nfev_per_
 
 
 def initial_state(sys: ct.StateSpace, u: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """x0 minimising ||y - ŷ|| for a fixed discrete model (MATLAB compare's 'estimate')."""
+    """x0 minimising ||y - ŷ|| for a fixed discrete model (MATLAB compare's 'estimate').
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        Discrete model.
+    u : numpy.ndarray
+        Inputs, N samples × m channels (2-D).
+    y : numpy.ndarray
+        Measured outputs, N × l.
+
+    Returns
+    -------
+    numpy.ndarray
+        The least-squares initial state (length n).
+    """
     y_forced = simulate(sys, u)
     F = _free_response(np.asarray(sys.A), np.asarray(sys.C), u.shape[0])
     Phi = F.reshape(-1, sys.nstates)
@@ -636,18 +755,65 @@ def initial_state(sys: ct.StateSpace, u: np.ndarray, y: np.ndarray) -> np.ndarra
 
 
 def average_abs_error(y: np.ndarray, yhat: np.ndarray) -> np.ndarray:
-    """Mean absolute error per output: the reading of §4.4's 'average errors ... calculating the absolute values'."""
+    """Mean absolute error per output: the reading of §4.4's 'average errors ... calculating the absolute values'.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Measured outputs, samples × channels.
+    yhat : numpy.ndarray
+        Predicted outputs, same shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``mean |y - ŷ|`` over samples, one per output, in the outputs' units.
+    """
     return np.mean(np.abs(np.asarray(y) - np.asarray(yhat)), axis=0)
 
 
 def fit_percent(y: np.ndarray, yhat: np.ndarray) -> np.ndarray:
-    """MATLAB compare's normalised fit, 100 (1 - ||y - ŷ|| / ||y - ȳ||), per output."""
+    """MATLAB compare's normalised fit, 100 (1 - ||y - ŷ|| / ||y - ȳ||), per output.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Measured outputs, samples × channels.
+    yhat : numpy.ndarray
+        Predicted outputs, same shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        Fit [%] per output: 100 for a perfect prediction, 0 for the mean.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> y = np.array([[1.0], [2.0], [3.0]])
+    >>> fit_percent(y, y)
+    array([100.])
+    """
     y, yhat = np.asarray(y), np.asarray(yhat)
     return 100.0 * (1.0 - np.linalg.norm(y - yhat, axis=0) / np.linalg.norm(y - y.mean(axis=0), axis=0))
 
 
 def decimate(x: np.ndarray, q: int) -> np.ndarray:
-    """Anti-aliased, zero-phase decimation by q along axis 0 (FIR)."""
+    """Anti-aliased, zero-phase decimation by q along axis 0 (FIR).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Samples along axis 0.
+    q : int
+        Decimation factor.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``scipy.signal.decimate(x, q, ftype="fir", zero_phase=True, axis=0)``:
+        every q-th sample of the low-pass filtered record.
+    """
     return signal.decimate(np.asarray(x, dtype=float), q, ftype="fir", zero_phase=True, axis=0)
 
 
@@ -660,6 +826,22 @@ def etfe(u: np.ndarray, y: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarra
 
     Meaningful only where U(ω) carries power (the tones of a sine sum);
     elsewhere it is noise over noise.
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Input record (1-D).
+    y : numpy.ndarray
+        Output record, same length.
+    fs : float
+        Sample rate [Hz].
+
+    Returns
+    -------
+    w : numpy.ndarray
+        DFT frequencies [rad/s], 0 to the Nyquist rate.
+    G : numpy.ndarray
+        Complex ``Y/U`` at ``w`` (inf or NaN where U is zero).
     """
     u, y = np.asarray(u, dtype=float), np.asarray(y, dtype=float)
     U, Y = np.fft.rfft(u), np.fft.rfft(y)
@@ -669,7 +851,28 @@ def etfe(u: np.ndarray, y: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarra
 
 
 def spectral_frf(u: np.ndarray, y: np.ndarray, fs: float, nperseg: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Welch (H1) estimate G = S_uy / S_uu and the coherence, at frequencies [rad/s] (SISO)."""
+    """Welch (H1) estimate G = S_uy / S_uu and the coherence, at frequencies [rad/s] (SISO).
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Input record (1-D).
+    y : numpy.ndarray
+        Output record, same length.
+    fs : float
+        Sample rate [Hz].
+    nperseg : int
+        Samples per Welch segment.
+
+    Returns
+    -------
+    w : numpy.ndarray
+        Frequencies [rad/s].
+    G : numpy.ndarray
+        Complex H1 estimate at ``w``.
+    coherence : numpy.ndarray
+        Magnitude-squared coherence at ``w``, in [0, 1].
+    """
     f, Suu = signal.welch(u, fs=fs, nperseg=nperseg)
     _, Suy = signal.csd(u, y, fs=fs, nperseg=nperseg)
     _, coh = signal.coherence(u, y, fs=fs, nperseg=nperseg)
@@ -678,7 +881,27 @@ def spectral_frf(u: np.ndarray, y: np.ndarray, fs: float, nperseg: int) -> tuple
 
 
 def tone_frf(u: np.ndarray, y: np.ndarray, fs: float, tones_rad_s: np.ndarray) -> np.ndarray:
-    """Y/U at known excitation frequencies by least-squares phasors (a sine sum's tones need not sit on DFT bins)."""
+    """Y/U at known excitation frequencies by least-squares phasors (a sine sum's tones need not sit on DFT bins).
+
+    Both records are fitted by a constant plus a cosine and a sine at every
+    tone; the ratio of the output's and the input's phasors is the estimate.
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Input record (1-D).
+    y : numpy.ndarray
+        Output record, same length.
+    fs : float
+        Sample rate [Hz].
+    tones_rad_s : numpy.ndarray
+        The excitation frequencies [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex Y/U, one per tone.
+    """
     t = np.arange(np.asarray(u).size) / fs
     cols = []
     for w in tones_rad_s:
@@ -696,10 +919,29 @@ def spectral_frf_mimo(u: np.ndarray, y: np.ndarray, fs: float, nperseg: int) -> 
 
     The counterpart of MATLAB's ``spa``/``spafdr`` for the two-input sine-sum
     experiment: a SISO ratio S_yu/S_uu would count the other input's
-    response as noise.  Returns frequencies [rad/s], G (F×l×m) and the
-    multiple coherence of each output (F×l), which is near 1 where the
-    inputs excite and the output noise is small; elsewhere S_uu is singular
-    and G is set to NaN.
+    response as noise.
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Inputs, samples × m (a 1-D array is one input).
+    y : numpy.ndarray
+        Outputs, samples × l (a 1-D array is one output).
+    fs : float
+        Sample rate [Hz].
+    nperseg : int
+        Samples per Welch segment.
+
+    Returns
+    -------
+    w : numpy.ndarray
+        Frequencies [rad/s], F of them.
+    G : numpy.ndarray
+        Complex F×l×m estimate; NaN where S_uu is singular (condition number
+        ≥ 1e8) or carries no power.
+    coherence : numpy.ndarray
+        Multiple coherence of each output, F×l: near 1 where the inputs excite
+        and the output noise is small, 0 where G is NaN.
     """
     u = np.atleast_2d(np.asarray(u, dtype=float).T).T
     y = np.atleast_2d(np.asarray(y, dtype=float).T).T
@@ -812,8 +1054,30 @@ def sampled_band_error(model: IdentifiedModel, truth: ct.StateSpace, source_dt: 
     the same physical frequencies.  Comparing there, rather than converting
     the identified model to continuous time under a ZOH assumption at the
     decimated rate (:meth:`IdentifiedModel.continuous`), keeps the
-    intersample assumption out of the error.  Returns the peak over ``w`` of
-    σ̄(H_id − G_sampled) relative to the peak of σ̄(G_sampled), and where it is.
+    intersample assumption out of the error.
+
+    Parameters
+    ----------
+    model : IdentifiedModel
+        The identified discrete model (sample time ``model.dt``).
+    truth : control.StateSpace
+        The continuous true system.
+    source_dt : float
+        Sample time of the recording before decimation [s].
+    w_rad_s : numpy.ndarray
+        Frequencies of the band [rad/s], all below π/``model.dt``.
+
+    Returns
+    -------
+    dict of str to Any
+        ``"relative"``: the peak over ``w`` of σ̄(H_id − G_sampled) divided by
+        the peak of σ̄(G_sampled); ``"at_rad_s"``: where the error peaks;
+        ``"band_rad_s"``: ``[min(w), max(w)]``.
+
+    Raises
+    ------
+    IdentificationError
+        If a frequency reaches the decimated Nyquist rate π/``model.dt``.
     """
     w = np.asarray(w_rad_s, dtype=float)
     if np.any(w * model.dt >= np.pi):

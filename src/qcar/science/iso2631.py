@@ -26,6 +26,10 @@ import control as ct
 import numpy as np
 from scipy import signal
 
+__all__ = [
+    "WK", "SOURCE", "wk", "gain", "weighted_rms",
+]
+
 WK = {"f1_Hz": 0.4, "f2_Hz": 100.0, "f3_Hz": 12.5, "f4_Hz": 12.5, "Q4": 0.63,
       "f5_Hz": 2.37, "Q5": 0.91, "f6_Hz": 3.35, "Q6": 0.91}
 SOURCE = "ISO 2631-1:1997, Annex A, Table A.2 (weighting W_k)"

@@ -56,6 +56,10 @@ from qcar.science import synthesis
 from qcar.science.synthesis import SynthesisError, SynthesisResult
 from qcar.science.verify import PoleRegion
 
+__all__ = [
+    "DELTA", "SOLVER", "COND_MAX", "GAP_RTOL", "hinf_lmi",
+]
+
 DELTA = 1e-7
 SOLVER = "CLARABEL"
 

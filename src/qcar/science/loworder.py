@@ -30,6 +30,10 @@ from scipy.optimize import minimize
 from qcar.science import norms, plant, synthesis
 from qcar.science.synthesis import SynthesisError, SynthesisResult
 
+__all__ = [
+    "PENALTY", "static_gain", "first_order",
+]
+
 PENALTY = 1e12
 
 

@@ -33,6 +33,15 @@ from scipy.linalg import expm
 
 from qcar.science import thesis
 
+__all__ = [
+    "ROAD", "FORCE", "ACCELERATION", "DEFLECTION", "BODY_DISPLACEMENT", "UNSPRUNG_DISPLACEMENT",
+    "ACC_PLUS_DEFLECTION", "FILTERED_ACCELERATION", "STATES", "UNITS", "QuarterCarParams",
+    "physical_model", "appendix_a", "appendix_b", "appendix_c_n4s4", "appendix_c_n4s4_filtered",
+    "appendix_a_controller", "appendix_b_controller", "appendix_c_controller", "Design", "DESIGNS",
+    "with_outputs", "body_displacement", "modes", "undamped_natural_frequencies", "BASE",
+    "MASS_DISPLACEMENT", "single_dof", "zoh",
+]
+
 # Signal names, with their unit in the name.
 ROAD = "road_displacement_m"
 FORCE = "actuator_force_N"

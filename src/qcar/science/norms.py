@@ -45,6 +45,12 @@ import control as ct
 import numpy as np
 import scipy.linalg
 
+__all__ = [
+    "UnstableSystemError", "NormResult", "poles", "is_stable", "check_stable", "REFINE_STEPS",
+    "frequency_response", "AXIS_TOL", "SYMMETRY_TOL", "NEAR_AXIS", "MAX_CANDIDATES",
+    "certify_below", "MAX_REFINED_MAXIMA", "hinf_norm", "peak_gain",
+]
+
 
 class UnstableSystemError(ValueError):
     """The H∞ norm is infinite: the system has poles outside the stability region."""

@@ -45,6 +45,10 @@ import numpy as np
 
 from qcar.science import ident
 
+__all__ = [
+    "RULES", "OrderSelection", "hankel_singular_values", "select_order", "plot_order_selection",
+]
+
 RULES = ("gap", "noise_floor", "aic", "bic", "cv")
 
 

@@ -31,6 +31,11 @@ import numpy as np
 
 from qcar.science import models
 
+__all__ = [
+    "IllPosedLoopError", "generalized_plant", "common_dt", "close_loop", "open_loop",
+    "bilinear_to_continuous", "bilinear_to_discrete", "without_d22", "restore_d22",
+]
+
 
 class IllPosedLoopError(ValueError):
     """The interconnection has no unique solution (I - D_K D_22 singular)."""

@@ -48,6 +48,13 @@ from scipy import integrate, linalg
 
 from qcar.science import synthesis
 
+__all__ = [
+    "FORMS", "AXIS_RTOL", "damper_energy_per_cycle", "phase_eq_2_20_deg", "phase_oscillator_deg",
+    "NormalForm", "normal_form", "hamiltonian_h", "hamiltonian_j", "GammaTest", "gamma_test",
+    "central_controller", "optimal_gamma", "norm_hamiltonian", "has_imaginary_axis_eigenvalue",
+    "norm_bracket", "bisection_section_5_1_2",
+]
+
 FORMS = ("standard", "printed")
 AXIS_RTOL = 1e-8      # |Re λ| below this fraction of |λ| counts as on the imaginary axis
 

@@ -36,6 +36,10 @@ import numpy as np
 
 from qcar.science import models, norms
 
+__all__ = [
+    "CRITERIA", "zoh_controller", "noise_force_rms", "assess",
+]
+
 CRITERIA = ("quantisation_step_force_exceeds_limit", "noise_force_exceeds_limit", "fastest_pole_beyond_nyquist")
 
 

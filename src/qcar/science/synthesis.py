@@ -43,6 +43,14 @@ from scipy import linalg
 
 from qcar.science import norms, plant
 
+__all__ = [
+    "ACCEPT_RTOL", "NORM_ZERO_ATOL", "RANK_RTOL", "AssumptionError", "SynthesisError",
+    "SolverTimeout", "partition", "invariant_zeros", "axis_rank_condition", "check_assumptions",
+    "AXIS_ZERO_RTOL", "section_5_1_2_assumptions", "regularize", "system_balance", "scale_plant",
+    "unscale_controller", "FixedGammaResult", "gamma_lower_bound_d11", "riccati_controller",
+    "SynthesisResult", "verify_controller", "hinf_riccati", "slicot_hinfsyn",
+]
+
 ACCEPT_RTOL = 1e-3          # achieved norm may exceed γ by this fraction
 # Near-optimal H∞ loops are flat (σ_max ≈ γ over wide bands), where Hamiltonian
 # eigenvalues near the axis are ill-conditioned and the two norm methods agree

@@ -25,6 +25,11 @@ import yaml
 
 from pathlib import Path
 
+__all__ = [
+    "THESIS_DATA", "ThesisKeyError", "load", "load_printed", "node", "printed", "printed_format",
+    "exact_entries", "value", "source", "matrix",
+]
+
 
 #: The transcription file, shipped as package data.
 THESIS_DATA = Path(__file__).resolve().parent.parent / "data" / "thesis.yaml"

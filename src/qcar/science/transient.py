@@ -30,6 +30,10 @@ from typing import Any
 
 import numpy as np
 
+__all__ = [
+    "step_metrics",
+]
+
 
 def _extrema(t: np.ndarray, e: np.ndarray, band: float) -> tuple[np.ndarray, np.ndarray]:
     """The largest |e| in each half-cycle, half-cycles separated by crossings of ±band.

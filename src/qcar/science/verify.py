@@ -16,6 +16,11 @@ import numpy as np
 
 from qcar.science import models, norms, plant
 
+__all__ = [
+    "METHOD_AGREEMENT_RTOL", "METHOD_AGREEMENT_ATOL", "MethodDisagreementError", "PoleRegion",
+    "checked_norm", "pole_list", "verify_loop", "open_loop_norm",
+]
+
 # Two independent norm methods must agree to this relative tolerance before a
 # value is reported (the replication's 1e-6 requirement).
 METHOD_AGREEMENT_RTOL = 1e-6
