@@ -36,7 +36,25 @@ SOURCE = "ISO 2631-1:1997, Annex A, Table A.2 (weighting W_k)"
 
 
 def wk(params: dict[str, float] = WK) -> ct.TransferFunction:
-    """W_k(s) as a continuous transfer function (acceleration in, weighted acceleration out)."""
+    """W_k(s) as a continuous transfer function (acceleration in, weighted acceleration out).
+
+    Parameters
+    ----------
+    params : dict of str to float
+        Corner frequencies ``f1_Hz`` ... ``f6_Hz`` [Hz] and quality factors
+        ``Q4``, ``Q5``, ``Q6`` [-]; the default :data:`WK` is the standard's.
+
+    Returns
+    -------
+    control.TransferFunction
+        Dimensionless W_k(s) (band limit × transition × step, minimal
+        realisation), 1 near 5 Hz.
+
+    Raises
+    ------
+    KeyError
+        If ``params`` lacks one of the corner frequencies or quality factors.
+    """
     w = {k: 2 * math.pi * v for k, v in params.items() if k.endswith("_Hz")}
     w1, w2, w3, w4, w5, w6 = (w[f"f{i}_Hz"] for i in range(1, 7))
     q1 = q2 = 1 / math.sqrt(2)
@@ -49,12 +67,49 @@ def wk(params: dict[str, float] = WK) -> ct.TransferFunction:
 
 
 def gain(W: ct.TransferFunction, f_Hz: np.ndarray) -> np.ndarray:
-    """|W(j 2π f)|."""
+    """|W(j 2π f)|.
+
+    Parameters
+    ----------
+    W : control.TransferFunction
+        A continuous weighting, e.g. :func:`wk`.
+    f_Hz : numpy.ndarray
+        Frequencies [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        Magnitude of W at ``f_Hz`` [-], same shape.
+    """
     return np.abs(np.asarray(W(1j * 2 * math.pi * np.asarray(f_Hz, dtype=float))))
 
 
 def weighted_rms(acc_m_s2: np.ndarray, sample_rate_Hz: float, W: ct.TransferFunction | None = None) -> float:
-    """RMS of the W_k-weighted acceleration [m/s²] (filter discretised by Tustin, from rest)."""
+    """RMS of the W_k-weighted acceleration [m/s²] (filter discretised by Tustin, from rest).
+
+    Parameters
+    ----------
+    acc_m_s2 : numpy.ndarray
+        Vertical acceleration record [m/s²], uniformly sampled.
+    sample_rate_Hz : float
+        Sample rate of the record [Hz].
+    W : control.TransferFunction, optional
+        SISO weighting filter; :func:`wk` when None.
+
+    Returns
+    -------
+    float
+        Root mean square of the weighted acceleration over the whole record
+        [m/s²].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(0, 20, 1e-3)
+    >>> a = np.sin(2 * np.pi * 5.0 * t)          # 1 m/s² amplitude at 5 Hz, where |W_k| is about 1
+    >>> bool(0.6 < weighted_rms(a, 1000.0) < 0.85)
+    True
+    """
     W = wk() if W is None else W
     num, den = np.asarray(W.num[0][0], dtype=float), np.asarray(W.den[0][0], dtype=float)
     b, a = signal.bilinear(num, den, fs=sample_rate_Hz)

@@ -65,14 +65,62 @@ def _best(P: ct.StateSpace, make, starts: Sequence[np.ndarray], what: str) -> Sy
 
 
 def static_gain(P: ct.StateSpace, starts: Sequence[float] = (-10.0, -100.0, -1000.0, 10.0)) -> SynthesisResult:
-    """The best static output feedback u = k y."""
+    """The best static output feedback u = k y.
+
+    Nelder-Mead on the closed-loop H∞ norm from each start; an unstable loop
+    (or one whose norm cannot be computed) costs :data:`PENALTY`.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]`` with one measurement (last
+        output) and one control (last input).
+    starts : sequence of float
+        Initial gains k (in the units of u per unit of y).
+
+    Returns
+    -------
+    SynthesisResult
+        The verified controller ``K``, ``gamma`` and ``achieved_norm`` (the
+        closed-loop H∞ norm of the best start), the closed-loop poles, and
+        ``info["x"]`` (the optimiser's parameters) and ``info["nfev"]``.
+
+    Raises
+    ------
+    SynthesisError
+        If no start reaches a stabilising controller, or the best one fails the
+        independent verification.
+    """
     return _best(P, lambda x: ct.ss([], [], [], [[x[0]]]), [np.array([s]) for s in starts], "static output feedback")
 
 
 def first_order(P: ct.StateSpace, starts: Sequence[tuple[float, float, float]] = ((-100.0, 1.0, 10.0),
                                                                                   (-1000.0, 10.0, 100.0),
                                                                                   (-100.0, 10.0, 1.0))) -> SynthesisResult:
-    """The best K(s) = k (s + a) / (s + b) with a, b > 0 (parametrised by log a, log b)."""
+    """The best K(s) = k (s + a) / (s + b) with a, b > 0 (parametrised by log a, log b).
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]`` with one measurement (last
+        output) and one control (last input).
+    starts : sequence of (float, float, float)
+        Initial ``(k, a, b)``: gain (units of u per unit of y) and the zero and
+        pole ``-a``, ``-b`` [rad/s], a, b > 0.
+
+    Returns
+    -------
+    SynthesisResult
+        The verified controller ``K``, ``gamma`` and ``achieved_norm`` (the
+        closed-loop H∞ norm of the best start), the closed-loop poles, and
+        ``info["x"]`` (the optimiser's parameters) and ``info["nfev"]``.
+
+    Raises
+    ------
+    SynthesisError
+        If no start reaches a stabilising controller, or the best one fails the
+        independent verification.
+    """
     def make(x):
         k, a, b = x[0], math.exp(x[1]), math.exp(x[2])
         return ct.ss([[-b]], [[1.0]], [[k * (a - b)]], [[k]])

@@ -73,14 +73,29 @@ def step_metrics(t: np.ndarray, y: np.ndarray, *, start_s: float, final: float,
     Parameters
     ----------
     t, y : arrays
-        Time [s] and response.
+        Time [s] (uniformly sampled) and response.
     start_s : float
-        Time of the step.
+        Time of the step [s]; samples before it are ignored.
     final : float
         Final value y(∞) (for a road step into x_s: the step height).
     threshold : float
         Hysteresis band, as a fraction of |final|: excursions inside it are
         noise or ripple, not the mode.
+
+    Returns
+    -------
+    dict of str to Any
+        ``"n_extrema"``, ``"extrema_t_s"`` (times after the step [s]) and
+        ``"extrema"`` (values of y - final at them) of the half-cycle extrema;
+        ``"overshoot"`` (first overshoot / final, 0.0 without one) and
+        ``"zeta_overshoot"`` (None without an overshoot); with at least two
+        extrema ``"zeta_log_decrement"``, ``"wd_rad_s"``, ``"wn_rad_s"`` [rad/s]
+        and ``"decay_rate_1_s"`` σ [1/s], otherwise None each.
+
+    Raises
+    ------
+    ValueError
+        If ``final`` is zero or not finite.
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
