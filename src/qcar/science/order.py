@@ -67,6 +67,8 @@ class OrderSelection:
         NaN where the order was skipped).
     noise_floor : float or None
         The floor the ``noise_floor`` rule used.
+    max_order : int
+        The largest order the rules considered.
     notes : list of str
         What was skipped and why.
     """
@@ -99,6 +101,12 @@ def hankel_singular_values(u: Any, y: Any, *, horizon: int, normalise: bool = Tr
     -------
     numpy.ndarray
         The horizon·l singular values, descending.
+
+    Raises
+    ------
+    IdentificationError
+        If ``scale`` is not one of the two options, or the record is bad or
+        too short for ``horizon`` (as for :func:`qcar.science.ident.n4sid`).
     """
     if scale not in ("columns", "none"):
         raise ident.IdentificationError(f'scale must be "columns" or "none", got {scale!r}')
@@ -143,6 +151,15 @@ def select_order(u: Any, y: Any, *, horizon: int, dt: float = 1.0, max_order: in
     Returns
     -------
     OrderSelection
+        The singular values, each applied rule's order, the per-order
+        criteria of the model-based rules and notes on what was skipped.
+
+    Raises
+    ------
+    IdentificationError
+        An unknown rule, ``max_order`` outside 1 … horizon·l − 1, ``"cv"``
+        without ``validation``, a validation record with other channel
+        counts, or a bad record (as for :func:`qcar.science.ident.n4sid`).
     """
     bad = [r for r in rules if r not in RULES]
     if bad:
