@@ -242,12 +242,49 @@ def hinf_lmi(P: ct.StateSpace, nmeas: int, ncon: int, *, region: PoleRegion | No
     persists ``info['optimality']`` says "far from optimal" (with a
     warning).  Without the comparison it says "unchecked".
 
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``, continuous or discrete; the
+        last ``nmeas`` outputs are y, the last ``ncon`` inputs u.
+    nmeas : int
+        Number of measurements y.
+    ncon : int
+        Number of controls u.
+    region : PoleRegion, optional
+        Closed-loop pole region {Re λ < max_real, |λ| < radius} [rad/s]
+        (continuous plants only); with one, γ is an upper bound of the regional
+        optimum (one common Lyapunov matrix).
+    backoff : float
+        Relative back-off of the second solve from the minimum, γ = (1 +
+        backoff) γ_min; raised tenfold (up to four solves, and again after a
+        failed verification up to 0.1) while the reconstruction is
+        ill-conditioned.
+    bound : float, optional
+        Bound on the absolute value of every entry of the new variables Â, B̂,
+        Ĉ, D̂ (in scaled units): keeps a singular (D = 0) problem from running
+        off to infinite controller gain.  None: unbounded.
+    check_riccati : bool
+        Compare the LMI level with the Riccati level where the comparison
+        applies (see above).
+
     Returns
     -------
     SynthesisResult
-        ``gamma`` is the verified bound (the achieved norm is ≤ γ (1 + 1e-3));
+        ``gamma`` is the verified bound, the larger of the back-off level and
+        the achieved norm (the verification accepts a norm up to γ (1 + 1e-3));
         ``info['gamma_lmi']`` the solver's minimum, ``info['gamma_riccati']``
         the Riccati level where compared, ``info['optimality']``.
+
+    Raises
+    ------
+    ValueError
+        If a pole region is asked for a discrete plant.
+    SynthesisError
+        If the solver fails or reports the problem infeasible in both scalings,
+        the reconstruction stays ill-conditioned, or no controller passes the
+        independent verification (for a discrete plant: for any of the bilinear
+        scalings α = 1, 1/4, 4).
     """
     import warnings
 

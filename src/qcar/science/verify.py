@@ -35,18 +35,73 @@ class MethodDisagreementError(RuntimeError):
 
 @dataclass(frozen=True)
 class PoleRegion:
-    """Chilali-Gahinet region {λ : Re λ < max_real, |λ| < radius}; either bound may be left at ∞."""
+    """Chilali-Gahinet region {λ : Re λ < max_real, |λ| < radius}; either bound may be left at ∞.
+
+    Parameters
+    ----------
+    max_real : float
+        Upper bound on the real part of every pole [rad/s] (e.g. ``-1.0`` for
+        a decay rate of at least 1/s).
+    radius : float
+        Upper bound on the modulus of every pole [rad/s].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> PoleRegion(max_real=-1.0, radius=100.0).contains(np.array([-2 + 3j, -2 - 3j]))
+    True
+    """
 
     max_real: float = math.inf
     radius: float = math.inf
 
     def contains(self, poles: np.ndarray) -> bool:
+        """Whether every pole lies strictly inside the region.
+
+        Parameters
+        ----------
+        poles : numpy.ndarray
+            Poles (complex) [rad/s].
+
+        Returns
+        -------
+        bool
+            True if ``Re λ < max_real`` and ``|λ| < radius`` for all of them (also
+            for an empty array).
+        """
         p = np.asarray(poles)
         return bool(np.all(p.real < self.max_real) and np.all(np.abs(p) < self.radius))
 
 
 def checked_norm(sys: ct.StateSpace, *, stable_only: bool, what: str) -> dict:
-    """Norm by both methods, refused unless they agree; peak gain if not stable_only."""
+    """Norm by both methods, refused unless they agree; peak gain if not stable_only.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The system (a closed loop, usually).
+    stable_only : bool
+        True: the H∞ norm (:func:`qcar.science.norms.hinf_norm`, which refuses
+        an unstable system); False: the L∞ peak gain of the frequency response
+        (:func:`qcar.science.norms.peak_gain`), defined for unstable systems
+        without imaginary-axis poles too.
+    what : str
+        Name of the system in error messages.
+
+    Returns
+    -------
+    dict
+        ``"value"`` (the Hamiltonian method's norm, in the units of the
+        channel), ``"peak_frequency_rad_s"``, ``"grid_value"`` (the grid
+        method's norm) and ``"method_rel_difference"`` (their relative
+        difference, at least 1e-12, to two significant digits).
+
+    Raises
+    ------
+    MethodDisagreementError
+        If the two methods differ by more than :data:`METHOD_AGREEMENT_RTOL`
+        (relative) and :data:`METHOD_AGREEMENT_ATOL` (absolute).
+    """
     fn = norms.hinf_norm if stable_only else norms.peak_gain
     a = fn(sys, method="hamiltonian", what=what)
     b = fn(sys, method="grid", what=what)
@@ -63,7 +118,27 @@ def checked_norm(sys: ct.StateSpace, *, stable_only: bool, what: str) -> dict:
 
 
 def pole_list(p: np.ndarray) -> list[list[float]]:
-    """Poles as sorted [real, imag] pairs (JSON has no complex numbers)."""
+    """Poles as sorted [real, imag] pairs (JSON has no complex numbers).
+
+    Sorted by real part, then imaginary part, both rounded to 9 decimals for
+    the ordering only.
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        Poles (complex) [rad/s, or dimensionless for a discrete system].
+
+    Returns
+    -------
+    list of [float, float]
+        ``[real, imag]`` of each pole.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> pole_list(np.array([-1 + 2j, -3.0, -1 - 2j]))
+    [[-3.0, 0.0], [-1.0, -2.0], [-1.0, 2.0]]
+    """
     p = sorted(np.asarray(p), key=lambda z: (round(z.real, 9), round(z.imag, 9)))
     return [[float(z.real), float(z.imag)] for z in p]
 
@@ -72,10 +147,30 @@ def verify_loop(P: ct.StateSpace, K: ct.StateSpace, *, what: str,
                 region: PoleRegion | None = None) -> dict:
     """Close ``u = K y`` on P and report stability, poles, norms and region.
 
-    Returns a dictionary with ``stable``, ``poles``, ``unstable_poles``,
-    ``hinf`` (``math.inf`` when unstable), ``peak_gain`` (the L∞ peak, finite
-    for an unstable loop without imaginary-axis poles), ``order``,
-    ``max_real_part``, ``max_abs_pole`` and, with a region, ``in_region``.
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    K : control.StateSpace
+        Controller ``y -> u``; its input and output counts fix nmeas and ncon.
+    what : str
+        Name of the loop in error messages.
+    region : PoleRegion, optional
+        A pole region to check as well.
+
+    Returns
+    -------
+    dict
+        ``stable``, ``poles``, ``unstable_poles`` (as :func:`pole_list`),
+        ``hinf`` (``math.inf`` when unstable), ``peak_gain`` (the
+        :func:`checked_norm` dictionary of the L∞ peak, finite for an unstable
+        loop without imaginary-axis poles), ``order``, ``max_real_part``,
+        ``max_abs_pole`` and, with a region, ``in_region``.
+
+    Raises
+    ------
+    MethodDisagreementError
+        From :func:`checked_norm` if the two norm methods disagree.
     """
     CL = plant.close_loop(P, K)
     p = norms.poles(CL)
@@ -97,6 +192,37 @@ def verify_loop(P: ct.StateSpace, K: ct.StateSpace, *, what: str,
 
 def open_loop_norm(model: ct.StateSpace, *, performance: str = models.ACCELERATION,
                    what: str = "open loop") -> dict:
-    """Road-to-performance H∞ norm of a model with ``u = 0``."""
+    """Road-to-performance H∞ norm of a model with ``u = 0``.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        A quarter-car model with inputs ``[ROAD, FORCE]`` (see
+        :mod:`qcar.science.models`).
+    performance : str
+        The output whose norm is taken (default the body acceleration).
+    what : str
+        Name of the system in error messages.
+
+    Returns
+    -------
+    dict
+        As :func:`checked_norm`: ``"value"`` is the H∞ norm of the road -> output
+        channel (e.g. [(m/s²)/m] for the acceleration).
+
+    Raises
+    ------
+    UnstableSystemError
+        From :func:`qcar.science.norms.hinf_norm` if the model is unstable.
+    MethodDisagreementError
+        If the two norm methods disagree.
+
+    Examples
+    --------
+    >>> from qcar.science import models
+    >>> r = open_loop_norm(models.physical_model(models.QuarterCarParams.tuned()))
+    >>> bool(r["value"] > 0 and r["method_rel_difference"] <= 1e-6)
+    True
+    """
     P = plant.generalized_plant(model, performance=[performance])
     return checked_norm(plant.open_loop(P), stable_only=True, what=what)
