@@ -83,6 +83,12 @@ class QuarterCarParams:
         "Tyre" stiffness, the three lower springs together [N/m].
     c : float
         Viscous damping between the masses standing in for rod friction [N s/m].
+
+    Raises
+    ------
+    ValueError
+        If a parameter is not a finite number, a mass is not positive, or a
+        stiffness or the damping is negative (the message names the field).
     """
 
     m_s: float
@@ -105,7 +111,21 @@ class QuarterCarParams:
 
     @classmethod
     def tuned(cls) -> "QuarterCarParams":
-        """The tuned values of §4.3.2 (m_s=20, m_u=10, k_s=k_t=100, c=20)."""
+        """The tuned values of §4.3.2 (m_s=20, m_u=10, k_s=k_t=100, c=20).
+
+        Read from the transcription (``tuned_parameters`` in ``data/thesis.yaml``),
+        not typed here.
+
+        Returns
+        -------
+        QuarterCarParams
+            The tuned masses [kg], stiffnesses [N/m] and damping [N s/m].
+
+        Examples
+        --------
+        >>> QuarterCarParams.tuned().m_s
+        20.0
+        """
         t = "tuned_parameters."
         return cls(
             m_s=thesis.value(t + "m_s_kg"),
@@ -116,7 +136,31 @@ class QuarterCarParams:
         )
 
     def replace(self, **changes: float) -> "QuarterCarParams":
-        """A copy with some parameters changed."""
+        """A copy with some parameters changed.
+
+        Parameters
+        ----------
+        **changes : float
+            New values by field name (``m_s``, ``m_u`` [kg], ``k_s``, ``k_t`` [N/m],
+            ``c`` [N s/m]).
+
+        Returns
+        -------
+        QuarterCarParams
+            The copy, validated as a new instance.
+
+        Raises
+        ------
+        TypeError
+            If a name is not a field.
+        ValueError
+            If a new value is invalid (see the class).
+
+        Examples
+        --------
+        >>> QuarterCarParams.tuned().replace(c=0.0).c
+        0.0
+        """
         values = {f.name: getattr(self, f.name) for f in fields(self)}
         values.update(changes)
         return QuarterCarParams(**values)
@@ -175,6 +219,11 @@ def physical_model(
     control.StateSpace
         States ``[x_s, x_u, v_s, v_u]``; inputs ``[ROAD]`` or ``[ROAD, FORCE]``.
 
+    Raises
+    ------
+    ValueError
+        If an output name is not one of those above.
+
     Notes
     -----
     The acceleration row is Newton's law: z = row 3 of A times x plus
@@ -229,7 +278,18 @@ def _ss(prefix: str, *, inputs: list[str], outputs: list[str], name: str,
 
 
 def appendix_a() -> ct.StateSpace:
-    """The mathematical model of Appendix A, ``[x_r; F] -> [z; y]``, as printed."""
+    """The mathematical model of Appendix A, ``[x_r; F] -> [z; y]``, as printed.
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous, ``B = [Bw, Bu]``, ``C = [C1; C2]``: 4 states, inputs ``[ROAD, FORCE]``, outputs ``[ACCELERATION, DEFLECTION]``. States are the physical ``STATES``.
+
+    Raises
+    ------
+    ThesisKeyError
+        If the transcription lacks one of its matrices.
+    """
     pre = "appendix_a.plant."
     B = np.hstack([thesis.matrix(pre + "Bw"), thesis.matrix(pre + "Bu")])
     C = np.vstack([thesis.matrix(pre + "C1"), thesis.matrix(pre + "C2")])
@@ -241,20 +301,54 @@ def appendix_a() -> ct.StateSpace:
 
 
 def appendix_b() -> ct.StateSpace:
-    """The tuned mathematical model of Appendix B, ``[x_r; F] -> [z; y]``, as printed."""
+    """The tuned mathematical model of Appendix B, ``[x_r; F] -> [z; y]``, as printed.
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous: 4 states, inputs ``[ROAD, FORCE]``, outputs ``[ACCELERATION, DEFLECTION]``. States are the physical ``STATES`` (Appendix B has the structure of eq. 4.24).
+
+    Raises
+    ------
+    ThesisKeyError
+        If the transcription lacks one of its matrices.
+    """
     # Physical states: Appendix B has the structure of eq. 4.24.
     return _ss("appendix_b.plant", inputs=[ROAD, FORCE], outputs=[ACCELERATION, DEFLECTION],
                name="appendix_b_tuned", states=list(STATES))
 
 
 def appendix_c_n4s4() -> ct.StateSpace:
-    """The 4th-order N4SID model of Appendix C (black-box states, DAQ units)."""
+    """The 4th-order N4SID model of Appendix C (black-box states, DAQ units).
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous: 4 states, inputs ``[ROAD, FORCE]``, outputs ``[ACCELERATION, DEFLECTION]``. The signal names are those of the physical models; the values are in the units of the
+        thesis's data acquisition, not SI.
+
+    Raises
+    ------
+    ThesisKeyError
+        If the transcription lacks one of its matrices.
+    """
     return _ss("appendix_c.n4s4", inputs=[ROAD, FORCE], outputs=[ACCELERATION, DEFLECTION],
                name="appendix_c_n4s4")
 
 
 def appendix_c_n4s4_filtered() -> ct.StateSpace:
-    """Appendix C's N4S4 model with the band-pass weight on the performance output."""
+    """Appendix C's N4S4 model with the band-pass weight on the performance output.
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous (the identified model and the weight): 6 states, inputs ``[ROAD, FORCE]``, outputs ``[FILTERED_ACCELERATION, DEFLECTION]``.
+
+    Raises
+    ------
+    ThesisKeyError
+        If the transcription lacks one of its matrices.
+    """
     return _ss("appendix_c.n4s4_filtered", inputs=[ROAD, FORCE],
                outputs=[FILTERED_ACCELERATION, DEFLECTION], name="appendix_c_n4s4_filtered")
 
@@ -264,17 +358,50 @@ def _controller(prefix: str, name: str) -> ct.StateSpace:
 
 
 def appendix_a_controller() -> ct.StateSpace:
-    """The 4th-order H∞ controller of Appendix A, ``y -> u`` (u = K y)."""
+    """The 4th-order H∞ controller of Appendix A, ``y -> u`` (u = K y).
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous: 4 states, inputs ``[DEFLECTION]``, outputs ``[FORCE]``.
+
+    Raises
+    ------
+    ThesisKeyError
+        If the transcription lacks one of its matrices.
+    """
     return _controller("appendix_a.controller", "K_appendix_a")
 
 
 def appendix_b_controller() -> ct.StateSpace:
-    """The 4th-order H∞ controller of Appendix B, ``y -> u`` (u = K y)."""
+    """The 4th-order H∞ controller of Appendix B, ``y -> u`` (u = K y).
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous: 4 states, inputs ``[DEFLECTION]``, outputs ``[FORCE]``.
+
+    Raises
+    ------
+    ThesisKeyError
+        If the transcription lacks one of its matrices.
+    """
     return _controller("appendix_b.controller", "K_appendix_b")
 
 
 def appendix_c_controller() -> ct.StateSpace:
-    """The 6th-order H∞ controller of Appendix C, designed on the filtered plant."""
+    """The 6th-order H∞ controller of Appendix C, designed on the filtered plant.
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous, ``u = K y``: 6 states, inputs ``[DEFLECTION]``, outputs ``[FORCE]``.
+
+    Raises
+    ------
+    ThesisKeyError
+        If the transcription lacks one of its matrices.
+    """
     return _controller("appendix_c.controller", "K_appendix_c")
 
 
@@ -285,6 +412,22 @@ class Design:
     ``plant`` is the model the controller was designed on (for N4S4 the filtered
     plant); ``evaluation_plant`` is the model whose road-to-acceleration norm the
     thesis quotes in §5.2 (for N4S4 the unfiltered model, see the norms stage).
+
+    Parameters
+    ----------
+    key : str
+        Short name, the key in :data:`DESIGNS` (``"mathematical"``, ``"tuned"``,
+        ``"n4s4"``).
+    label : str
+        Human-readable name for figures and tables.
+    plant : callable
+        No-argument builder of the design plant (e.g. :func:`appendix_a`).
+    controller : callable
+        No-argument builder of the printed controller.
+    evaluation_plant : callable
+        No-argument builder of the model the thesis evaluates the loop on.
+    source : str
+        Where the thesis prints them (appendix and section).
     """
 
     key: str
@@ -311,6 +454,27 @@ def with_outputs(sys: ct.StateSpace, C: np.ndarray, D: np.ndarray, outputs: Sequ
 
     For models with the physical states of eq. 4.24, ``C = [[1, 0, 0, 0]]``
     reads the body displacement.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The model whose A, B, inputs, states and name are kept.
+    C : numpy.ndarray
+        New output matrix, ``len(outputs)`` × nstates (a 1-D row is one output).
+    D : numpy.ndarray
+        New feedthrough, ``len(outputs)`` × ninputs.
+    outputs : sequence of str
+        Names of the new outputs.
+
+    Returns
+    -------
+    control.StateSpace
+        ``(A, B, C, D)`` with the new output names.
+
+    Raises
+    ------
+    ValueError
+        If ``C`` or ``D`` has the wrong shape.
     """
     C = np.atleast_2d(np.asarray(C, dtype=float))
     D = np.atleast_2d(np.asarray(D, dtype=float))
@@ -322,7 +486,25 @@ def with_outputs(sys: ct.StateSpace, C: np.ndarray, D: np.ndarray, outputs: Sequ
 
 
 def body_displacement(sys: ct.StateSpace) -> ct.StateSpace:
-    """x_s of a model with the physical states [x_s, x_u, v_s, v_u] (eq. 4.24)."""
+    """x_s of a model with the physical states [x_s, x_u, v_s, v_u] (eq. 4.24).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A model with the physical states (e.g. :func:`physical_model`,
+        :func:`appendix_b`); the black-box N4S4 states would give a meaningless
+        output.
+
+    Returns
+    -------
+    control.StateSpace
+        Same dynamics and inputs, one output ``BODY_DISPLACEMENT`` [m].
+
+    Raises
+    ------
+    ValueError
+        If the model does not have four states.
+    """
     return with_outputs(sys, [[1.0, 0.0, 0.0, 0.0]], np.zeros((1, sys.ninputs)), [BODY_DISPLACEMENT])
 
 
@@ -335,6 +517,24 @@ def modes(sys: ct.StateSpace) -> list[dict[str, float]]:
 
     Sorted by natural frequency.  Real poles are reported with damping ratio 1
     (or -1 if unstable).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A continuous model (the eigenvalues of its A are taken as s-plane poles).
+
+    Returns
+    -------
+    list of dict
+        One dict per mode: ``"wn_rad_s"`` |λ| [rad/s], ``"zeta"`` -Re λ / |λ|
+        [-], ``"pole_real"`` and ``"pole_imag"`` (the pole with Im λ ≥ 0)
+        [rad/s].
+
+    Examples
+    --------
+    >>> G = physical_model(QuarterCarParams.tuned())
+    >>> [round(m["wn_rad_s"], 3) for m in modes(G)]
+    [1.498, 4.722]
     """
     poles = np.linalg.eigvals(np.asarray(sys.A, dtype=float))
     out = []
@@ -352,6 +552,16 @@ def undamped_natural_frequencies(p: QuarterCarParams) -> tuple[float, float]:
 
     The undamped model's A has eigenvalues ±j ω_n1, ±j ω_n2 with ω² the roots of
     ω⁴ - (k_s/m_s + (k_s+k_t)/m_u) ω² + k_s k_t / (m_s m_u) = 0.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Masses [kg] and stiffnesses [N/m]; the damping is not used.
+
+    Returns
+    -------
+    (float, float)
+        ω_n1 ≤ ω_n2 [rad/s].
     """
     A, _ = _state_matrices(p, dissipation=False)
     w = np.sort(np.abs(np.linalg.eigvals(A).imag))[::2]
@@ -373,6 +583,23 @@ def single_dof(m: float, k: float, c: float) -> ct.StateSpace:
     input by the state ``w = x' - (c/m) y``, so ``x/y = (c s + k)/(m s² + c s + k)``
     (the transmissibility of eq. 2.30) and ``x/f = 1/(m s² + c s + k)`` (eq. 2.21).
 
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    k : float
+        Stiffness [N/m].
+    c : float
+        Viscous damping [N s/m].
+
+    Returns
+    -------
+    control.StateSpace
+        States ``["x_m", "w_m_s"]``, inputs ``[BASE, FORCE]``, output
+        ``[MASS_DISPLACEMENT]``.
+
+    Examples
+    --------
     >>> G = single_dof(m=2.0, k=8.0, c=1.0)
     >>> round(abs(complex(G(2j)[0, 1])), 6)        # at ω_n = 2 rad/s: 1/(c ω_n)
     0.5
@@ -386,6 +613,20 @@ def single_dof(m: float, k: float, c: float) -> ct.StateSpace:
 
 def zoh(sys: ct.StateSpace, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact zero-order-hold discretisation (Ad, Bd) of a continuous model, by one matrix exponential.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        Continuous model (only A and B are used).
+    dt_s : float
+        Sample time [s].
+
+    Returns
+    -------
+    Ad : numpy.ndarray
+        ``expm(A dt_s)``.
+    Bd : numpy.ndarray
+        ``∫₀^dt_s expm(A τ) dτ B``.
 
     Examples
     --------
