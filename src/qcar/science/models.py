@@ -123,8 +123,8 @@ class QuarterCarParams:
 
         Examples
         --------
-        >>> QuarterCarParams.tuned().m_s
-        20.0
+        >>> QuarterCarParams.tuned()
+        QuarterCarParams(m_s=20, m_u=10, k_s=100, k_t=100, c=20)
         """
         t = "tuned_parameters."
         return cls(
