@@ -46,14 +46,29 @@ import numpy as np
 import scipy.linalg
 
 __all__ = [
-    "UnstableSystemError", "NormResult", "poles", "is_stable", "check_stable", "REFINE_STEPS",
-    "frequency_response", "AXIS_TOL", "SYMMETRY_TOL", "NEAR_AXIS", "MAX_CANDIDATES",
-    "certify_below", "MAX_REFINED_MAXIMA", "hinf_norm", "peak_gain",
+    "hinf_norm", "peak_gain", "NormResult", "UnstableSystemError", "certify_below",
+    "frequency_response", "poles", "is_stable", "check_stable",
 ]
 
 
 class UnstableSystemError(ValueError):
-    """The H∞ norm is infinite: the system has poles outside the stability region."""
+    """The H∞ norm is infinite: the system has poles outside the stability region.
+
+    Also raised when an L∞ peak is asked of a system with poles on the stability
+    boundary (imaginary axis, unit circle), where the response is unbounded.
+
+    Parameters
+    ----------
+    message : str
+        The error message (names the system and lists the poles).
+    poles : numpy.ndarray
+        The offending poles.
+
+    Attributes
+    ----------
+    poles : numpy.ndarray
+        The offending poles, as passed.
+    """
 
     def __init__(self, message: str, poles: np.ndarray):
         super().__init__(message)
@@ -107,13 +122,58 @@ def _matrices(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, floa
 
 
 def poles(sys) -> np.ndarray:
-    """Eigenvalues of the state matrix."""
+    """Eigenvalues of the state matrix.
+
+    Parameters
+    ----------
+    sys : control.LTI
+        Any python-control LTI system (``StateSpace`` or ``TransferFunction``),
+        continuous or discrete time (``dt=True`` counts as a sample time of 1 s).
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex eigenvalues of A of a state-space realisation (``control.ss``
+        of ``sys``), in LAPACK's order; empty for a static gain.  In rad/s for a
+        continuous system, dimensionless z-plane values for a discrete one.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> import numpy as np
+    >>> np.sort(poles(ct.tf([1], [1, 3, 2])).real)
+    array([-2., -1.])
+    """
     A = _matrices(sys)[0]
     return np.linalg.eigvals(A) if A.size else np.zeros(0, dtype=complex)
 
 
 def is_stable(sys, *, margin: float = 0.0) -> bool:
-    """True if every pole satisfies Re λ < -margin (continuous) or |λ| < 1 - margin (discrete)."""
+    """True if every pole satisfies Re λ < -margin (continuous) or |λ| < 1 - margin (discrete).
+
+    Parameters
+    ----------
+    sys : control.LTI
+        Any python-control LTI system (``StateSpace`` or ``TransferFunction``),
+        continuous or discrete time (``dt=True`` counts as a sample time of 1 s).
+    margin : float
+        Stability margin: a decay rate [1/s] for a continuous system, a
+        distance inside the unit circle [-] for a discrete one.  0 tests plain
+        asymptotic stability.
+
+    Returns
+    -------
+    bool
+        Whether all poles lie strictly inside the region; True for a static
+        gain.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> G = ct.tf([1], [1, 3, 2])                    # poles -1, -2
+    >>> is_stable(G), is_stable(G, margin=1.5)
+    (True, False)
+    """
     p = poles(sys)
     dt = _matrices(sys)[4]
     if p.size == 0:
@@ -122,7 +182,31 @@ def is_stable(sys, *, margin: float = 0.0) -> bool:
 
 
 def check_stable(sys, what: str = "system") -> None:
-    """Raise :class:`UnstableSystemError` listing the poles that are not stable."""
+    """Raise :class:`UnstableSystemError` listing the poles that are not stable.
+
+    Parameters
+    ----------
+    sys : control.LTI
+        Any python-control LTI system (``StateSpace`` or ``TransferFunction``),
+        continuous or discrete time (``dt=True`` counts as a sample time of 1 s).
+    what : str
+        Name of the system in the message.
+
+    Raises
+    ------
+    UnstableSystemError
+        If a pole has Re λ ≥ 0 (continuous) or |λ| ≥ 1 (discrete); the message
+        and the ``poles`` attribute list those poles.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> check_stable(ct.tf([1], [1, 1]))             # stable: returns None
+    >>> check_stable(ct.tf([1], [1, -1]), "G")
+    Traceback (most recent call last):
+        ...
+    qcar.science.norms.UnstableSystemError: G is not stable, so its H∞ norm is infinite: 1 pole(s) with Re(s) >= 0: 1+0j
+    """
     if is_stable(sys):
         return
     p = poles(sys)
@@ -200,6 +284,33 @@ def frequency_response(sys, w) -> np.ndarray:
     """Complex frequency response, shape ``(len(w), noutputs, ninputs)``.
 
     ``w`` in rad/s; for a discrete system evaluated at ``z = exp(j ω dt)``.
+    The realisation is balanced (a diagonal similarity) before the solves; no
+    stability is required.
+
+    Parameters
+    ----------
+    sys : control.LTI
+        Any python-control LTI system (``StateSpace`` or ``TransferFunction``),
+        continuous or discrete time (``dt=True`` counts as a sample time of 1 s).
+    w : array_like
+        Frequencies [rad/s] (a scalar is one frequency).
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex ``G(jω)`` (or ``G(e^{jω dt})``), one ``noutputs × ninputs``
+        matrix per frequency.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If a frequency is exactly at a pole.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> frequency_response(ct.tf([1], [1, 1]), [0.0, 1.0])[:, 0, 0]
+    array([1. +0.j , 0.5-0.5j])
     """
     A, B, C, D, dt = _matrices(sys)
     w = np.atleast_1d(np.asarray(w, dtype=float))
@@ -361,8 +472,10 @@ def _near_axis_candidates(A, B, C, D, lam: np.ndarray, rtol: float) -> tuple[flo
 
 
 def certify_below(sys, gamma: float, *, axis_tol: float = 1e-6, what: str = "system") -> bool:
-    """True if ||sys||∞ < gamma is certified: stable, σ(D) < γ, the Hamiltonian at γ has
-    no eigenvalue within ``axis_tol`` (relative) of the imaginary axis, and no
+    """True if ‖sys‖∞ < gamma is certified.
+
+    Certified means: stable, σ_max(D) < γ, the Hamiltonian at γ has no
+    eigenvalue within ``axis_tol`` (relative) of the imaginary axis, and no
     frequency-response evaluation reaches γ.
 
     The evaluations (at the frequencies of the Hamiltonian's near-axis
@@ -370,6 +483,33 @@ def certify_below(sys, gamma: float, *, axis_tol: float = 1e-6, what: str = "sys
     are lower bounds of the norm; they guard the eigenvalue test where it is
     fooled by ill-conditioning (flat near-optimal loops).  Discrete systems
     are tested on their bilinear image, which has the same norm.
+
+    Parameters
+    ----------
+    sys : control.LTI
+        Any python-control LTI system (``StateSpace`` or ``TransferFunction``),
+        continuous or discrete time (``dt=True`` counts as a sample time of 1 s).
+    gamma : float
+        The level to certify, finite and > 0 (units of the outputs per unit
+        of the inputs).
+    axis_tol : float
+        An eigenvalue λ of the Hamiltonian with |Re λ| ≤ axis_tol · max(1, |λ|)
+        counts as on the imaginary axis (and refuses the certificate).
+    what : str
+        Name of the system (kept for a uniform signature with
+        :func:`hinf_norm`; the result is a bool, so no message uses it).
+
+    Returns
+    -------
+    bool
+        True only if every test passes; False for an unstable system and for
+        any level at or below the norm.  False can also mean "not certified"
+        for a level a hair above the norm.
+
+    Raises
+    ------
+    ValueError
+        If ``gamma`` is not a finite number > 0.
 
     Examples
     --------
@@ -503,27 +643,91 @@ def _compute(sys, method: str, rtol: float, *, require_stable: bool, what: str) 
 def hinf_norm(sys, *, method: str = "hamiltonian", rtol: float = 1e-10, what: str = "system") -> NormResult:
     """H∞ norm of a stable LTI system and the frequency of its peak.
 
+    The H∞ norm ‖G‖∞ = sup_ω σ_max(G(jω)) (continuous) or sup over the unit
+    circle (discrete) is the worst-case RMS gain of a stable system.  It is
+    computed only after stability is checked: an unstable system has an infinite
+    H∞ norm even where its frequency response has a finite peak (for that peak
+    use :func:`peak_gain`).
+
     Parameters
     ----------
-    sys : LTI
-        Any python-control LTI system (state space or transfer function),
-        continuous or discrete time.
+    sys : control.LTI
+        Any python-control LTI system (``StateSpace`` or ``TransferFunction``),
+        continuous or discrete time (``dt=True`` counts as a sample time of 1 s).
     method : {"hamiltonian", "grid"}
-        Algorithm; see the module docstring.  Both agree to better than 1e-6.
+        Algorithm (see the module docstring): ``"hamiltonian"``, the two-step
+        Hamiltonian iteration with a local polish, or ``"grid"``, a pole-seeded
+        frequency grid with every local maximum refined.  Independent of each
+        other; :mod:`qcar.science.verify` requires them to agree to 1e-6.
     rtol : float
-        Relative accuracy.
+        Relative accuracy, in (0, 1e-2).  The Hamiltonian method stops when the
+        Hamiltonian at (1 + 2 rtol) times its lower bound has no imaginary-axis
+        eigenvalue; the grid method shrinks its brackets to rtol/100 of the
+        peak frequency.
     what : str
-        Name used in error messages.
+        Name of the system in error messages (e.g. ``"Appendix A closed loop"``).
 
     Returns
     -------
     NormResult
+        ``value`` is σ_max of the frequency response at ``peak_frequency_rad_s``
+        (an attained value, so a lower bound of the supremum up to round-off;
+        ‖D‖₂ with ``peak_frequency_rad_s = inf`` when the supremum is approached
+        as ω → ∞), in the units of the outputs per unit of the inputs.  For a
+        discrete system the peak frequency is mapped back from the bilinear
+        image, in rad/s, ``π/dt`` at Nyquist.  ``note`` is empty unless the
+        Hamiltonian eigenvalues were unreliable and a dense sweep supplemented
+        them (it then says by how much the value rose).
 
     Raises
     ------
     UnstableSystemError
         If a pole is outside the open left half-plane (unit disc); the message
         lists the poles.
+    ValueError
+        If ``method`` is not one of the two, or ``rtol`` is outside (0, 1e-2).
+
+    See Also
+    --------
+    peak_gain : the same peak without the stability check.
+    certify_below : a yes/no certificate that the norm is below a level.
+    qcar.science.verify.checked_norm : both methods, refused unless they agree.
+
+    Notes
+    -----
+    Discrete systems are mapped to continuous time by the bilinear transform
+    ``s = (z - 1)/(z + 1)``, which maps the unit circle onto the imaginary axis
+    and so preserves the norm.  Frequency responses are evaluated with
+    mixed-precision iterative refinement, which keeps near-optimal closed loops
+    (cond(jωI - A) up to 1e19) accurate to ~1e-9.
+
+    Examples
+    --------
+    A lightly damped second-order system (ζ = 0.1, ω_n = 10 rad/s) peaks at
+    1/(2ζ sqrt(1 - ζ²)) at ω_n sqrt(1 - 2ζ²):
+
+    >>> import control as ct, math
+    >>> G = ct.tf([100], [1, 2, 100])
+    >>> r = hinf_norm(G)
+    >>> round(r.value, 6), round(r.peak_frequency_rad_s, 4)
+    (5.025189, 9.8995)
+    >>> bool(abs(r.value - 1 / (0.2 * math.sqrt(0.99))) < 1e-9)
+    True
+
+    The grid method agrees, and so does the Tustin discretisation (whose peak
+    frequency is warped):
+
+    >>> abs(hinf_norm(G, method="grid").value - r.value) < 1e-9 * r.value
+    True
+    >>> abs(hinf_norm(ct.c2d(G, 0.01, method="tustin")).value - r.value) < 1e-9 * r.value
+    True
+
+    An unstable system is refused:
+
+    >>> hinf_norm(ct.tf([1], [1, -1]), what="G")
+    Traceback (most recent call last):
+        ...
+    qcar.science.norms.UnstableSystemError: G is not stable, so its H∞ norm is infinite: 1 pole(s) with Re(s) >= 0: 1+0j
     """
     return _compute(sys, method, rtol, require_stable=True, what=what)
 
@@ -533,5 +737,49 @@ def peak_gain(sys, *, method: str = "hamiltonian", rtol: float = 1e-10, what: st
 
     Equals :func:`hinf_norm` for stable systems.  For an unstable system it is
     what a frequency-response plot shows, not a bound on any signal.
+
+    Parameters
+    ----------
+    sys : control.LTI
+        Any python-control LTI system (``StateSpace`` or ``TransferFunction``),
+        continuous or discrete time (``dt=True`` counts as a sample time of 1 s).
+    method : {"hamiltonian", "grid"}
+        Algorithm (see the module docstring): ``"hamiltonian"``, the two-step
+        Hamiltonian iteration with a local polish, or ``"grid"``, a pole-seeded
+        frequency grid with every local maximum refined.  Independent of each
+        other; :mod:`qcar.science.verify` requires them to agree to 1e-6.
+    rtol : float
+        Relative accuracy, in (0, 1e-2).  The Hamiltonian method stops when the
+        Hamiltonian at (1 + 2 rtol) times its lower bound has no imaginary-axis
+        eigenvalue; the grid method shrinks its brackets to rtol/100 of the
+        peak frequency.
+    what : str
+        Name of the system in error messages (e.g. ``"Appendix A closed loop"``).
+
+    Returns
+    -------
+    NormResult
+        ``value`` is σ_max of the frequency response at ``peak_frequency_rad_s``
+        (an attained value, so a lower bound of the supremum up to round-off;
+        ‖D‖₂ with ``peak_frequency_rad_s = inf`` when the supremum is approached
+        as ω → ∞), in the units of the outputs per unit of the inputs.  For a
+        discrete system the peak frequency is mapped back from the bilinear
+        image, in rad/s, ``π/dt`` at Nyquist.  ``note`` is empty unless the
+        Hamiltonian eigenvalues were unreliable and a dense sweep supplemented
+        them (it then says by how much the value rose).
+
+    Raises
+    ------
+    UnstableSystemError
+        If a pole lies on the imaginary axis (continuous) or the unit circle
+        (discrete), where the response is unbounded and the L∞ norm infinite.
+    ValueError
+        If ``method`` is not one of the two, or ``rtol`` is outside (0, 1e-2).
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> peak_gain(ct.tf([1], [1, -1])).value          # |1/(jω - 1)| peaks at ω = 0
+    1.0
     """
     return _compute(sys, method, rtol, require_stable=False, what=what)
