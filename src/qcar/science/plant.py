@@ -74,7 +74,14 @@ def generalized_plant(
     -------
     control.StateSpace
         The rearranged system; its last ``len(measurement)`` outputs and last
-        ``len(control)`` inputs are the loop signals.
+        ``len(control)`` inputs are the loop signals.  Signals are renamed
+        ``"z:<name>"``, ``"y:<name>"``, ``"w:<name>"``, ``"u:<name>"``; states
+        and sampling time are the model's.
+
+    Raises
+    ------
+    ValueError
+        If a signal name is not one of the model's inputs or outputs.
     """
     out_idx = _index(model.output_labels, list(performance) + list(measurement), "outputs")
     in_idx = _index(model.input_labels, list(disturbance) + list(control), "inputs")
@@ -96,8 +103,33 @@ def common_dt(P, K) -> float | bool | None:
 
     A system without states (a static gain) adopts the other's time base;
     otherwise both must agree (``None`` means "unspecified" and adopts the
-    other's).  Raises :class:`ValueError` naming both sampling times when they
-    differ, e.g. a continuous controller closed on a discrete plant.
+    other's).
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        The plant.
+    K : control.StateSpace
+        The controller.
+
+    Returns
+    -------
+    float or bool or None
+        The common sampling time as python-control stores it: 0 continuous,
+        a positive number of seconds, ``True`` (discrete, unspecified period),
+        or None (unspecified).
+
+    Raises
+    ------
+    ValueError
+        If both have states and their sampling times differ (e.g. a continuous
+        controller closed on a discrete plant); the message names both.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> common_dt(ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], 0.01), ct.ss([], [], [], [[2.0]]))
+    0.01
     """
     dp, dk = _dt(P), _dt(K)
     if dp == dk:
@@ -180,7 +212,23 @@ def close_loop(P: ct.StateSpace, K: ct.StateSpace, *, nmeas: int | None = None,
 
 
 def open_loop(P: ct.StateSpace, *, nmeas: int = 1, ncon: int = 1) -> ct.StateSpace:
-    """The ``w -> z`` block of P, i.e. the loop with ``u = 0``."""
+    """The ``w -> z`` block of P, i.e. the loop with ``u = 0``.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements (the last outputs), dropped.
+    ncon : int
+        Number of controls (the last inputs), dropped.
+
+    Returns
+    -------
+    control.StateSpace
+        ``(A, B1, C1, D11)`` with P's states and sampling time; the ``"w:"`` and
+        ``"z:"`` prefixes are stripped from the signal names.
+    """
     nw, nz = P.ninputs - ncon, P.noutputs - nmeas
     A, B, C, D = (np.asarray(m, dtype=float) for m in (P.A, P.B, P.C, P.D))
     return ct.ss(A, B[:, :nw], C[:nz], D[:nz, :nw], _dt(P),
@@ -201,6 +249,18 @@ def bilinear_to_continuous(P: ct.StateSpace) -> ct.StateSpace:
     stability, every H∞ norm and every lower LFT are preserved:
     ``F_l(P, K)`` maps to ``F_l(P_c, K_c)``.  This is the map
     :mod:`qcar.science.norms` uses.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        A discrete system (any sampling time; the map does not use it).
+
+    Returns
+    -------
+    control.StateSpace
+        The continuous image ``((A + I)⁻¹(A - I), √2 (A + I)⁻¹B, √2 C(A + I)⁻¹,
+        D - C(A + I)⁻¹B)``, without signal names; its frequency ``tan(θ/2)``
+        is dimensionless (θ = ω dt).
 
     Raises
     ------
@@ -227,9 +287,33 @@ def bilinear_to_continuous(P: ct.StateSpace) -> ct.StateSpace:
 def bilinear_to_discrete(Pc: ct.StateSpace, dt: float) -> ct.StateSpace:
     """Inverse of :func:`bilinear_to_continuous`, with sampling time ``dt``.
 
-    Raises :class:`ValueError` if ``Pc`` has a pole at s = 1 (sent to z = ∞)
-    or ``dt`` is not a positive number (``True`` is accepted, as in
-    python-control).
+    Parameters
+    ----------
+    Pc : control.StateSpace
+        A continuous system (the image of a discrete one).
+    dt : float or True
+        Sampling time of the result [s] (``True`` is accepted, as in
+        python-control).
+
+    Returns
+    -------
+    control.StateSpace
+        The discrete system ``((I - A)⁻¹(I + A), √2 (I - A)⁻¹B, √2 C(I - A)⁻¹,
+        D + C(I - A)⁻¹B)`` with sampling time ``dt``, without signal names.
+
+    Raises
+    ------
+    ValueError
+        If ``Pc`` has a pole at s = 1 (sent to z = ∞) or ``dt`` is not a
+        positive number or ``True``.
+
+    Examples
+    --------
+    >>> import control as ct, numpy as np
+    >>> Pd = ct.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]], 0.1)
+    >>> back = bilinear_to_discrete(bilinear_to_continuous(Pd), 0.1)
+    >>> bool(np.allclose(back.A, Pd.A) and np.allclose(back.D, Pd.D))
+    True
     """
     if not (dt is True or (isinstance(dt, (int, float)) and dt > 0)):
         raise ValueError(f"dt: expected a sampling time > 0, got {dt!r}")
@@ -250,6 +334,22 @@ def without_d22(P: ct.StateSpace, nmeas: int, ncon: int) -> tuple[ct.StateSpace,
 
     A controller ``K₀`` for the returned plant becomes one for ``P`` by
     :func:`restore_d22`; the closed loops are identical.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements (the last outputs).
+    ncon : int
+        Number of controls (the last inputs).
+
+    Returns
+    -------
+    P0 : control.StateSpace
+        P with its D22 block set to zero (names, states and sampling time kept).
+    D22 : numpy.ndarray
+        The removed ``nmeas × ncon`` block.
     """
     D = np.array(P.D, dtype=float)
     nz = P.noutputs - nmeas
@@ -266,7 +366,24 @@ def restore_d22(K0: ct.StateSpace, D22: np.ndarray) -> ct.StateSpace:
 
     From ``u = K₀ (y - D22 u)``: with ``M = (I + D_K0 D22)⁻¹``,
     ``u = M (C_K0 x_K + D_K0 y)`` and ``x_K' = A_K0 x_K + B_K0 (y - D22 u)``.
-    Raises :class:`IllPosedLoopError` if ``I + D_K0 D22`` is singular.
+
+    Parameters
+    ----------
+    K0 : control.StateSpace
+        Controller designed on the plant of :func:`without_d22`.
+    D22 : numpy.ndarray
+        The block :func:`without_d22` removed (``nmeas × ncon``).
+
+    Returns
+    -------
+    control.StateSpace
+        The controller for the original plant, with ``K0``'s sampling time;
+        ``K0`` itself when D22 is zero.
+
+    Raises
+    ------
+    IllPosedLoopError
+        If ``I + D_K0 D22`` is singular (condition number above 1e12).
     """
     Ak, Bk, Ck, Dk = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (K0.A, K0.B, K0.C, K0.D))
     D22 = np.asarray(D22, dtype=float)
