@@ -74,7 +74,29 @@ class SolverTimeout(RuntimeError):
 
 
 def partition(P: ct.StateSpace, nmeas: int, ncon: int) -> dict[str, np.ndarray]:
-    """A, B1, B2, C1, C2, D11, D12, D21, D22 of a generalized plant."""
+    """A, B1, B2, C1, C2, D11, D12, D21, D22 of a generalized plant.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements y (the last outputs).
+    ncon : int
+        Number of controls u (the last inputs).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The blocks by name: ``B = [B1, B2]``, ``C = [C1; C2]``,
+        ``D = [D11, D12; D21, D22]``.
+
+    Raises
+    ------
+    AssumptionError
+        If ``nmeas`` or ``ncon`` is not positive or leaves no disturbance input
+        or no performance output.
+    """
     A, B, C, D = (np.asarray(m, dtype=float) for m in (P.A, P.B, P.C, P.D))
     if not (0 < ncon < B.shape[1] and 0 < nmeas < C.shape[0]):
         raise AssumptionError(f"plant has {B.shape[1]} inputs and {C.shape[0]} outputs; nmeas={nmeas} and "
@@ -120,13 +142,36 @@ def _imag_axis_rank(M: Callable[[complex], np.ndarray], full: int, A: np.ndarray
 
 
 def invariant_zeros(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray) -> np.ndarray:
-    """Finite invariant zeros of a square system: the finite generalized eigenvalues of the
-    Rosenbrock pencil ``[A, B; C, D] - s [I, 0; 0, 0]``.
+    """Finite invariant zeros of a square system.
 
-    Raises :class:`ValueError` if the system is not square (inputs ≠ outputs)
-    or the pencil is singular (normal rank deficient: every s is a zero),
-    which :func:`axis_rank_condition` reports separately.  A grid over ω can
-    step over such a zero when it sits on the jω axis; the pencil cannot.
+    They are the finite generalized eigenvalues of the Rosenbrock pencil
+    ``[A, B; C, D] - s [I, 0; 0, 0]``.  A grid over ω can step over such a zero
+    when it sits on the jω axis; the pencil cannot.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        n×n state matrix.
+    B : numpy.ndarray
+        n×m input matrix.
+    C : numpy.ndarray
+        m×n output matrix (as many outputs as inputs).
+    D : numpy.ndarray
+        m×m feedthrough.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex zeros (in the units of s, rad/s for a continuous system);
+        eigenvalues of magnitude above 1e8 ‖[A, B; C, D]‖ count as infinite
+        and are dropped.
+
+    Raises
+    ------
+    ValueError
+        If the system is not square (inputs ≠ outputs) or the pencil is
+        singular (normal rank deficient: every s is a zero), which
+        :func:`axis_rank_condition` reports separately.
 
     Examples
     --------
@@ -165,7 +210,24 @@ def axis_rank_condition(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarr
     original pencil's smallest singular value there).  A zero within
     ``rtol (1 + |z|)`` of the axis counts as on it.
 
-    Returns ``{"full_rank", "axis_zeros", "min_sv", "method"}``.
+    Parameters
+    ----------
+    A, B, C, D : numpy.ndarray
+        The system ``(A, B, C, D)`` whose pencil is tested.
+    rows : bool
+        Test row rank (True) instead of column rank (False).
+    rtol : float
+        Relative distance from the imaginary axis within which a zero counts
+        as on it.
+
+    Returns
+    -------
+    dict
+        ``"full_rank"`` (bool), ``"axis_zeros"`` (the zeros found on the axis,
+        as ``jω``), ``"min_sv"`` (the pencil's smallest relevant singular value
+        at ω = 0 and at those zeros) and ``"method"`` (``"square pencil"``,
+        ``"random square compression, candidates checked"``,
+        ``"dimensions"``, ``"singular pencil"`` or ``"grid (fallback)"``).
     """
     A, B, C, D = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (A, B, C, D))
     if rows:                                   # row rank of M  <=>  column rank of Mᵀ
@@ -214,9 +276,45 @@ def check_assumptions(P: ct.StateSpace, nmeas: int, ncon: int, *, raise_on_failu
     A discrete plant is checked on its bilinear image (the unit circle maps
     to the imaginary axis).
 
-    Returns a dictionary of booleans (and the smallest singular values seen);
-    with ``raise_on_failure`` raises :class:`AssumptionError` naming the first
-    violated assumption.
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements y (the last outputs).
+    ncon : int
+        Number of controls u (the last inputs).
+    raise_on_failure : bool
+        Raise on the first violated assumption instead of only reporting it.
+
+    Returns
+    -------
+    dict of str to Any
+        Booleans ``A_B2_stabilizable``, ``C2_A_detectable``,
+        ``D12_full_column_rank``, ``D21_full_row_rank``,
+        ``no_imag_axis_zeros_P12``, ``no_imag_axis_zeros_P21``, ``D11_zero``,
+        ``D22_zero``; the evidence ``D12_singular_values``,
+        ``D21_singular_values``, ``P12_min_sv``, ``P21_min_sv``,
+        ``P12_axis_zero_frequencies_rad_s``, ``P21_axis_zero_frequencies_rad_s``
+        and ``axis_rank_method``.
+
+    Raises
+    ------
+    AssumptionError
+        With ``raise_on_failure``, naming the first violated assumption (and
+        suggesting :func:`regularize` or the LMI method for a rank-deficient
+        D12 or D21); always, from :func:`partition`, if nmeas and ncon leave
+        no w or z.
+
+    Examples
+    --------
+    The thesis's plants have D = 0, so A2 fails:
+
+    >>> from qcar.science import models, plant
+    >>> P = plant.generalized_plant(models.appendix_b())
+    >>> a = check_assumptions(P, 1, 1)
+    >>> a["A_B2_stabilizable"], a["D12_full_column_rank"], a["D21_full_row_rank"]
+    (True, False, False)
     """
     if plant._dt(P):
         P = plant.bilinear_to_continuous(P)
@@ -294,12 +392,26 @@ def section_5_1_2_assumptions(P: ct.StateSpace, nmeas: int, ncon: int) -> dict[s
     sqrt(eps) ||A||); a condition holds only if both say so, and
     ``methods_agree`` records whether they did.
 
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements y (the last outputs).
+    ncon : int
+        Number of controls u (the last inputs).
+
     Returns
     -------
     dict
         ``bullets`` (five booleans, the order above), ``names`` (their keys),
         ``checks`` (every elementary check), and the evidence: singular values,
         the zeros found on the axis, the pencil's smallest singular values there.
+
+    Raises
+    ------
+    AssumptionError
+        From :func:`partition` if nmeas and ncon leave no w or z.
     """
     base = check_assumptions(P, nmeas, ncon)
     m = partition(P, nmeas, ncon)
@@ -346,6 +458,42 @@ def regularize(P: ct.StateSpace, nmeas: int, ncon: int, eps_u: float, eps_y: flo
     (the well-posed problem the thesis's D = 0 plants lack).  The performance
     channel w -> z keeps its meaning; the norm is now that of [z; ε u] from
     [w; v].
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements y (the last outputs).
+    ncon : int
+        Number of controls u (the last inputs).
+    eps_u : float
+        Weight of the control effort in the added performance outputs (units
+        of z per unit of u), > 0.
+    eps_y : float
+        Gain from the added sensor-noise inputs v to y, > 0.
+
+    Returns
+    -------
+    control.StateSpace
+        The regularised plant: ``nmeas`` noise inputs ``"w:sensor_noise_<i>"``
+        before u, ``ncon`` outputs ``"z:eps_control_<i>"`` before y; states and
+        sampling time kept.
+
+    Raises
+    ------
+    ValueError
+        If ``eps_u`` or ``eps_y`` is not positive.
+    AssumptionError
+        From :func:`partition` if nmeas and ncon leave no w or z.
+
+    Examples
+    --------
+    >>> from qcar.science import models, plant
+    >>> P = regularize(plant.generalized_plant(models.appendix_b()), 1, 1, 1e-3, 1e-3)
+    >>> a = check_assumptions(P, 1, 1)
+    >>> a["D12_full_column_rank"], a["D21_full_row_rank"]
+    (True, True)
     """
     if eps_u <= 0 or eps_y <= 0:
         raise ValueError(f"eps_u and eps_y must be > 0, got {eps_u!r} and {eps_y!r}")
@@ -375,8 +523,25 @@ def system_balance(A: np.ndarray, B: np.ndarray, C: np.ndarray, *, max_ratio: fl
     equal by a power of 2, sweeping until nothing changes.  Unlike balancing
     A alone this sees how each state is driven and observed, so a weight with
     a pole near zero (a state whose A row is tiny but whose B row is not) is
-    not rescaled by 10⁵.  The factors are clipped to ``[max_ratio⁻¹, max_ratio]``.
-    Returns the diagonal of T (states x = T x̃).
+    not rescaled by 10⁵.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        n×n state matrix.
+    B : numpy.ndarray
+        n×m input matrix.
+    C : numpy.ndarray
+        p×n output matrix.
+    max_ratio : float
+        The factors are clipped to ``[max_ratio⁻¹, max_ratio]``.
+    max_sweeps : int
+        Largest number of sweeps over the states.
+
+    Returns
+    -------
+    numpy.ndarray
+        The diagonal of T (states x = T x̃), powers of 2; ones for n = 0.
     """
     n = A.shape[0]
     d = np.ones(n)
@@ -417,6 +582,33 @@ def scale_plant(P: ct.StateSpace, nmeas: int, ncon: int) -> tuple[ct.StateSpace,
     balances A together with B and C), inputs u = S_u ũ, outputs ỹ = S_y y.
     The w -> z problem is unchanged; a controller K̃ for P̃ is K = S_u K̃ S_y
     for P (:func:`unscale_controller`).  The sampling time is kept.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements y (the last outputs).
+    ncon : int
+        Number of controls u (the last inputs).
+
+    Returns
+    -------
+    P_scaled : control.StateSpace
+        P̃ (signal names kept, state names not).
+    T : numpy.ndarray
+        Diagonal state scaling (n×n).
+    Su : numpy.ndarray
+        Diagonal input scaling (ncon×ncon): each u column of [B2; D12] gets
+        unit norm.
+    Sy : numpy.ndarray
+        Diagonal output scaling (nmeas×nmeas): each y row of [C2, D21] gets
+        unit norm.
+
+    Raises
+    ------
+    AssumptionError
+        From :func:`partition` if nmeas and ncon leave no w or z.
     """
     m = partition(P, nmeas, ncon)
     scale = system_balance(m["A"], np.asarray(P.B, dtype=float), np.asarray(P.C, dtype=float))
@@ -439,7 +631,22 @@ def scale_plant(P: ct.StateSpace, nmeas: int, ncon: int) -> tuple[ct.StateSpace,
 
 
 def unscale_controller(K: ct.StateSpace, Su: np.ndarray, Sy: np.ndarray) -> ct.StateSpace:
-    """K = S_u K̃ S_y (see :func:`scale_plant`)."""
+    """K = S_u K̃ S_y (see :func:`scale_plant`).
+
+    Parameters
+    ----------
+    K : control.StateSpace
+        Controller K̃ designed on the scaled plant.
+    Su : numpy.ndarray
+        Input scaling of :func:`scale_plant`.
+    Sy : numpy.ndarray
+        Output scaling of :func:`scale_plant`.
+
+    Returns
+    -------
+    control.StateSpace
+        The controller for the unscaled plant, with K̃'s sampling time.
+    """
     return ct.ss(np.asarray(K.A), np.asarray(K.B) @ Sy, Su @ np.asarray(K.C), Su @ np.asarray(K.D) @ Sy, plant._dt(K))
 
 
@@ -473,6 +680,23 @@ def _ric(H: np.ndarray) -> np.ndarray | None:
 
 @dataclass
 class FixedGammaResult:
+    """Outcome of the Riccati test at one γ (:func:`riccati_controller`).
+
+    Parameters
+    ----------
+    feasible : bool
+        Whether γ is admissible (both Riccati solutions exist, are positive
+        semidefinite and ρ(X∞Y∞) < γ²) and the controller is realisable.
+    reason : str
+        ``"admissible"``, or why not.
+    K : control.StateSpace or None
+        The central controller (``u = K y``) when feasible.
+    X : numpy.ndarray or None
+        X∞ (of the normalised continuous plant) when feasible.
+    Y : numpy.ndarray or None
+        Y∞ (of the normalised continuous plant) when feasible.
+    """
+
     feasible: bool
     reason: str
     K: ct.StateSpace | None = None
@@ -485,6 +709,25 @@ def gamma_lower_bound_d11(P: ct.StateSpace, nmeas: int, ncon: int) -> float:
 
     ``max(σ̄[D1111, D1112], σ̄[D1111ᵀ, D1121ᵀ])`` in the coordinates where
     D12 = [0; I] and D21 = [0, I]; 0 when D11 = 0.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements y (the last outputs).
+    ncon : int
+        Number of controls u (the last inputs).
+
+    Returns
+    -------
+    float
+        The bound, in the units of z per unit of w.
+
+    Raises
+    ------
+    AssumptionError
+        If D12 or D21 is rank deficient, or nmeas and ncon leave no w or z.
     """
     nm = _normalize(partition(P, nmeas, ncon))
     return nm["gamma_d"]
@@ -632,7 +875,26 @@ def riccati_controller(P: ct.StateSpace, nmeas: int, ncon: int, gamma: float) ->
     Returns
     -------
     FixedGammaResult
-        ``K`` closes ``u = K y`` on ``P`` itself (same ``dt``).
+        ``K`` closes ``u = K y`` on ``P`` itself (same ``dt``).  Not feasible
+        (with the reason) when γ is at or below the D11 bound, a Riccati
+        equation has no stabilising solution, X∞ or Y∞ is not positive
+        semidefinite, ρ(X∞Y∞) ≥ γ², or the controller is not realisable.
+        The controller is *not* verified here (:func:`hinf_riccati` does).
+
+    Raises
+    ------
+    ValueError
+        If ``gamma`` is not a finite number > 0, or a discrete plant has a
+        pole at z = -1 (no bilinear image).
+    AssumptionError
+        If D12 or D21 is rank deficient.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> P = ct.ss([[1.0]], [[0.5, 2.0]], [[1.0], [1.0]], [[0.0, 1.0], [1.0, 0.0]])
+    >>> riccati_controller(P, 1, 1, 2.0).feasible, riccati_controller(P, 1, 1, 0.5).reason
+    (True, 'Y∞ is not positive semidefinite')
     """
     if not (isinstance(gamma, (int, float, np.floating)) and math.isfinite(gamma) and gamma > 0):
         raise ValueError(f"gamma: expected a finite number > 0, got {gamma!r}")
@@ -657,7 +919,30 @@ def riccati_controller(P: ct.StateSpace, nmeas: int, ncon: int, gamma: float) ->
 
 @dataclass
 class SynthesisResult:
-    """A verified controller and how it was found."""
+    """A verified controller and how it was found.
+
+    Parameters
+    ----------
+    K : control.StateSpace
+        The controller, ``u = K y`` on the plant it was designed for (same
+        ``dt``).
+    gamma : float
+        The verified bound: ‖F_l(P, K)‖∞ ≤ γ (1 + :data:`ACCEPT_RTOL`),
+        certified by :func:`qcar.science.norms.certify_below`.
+    achieved_norm : float
+        ‖F_l(P, K)‖∞, the larger of the two norm methods' values.
+    method : str
+        How the controller was found (e.g. ``"riccati (own, bisection)"``).
+    verified : bool
+        Whether the independent verification passed (True for every result
+        this package returns; a failed verification raises instead).
+    closed_loop_poles : numpy.ndarray
+        Poles of the closed loop [rad/s, or z-plane for a discrete loop].
+    history : list of dict
+        The γ levels tried, in order, with their outcome.
+    info : dict of str to Any
+        Method-specific details (bracket, iterations, solver status, ...).
+    """
 
     K: ct.StateSpace
     gamma: float                    # verified bound: ||F_l(P, K)||∞ <= gamma (1 + ACCEPT_RTOL)
@@ -671,7 +956,45 @@ class SynthesisResult:
 
 def verify_controller(P: ct.StateSpace, K: ct.StateSpace, gamma: float, *, what: str,
                       region: Any = None) -> tuple[bool, float, np.ndarray, str]:
-    """Independent check: closed loop stable, norm (two methods) <= γ (1 + 1e-3), region met."""
+    """Independent check: closed loop stable, norm (two methods) <= γ (1 + 1e-3), region met.
+
+    In order: the closed loop ``F_l(P, K)`` is stable; the larger of the
+    Hamiltonian and the grid norm is at most ``max(γ (1 + ACCEPT_RTOL),
+    NORM_ZERO_ATOL)``; for finite γ, :func:`qcar.science.norms.certify_below`
+    certifies that level; the poles lie in ``region`` if one is given.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    K : control.StateSpace
+        Controller ``y -> u`` (positive feedback, ``u = K y``).
+    gamma : float
+        The level to verify (units of z per unit of w).
+    what : str
+        Name of the loop in messages.
+    region : PoleRegion, optional
+        Closed-loop pole region (:class:`qcar.science.verify.PoleRegion`).
+
+    Returns
+    -------
+    ok : bool
+        Whether every check passed.
+    value : float
+        The achieved norm (``math.inf`` for an unstable loop).
+    poles : numpy.ndarray
+        The closed-loop poles.
+    why : str
+        ``"verified"`` or the first failed check.
+
+    Raises
+    ------
+    IllPosedLoopError
+        From :func:`qcar.science.plant.close_loop` if the loop is ill-posed.
+    ValueError
+        From :func:`qcar.science.plant.close_loop` if the dimensions or
+        sampling times of P and K do not match.
+    """
     CL = plant.close_loop(P, K)
     p = norms.poles(CL)
     if not norms.is_stable(CL):
@@ -703,24 +1026,83 @@ def hinf_riccati(P: ct.StateSpace, nmeas: int, ncon: int, *, rtol: float = 1e-4,
     Parameters
     ----------
     P : control.StateSpace
-        Generalized plant ``[w; u] -> [z; y]``.
-    nmeas, ncon : int
-        Number of measurements and controls.
+        Generalized plant ``[w; u] -> [z; y]`` (MATLAB/SLICOT convention: the
+        last ``nmeas`` outputs are y, the last ``ncon`` inputs u), continuous or
+        discrete.
+    nmeas : int
+        Number of measurements y.
+    ncon : int
+        Number of controls u.
     rtol : float
-        Relative width of the final bracket [γ_lower, γ].
-    gamma_max, max_iter : float, int
-        Bounds of the search.
+        Relative width of the final bracket [γ_lower, γ], in (0, 1).
+    gamma_max : float
+        Largest γ the search for an admissible upper level tries (it doubles
+        from 1e-3, or from twice the D11 bound).
+    max_iter : int
+        Largest number of fixed-γ Riccati tests in the doubling and bisection
+        phases.
     scale : bool
         Balance the plant first (:func:`scale_plant`).
 
     Returns
     -------
     SynthesisResult
-        ``gamma`` is the verified bound, ``info['gamma_lower']`` the largest
-        level found infeasible (or the D11 bound); the optimum lies between.
-        A bracket narrowed to 0 (optimum γ = 0, e.g. a loop that can cancel
-        the disturbance exactly) ends when γ falls below ``1e-9`` times the
-        open-loop norm scale, with ``gamma_lower`` 0.
+        ``K`` closes ``u = K y`` on ``P`` itself (same ``dt``).  ``gamma`` is
+        the verified bound, ``info['gamma_lower']`` the largest level found
+        infeasible (or the D11 bound); the optimum lies between.  A bracket
+        narrowed to 0 (optimum γ = 0, e.g. a loop that can cancel the
+        disturbance exactly) ends when γ falls below ``1e-9`` times the
+        open-loop norm scale, with ``gamma_lower`` 0.  ``info`` also holds
+        ``gamma_d11_bound``, ``iterations`` and ``discrete_via_bilinear``;
+        ``history`` every γ tried and every verification.
+
+    Raises
+    ------
+    ValueError
+        If ``rtol`` is not in (0, 1).
+    AssumptionError
+        If an H∞ assumption fails (:func:`check_assumptions` with
+        ``raise_on_failure``): e.g. D12 or D21 rank deficient, as in the
+        thesis's D = 0 plants (use :func:`regularize` or
+        :func:`qcar.science.lmi.hinf_lmi`).
+    SynthesisError
+        If no admissible γ is found up to ``gamma_max`` within ``max_iter``
+        tests, or no γ passes the verification after 40 steps up from the
+        bisection's bound.
+
+    See Also
+    --------
+    riccati_controller : the test at one γ.
+    verify_controller : the independent check each accepted γ passes.
+    qcar.science.lmi.hinf_lmi : LMI synthesis, for singular (D = 0) plants.
+    slicot_hinfsyn : SLICOT's SB10AD, guarded, for comparison.
+
+    Notes
+    -----
+    The returned γ is the verified one, never the solver's: it can exceed the
+    bisection's upper level by a few steps of ``1 + 10 rtol`` where a
+    near-optimal controller fails the certificate.
+
+    Examples
+    --------
+    S&P Example 2.11 (design 1), whose published optimum is γ = 1.37:
+
+    >>> from qcar.science import hinf_problems
+    >>> p = hinf_problems.sp_example_2_11(design=1)
+    >>> res = hinf_riccati(p.P, p.nmeas, p.ncon)
+    >>> round(res.gamma, 2), res.verified
+    (1.37, True)
+    >>> bool(res.info["gamma_lower"] <= res.achieved_norm <= res.gamma * (1 + 1e-3))
+    True
+
+    A plant with D = 0 (no control penalty, noise-free measurement) is
+    refused with the reason:
+
+    >>> from qcar.science import models, plant
+    >>> hinf_riccati(plant.generalized_plant(models.appendix_b()), 1, 1)
+    Traceback (most recent call last):
+        ...
+    qcar.science.synthesis.AssumptionError: H∞ assumption violated: D12 (z <- u) is not of full column rank (singular values [0.0]): the control effort is not penalised; regularise (see regularize) or use the LMI method
     """
     if not (0 < rtol < 1):
         raise ValueError(f"rtol: expected a relative tolerance in (0, 1), got {rtol!r}")
@@ -795,10 +1177,31 @@ def _hinfsyn_child(args: tuple, queue: "mp.Queue") -> None:
 def slicot_hinfsyn(P: ct.StateSpace, nmeas: int, ncon: int, *, timeout_s: float = 30.0) -> dict[str, Any]:
     """python-control's ``hinfsyn`` (SLICOT SB10AD) in a child process, killed after ``timeout_s``.
 
-    Returns ``{"status": "ok" | "error" | "timeout", ...}`` with, on success,
-    the controller, SB10AD's reported γ and the *verified* achieved norm; the
-    reported γ is not trusted (SB10AD only checks closed-loop stability during
-    its search).  Nothing here hangs the caller.
+    The reported γ is not trusted (SB10AD only checks closed-loop stability
+    during its search): the closed loop is formed and its norm computed here.
+    Nothing here hangs the caller.  The child is forked, so this needs a
+    platform with ``fork``.
+
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]``.
+    nmeas : int
+        Number of measurements y (the last outputs).
+    ncon : int
+        Number of controls u (the last inputs).
+    timeout_s : float
+        Time limit for the child [s].
+
+    Returns
+    -------
+    dict of str to Any
+        ``"status"``: ``"ok"``, ``"error"`` or ``"timeout"``; ``"message"`` on
+        error or timeout; on success ``"K"`` (the controller),
+        ``"reported_gamma"`` (SB10AD's γ), ``"closed_loop_stable"``,
+        ``"achieved_norm"`` (the H∞ norm of the closed loop, ``math.inf`` if
+        unstable) and ``"reported_gamma_is_bound"`` (whether the achieved norm
+        is within ``ACCEPT_RTOL`` of the reported γ or below).
     """
     ctx = mp.get_context("fork")
     q: mp.Queue = ctx.Queue()
