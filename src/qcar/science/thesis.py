@@ -41,7 +41,19 @@ class ThesisKeyError(KeyError):
 
 @lru_cache(maxsize=1)
 def load() -> dict[str, Any]:
-    """The whole transcription as nested dictionaries (cached, do not mutate)."""
+    """The whole transcription as nested dictionaries (cached, do not mutate).
+
+    Returns
+    -------
+    dict of str to Any
+        ``data/thesis.yaml`` parsed by ``yaml.safe_load`` (numbers as int or
+        float); the same object on every call.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the transcription file is missing.
+    """
     with open(THESIS_DATA, encoding="utf-8") as fh:
         return yaml.safe_load(fh)
 
@@ -60,7 +72,19 @@ _TextLoader.add_constructor("tag:yaml.org,2002:float", _as_text)
 
 @lru_cache(maxsize=1)
 def load_printed() -> dict[str, Any]:
-    """The transcription with numbers as printed strings (``"1.0000"``, ``"-0"``); cached."""
+    """The transcription with numbers as printed strings (``"1.0000"``, ``"-0"``); cached.
+
+    Returns
+    -------
+    dict of str to Any
+        The same tree as :func:`load` with every int and float scalar kept as
+        the text it was written as; the same object on every call.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the transcription file is missing.
+    """
     with open(THESIS_DATA, encoding="utf-8") as fh:
         return yaml.load(fh, Loader=_TextLoader)  # noqa: S506 - a SafeLoader subclass
 
@@ -82,13 +106,55 @@ def _walk(root: Any, path: str) -> Any:
 
 
 def node(path: str) -> Any:
-    """The raw node at a dotted key path, e.g. ``"appendix_b.plant.A"``."""
+    """The raw node at a dotted key path, e.g. ``"appendix_b.plant.A"``.
+
+    Parameters
+    ----------
+    path : str
+        Dotted key path into the transcription, e.g. ``"appendix_b.plant.A"``.
+
+    Returns
+    -------
+    Any
+        The node as parsed: a leaf's dictionary (``value``, ``source``, ...), a
+        block, a list or a scalar.
+
+    Raises
+    ------
+    ThesisKeyError
+        If a key on the path does not exist (the message lists the keys at
+        that level).
+
+    Examples
+    --------
+    >>> node("tuned_parameters.m_s_kg")
+    {'value': 20, 'source': '§4.3.2'}
+    """
     return _walk(load(), path)
 
 
 def printed(path: str) -> Any:
     """The value at ``path`` with its numbers as the strings printed in the thesis.
 
+    Parameters
+    ----------
+    path : str
+        Dotted key path into the transcription, e.g. ``"appendix_b.plant.A"``.
+
+    Returns
+    -------
+    Any
+        The ``value`` field of a leaf (or the node itself), with strings for
+        numbers.
+
+    Raises
+    ------
+    ThesisKeyError
+        If a key on the path does not exist (the message lists the keys at
+        that level).
+
+    Examples
+    --------
     >>> printed("appendix_b.plant.A")[0]
     ['0', '0', '1.0000', '0']
     """
@@ -113,6 +179,25 @@ def printed_format(path: str) -> str:
     A block without one was typed in the text (``"literal"``: half a unit in
     the last printed digit); see :mod:`qcar.science.precision`.
 
+    Parameters
+    ----------
+    path : str
+        Dotted key path into the transcription, e.g. ``"appendix_b.plant.A"``.
+
+    Returns
+    -------
+    str
+        One of :data:`qcar.science.precision.FORMATS` (``"%.4g"``, ``"%.4f"``,
+        ``"literal"``).
+
+    Raises
+    ------
+    ThesisKeyError
+        If a key on the path does not exist (the message lists the keys at
+        that level).
+
+    Examples
+    --------
     >>> printed_format("appendix_b.plant.A"), printed_format("hinf_norms.tuned.open_loop")
     ('%.4f', 'literal')
     """
@@ -123,7 +208,31 @@ def printed_format(path: str) -> str:
 
 
 def exact_entries(path: str) -> list[list[int]]:
-    """Indices of ``path``'s entries that are exact by construction (``exact_entries`` of its block)."""
+    """Indices of ``path``'s entries that are exact by construction (``exact_entries`` of its block).
+
+    Parameters
+    ----------
+    path : str
+        Dotted key path into the transcription, e.g. ``"appendix_b.plant.A"``.
+
+    Returns
+    -------
+    list of list of int
+        ``[row, column]`` of each entry listed under the last key in the
+        ``exact_entries`` of the enclosing block (e.g. the structural 0 and 1
+        of a state matrix); empty when none are listed.
+
+    Raises
+    ------
+    ThesisKeyError
+        If a key on the path does not exist (the message lists the keys at
+        that level).
+
+    Examples
+    --------
+    >>> exact_entries("appendix_b.plant.A")[:2]
+    [[0, 2], [1, 3]]
+    """
     parts = path.split(".")
     block = node(".".join(parts[:-1])) if len(parts) > 1 else None
     if isinstance(block, dict) and isinstance(block.get("exact_entries"), dict):
@@ -132,7 +241,29 @@ def exact_entries(path: str) -> list[list[int]]:
 
 
 def value(path: str) -> Any:
-    """The value at a key path: the ``value`` field of a leaf, or the node itself."""
+    """The value at a key path: the ``value`` field of a leaf, or the node itself.
+
+    Parameters
+    ----------
+    path : str
+        Dotted key path into the transcription, e.g. ``"appendix_b.plant.A"``.
+
+    Returns
+    -------
+    Any
+        Numbers as parsed (int or float), lists of them for matrices.
+
+    Raises
+    ------
+    ThesisKeyError
+        If a key on the path does not exist (the message lists the keys at
+        that level).
+
+    Examples
+    --------
+    >>> value("tuned_parameters.m_s_kg")
+    20
+    """
     item = node(path)
     if isinstance(item, dict) and "value" in item:
         return item["value"]
@@ -144,6 +275,27 @@ def source(path: str) -> str:
 
     The nearest ``source`` field on the path is returned, so a matrix inherits
     the source of the appendix block it sits in.
+
+    Parameters
+    ----------
+    path : str
+        Dotted key path into the transcription, e.g. ``"appendix_b.plant.A"``.
+
+    Returns
+    -------
+    str
+        The section, equation, table or appendix, as transcribed.
+
+    Raises
+    ------
+    ThesisKeyError
+        If a key on the path does not exist, or no ``source`` is recorded on
+        or above it.
+
+    Examples
+    --------
+    >>> source("appendix_b.plant.A")
+    "Appendix B, 'Tuned mathematical model and its controller'"
     """
     found = _nearest(path, "source")
     if found is None:
@@ -152,7 +304,25 @@ def source(path: str) -> str:
 
 
 def matrix(path: str) -> np.ndarray:
-    """A transcribed matrix as a 2-D float array (exactly the printed digits)."""
+    """A transcribed matrix as a 2-D float array (exactly the printed digits).
+
+    Parameters
+    ----------
+    path : str
+        Dotted key path into the transcription, e.g. ``"appendix_b.plant.A"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The matrix, dtype float.
+
+    Raises
+    ------
+    ThesisKeyError
+        If a key on the path does not exist.
+    ValueError
+        If the value there is not two-dimensional.
+    """
     raw = value(path)
     arr = np.array(raw, dtype=float)
     if arr.ndim != 2:
