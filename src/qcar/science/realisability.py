@@ -44,7 +44,21 @@ CRITERIA = ("quantisation_step_force_exceeds_limit", "noise_force_exceeds_limit"
 
 
 def zoh_controller(K: ct.StateSpace, sample_rate_Hz: float) -> ct.StateSpace:
-    """K discretised with a zero-order hold at ``sample_rate_Hz`` (what a DAQ running it computes)."""
+    """K discretised with a zero-order hold at ``sample_rate_Hz`` (what a DAQ running it computes).
+
+    Parameters
+    ----------
+    K : control.StateSpace
+        Continuous-time controller.
+    sample_rate_Hz : float
+        Sample rate [Hz]; the sample time is its inverse.
+
+    Returns
+    -------
+    control.StateSpace
+        ``(Ad, Bd, C, D)`` with ``dt = 1/sample_rate_Hz`` (:func:`qcar.science.models.zoh`);
+        signal names are not kept.
+    """
     dt = 1.0 / float(sample_rate_Hz)
     if K.nstates == 0:
         return ct.ss([], [], [], np.asarray(K.D, dtype=float), dt)
@@ -58,6 +72,34 @@ def noise_force_rms(K: ct.StateSpace, *, sample_rate_Hz: float, noise_std_m: flo
     ``σ_F = σ sqrt((1/π) ∫_0^π |K_d(e^{jθ})|² dθ)`` by the trapezoidal rule on
     ``n_points`` frequencies (Parseval: the sum of the squared impulse
     response when K_d is stable).
+
+    Parameters
+    ----------
+    K : control.StateSpace
+        Continuous-time SISO controller, deflection [m] -> force [N].
+    sample_rate_Hz : float
+        The DAQ's sample rate [Hz].
+    noise_std_m : float
+        Standard deviation of the sensor noise per sample [m].
+    n_points : int
+        Number of frequencies of the trapezoidal rule on [0, π], at least 3.
+
+    Returns
+    -------
+    float
+        RMS force [N] (a formal value for an unstable K, see the module
+        docstring).
+
+    Raises
+    ------
+    ValueError
+        If ``n_points`` is below 3.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> round(noise_force_rms(ct.ss([], [], [], [[100.0]]), sample_rate_Hz=1000.0, noise_std_m=1e-3), 12)
+    0.1
     """
     if n_points < 3:
         raise ValueError(f"n_points must be >= 3, got {n_points!r}")
@@ -90,6 +132,19 @@ def assess(K: ct.StateSpace, *, sample_rate_Hz: float, quantum_m: float, noise_s
     dict
         The quantities, ``too_high`` (one boolean per :data:`CRITERIA`, True
         where the controller exceeds that limit) and ``realisable`` (their negation).
+        The quantities carry their unit in the key (``peak_gain_N_per_m``,
+        ``noise_force_rms_N``, ``fastest_pole_rad_s``, ...), with the values
+        at which each criterion would flip (``quantum_at_limit_m``,
+        ``noise_std_at_limit_m``, ``sample_rate_at_limit_Hz``).
+
+    Raises
+    ------
+    ValueError
+        If ``K`` is not SISO, or a rate, step, std, limit or ``noise_sigmas``
+        is not a finite number > 0 (the message names it).
+    UnstableSystemError
+        From :func:`qcar.science.norms.peak_gain` if K has a pole on the
+        imaginary axis (e.g. an integrator), whose peak gain is infinite.
     """
     if K.ninputs != 1 or K.noutputs != 1:
         raise ValueError(f"K must be SISO (deflection -> force), got {K.ninputs} inputs and {K.noutputs} outputs")
