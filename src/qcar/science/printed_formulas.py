@@ -65,13 +65,36 @@ AXIS_RTOL = 1e-8      # |Re λ| below this fraction of |λ| counts as on the ima
 def damper_energy_per_cycle(c_N_s_m: float, amplitude_m: float, omega_rad_s: float) -> dict[str, float]:
     """Energy over one cycle of ``x = X sin ωt`` through a viscous damper, three ways.
 
+    Parameters
+    ----------
+    c_N_s_m : float
+        Damping coefficient [N·s/m], > 0.
+    amplitude_m : float
+        Displacement amplitude X [m], > 0.
+    omega_rad_s : float
+        Frequency ω [rad/s], > 0.
+
     Returns
     -------
     dict
-        ``eq_2_8_as_printed``: ``c ∮ ẋ² dx = c ∫₀ᵀ ẋ³ dt`` (quadrature);
+        ``eq_2_8_as_printed``: ``c ∮ ẋ² dx = c ∫₀ᵀ ẋ³ dt`` (quadrature; zero
+        over a full cycle, reported as exactly 0.0 below round-off);
         ``corrected``: ``c ∫₀ᵀ ẋ² dt`` (quadrature);
         ``work_of_damper_force``: ``∮ F dx = π c ω X²``, the area of the
         force-displacement ellipse of ``F = c ẋ`` (closed form, the reference).
+        All in J, except the printed form, whose unit is N·m²/s.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not a finite number > 0 (the message names it).
+
+    Examples
+    --------
+    >>> import math
+    >>> e = damper_energy_per_cycle(20.0, 0.01, 3.0)
+    >>> e["eq_2_8_as_printed"], math.isclose(e["corrected"], e["work_of_damper_force"], rel_tol=1e-10)
+    (0.0, True)
     """
     for name, v in (("c_N_s_m", c_N_s_m), ("amplitude_m", amplitude_m), ("omega_rad_s", omega_rad_s)):
         if not (math.isfinite(v) and v > 0):
@@ -100,13 +123,54 @@ def phase_eq_2_20_deg(m_kg: float, k_N_m: float, c_N_s_m: float, omega_rad_s: np
 
     The branch is the one through eq. 2.24's 0° at ω = 0 (``atan2``), so that
     ω = ω_n (a zero denominator) is +90° rather than a division by zero.
+
+    Parameters
+    ----------
+    m_kg : float
+        Mass [kg].
+    k_N_m : float
+        Stiffness [N/m].
+    c_N_s_m : float
+        Viscous damping [N·s/m].
+    omega_rad_s : numpy.ndarray
+        Forcing frequencies [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        φ in [0°, 180°] [deg], same shape as ``omega_rad_s``: the printed
+        formula has the opposite sign of the response's phase lag.
     """
     w = np.asarray(omega_rad_s, dtype=float)
     return np.degrees(np.arctan2(c_N_s_m * w, k_N_m - m_kg * w**2))
 
 
 def phase_oscillator_deg(m_kg: float, k_N_m: float, c_N_s_m: float, omega_rad_s: np.ndarray) -> np.ndarray:
-    """Phase of x relative to the force f for ``m ẍ + c ẋ + k x = f`` [deg], from its state space."""
+    """Phase of x relative to the force f for ``m ẍ + c ẋ + k x = f`` [deg], from its state space.
+
+    Parameters
+    ----------
+    m_kg : float
+        Mass [kg].
+    k_N_m : float
+        Stiffness [N/m].
+    c_N_s_m : float
+        Viscous damping [N·s/m].
+    omega_rad_s : numpy.ndarray
+        Forcing frequencies [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Phase of X/F in (-180°, 0°] [deg], one per frequency (the reference
+        for :func:`phase_eq_2_20_deg`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(phase_oscillator_deg(1.0, 4.0, 0.5, np.array([2.0])), 6)   # at ω_n: -90°
+    array([-90.])
+    """
     sys = ct.ss([[0.0, 1.0], [-k_N_m / m_kg, -c_N_s_m / m_kg]], [[0.0], [1.0 / m_kg]], [[1.0, 0.0]], [[0.0]])
     w = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
     h = np.array([complex(np.squeeze(sys(1j * x))) for x in w])
@@ -122,6 +186,23 @@ class NormalForm:
     """A plant in the normal form of Doyle et al. (1989) and the scalings that took it there.
 
     ``u = S_u ũ`` and ``ỹ = S_y y``; :attr:`B2` and :attr:`C2` are those of ũ, ỹ.
+
+    Parameters
+    ----------
+    A : numpy.ndarray
+        State matrix.
+    B1 : numpy.ndarray
+        Disturbance input matrix (B_w).
+    B2 : numpy.ndarray
+        Scaled control input matrix (B_u S_u).
+    C1 : numpy.ndarray
+        Performance output matrix (C_z).
+    C2 : numpy.ndarray
+        Scaled measurement matrix (S_y C_y).
+    S_u : numpy.ndarray
+        Control scaling ``(D12ᵀD12)^-½``.
+    S_y : numpy.ndarray
+        Measurement scaling ``(D21D21ᵀ)^-½``.
     """
 
     A: np.ndarray
@@ -136,11 +217,32 @@ class NormalForm:
 def normal_form(P: ct.StateSpace, nmeas: int, ncon: int, *, rtol: float = 1e-9) -> NormalForm:
     """Scale u and y of ``P`` so that D12ᵀD12 = I and D21D21ᵀ = I; check the rest of the normal form.
 
+    Parameters
+    ----------
+    P : control.StateSpace
+        Generalized plant ``[w; u] -> [z; y]`` (e.g. regularised by
+        :func:`qcar.science.synthesis.regularize`).
+    nmeas : int
+        Number of measurements (the last outputs).
+    ncon : int
+        Number of controls (the last inputs).
+    rtol : float
+        Tolerance of the conditions, relative to the largest norm of A, B1,
+        B2, C1, C2 (or 1).
+
+    Returns
+    -------
+    NormalForm
+        The scaled matrices and the scalings.
+
     Raises
     ------
     ValueError
         Naming the condition that fails: D11 = 0, D22 = 0, D12 full column
         rank, D21 full row rank, D12ᵀC1 = 0, B1D21ᵀ = 0.
+    AssumptionError
+        From :func:`qcar.science.synthesis.partition` if nmeas and ncon leave
+        no w or z.
     """
     m = synthesis.partition(P, nmeas, ncon)
     scale = max(1.0, *(float(np.linalg.norm(m[k])) for k in ("A", "B1", "B2", "C1", "C2")))
@@ -168,7 +270,27 @@ def _form(form: str, what: str) -> str:
 
 
 def hamiltonian_h(nf: NormalForm, gamma: float, form: str = "standard") -> np.ndarray:
-    """Eq. 5.21: ``[A, γ⁻² B_w B_wᵀ - B_u B_uᵀ; -C_zᵀC_z, -Aᵀ]`` (standard) or with B_u, B_w swapped (printed)."""
+    """Eq. 5.21: ``[A, γ⁻² B_w B_wᵀ - B_u B_uᵀ; -C_zᵀC_z, -Aᵀ]`` (standard) or with B_u, B_w swapped (printed).
+
+    Parameters
+    ----------
+    nf : NormalForm
+        The plant in normal form (:func:`normal_form`).
+    gamma : float
+        The level γ > 0.
+    form : {"standard", "printed"}
+        Which of the two forms (see the module docstring).
+
+    Returns
+    -------
+    numpy.ndarray
+        The 2n×2n Hamiltonian H.
+
+    Raises
+    ------
+    ValueError
+        If ``form`` is not one of :data:`FORMS`.
+    """
     g2 = gamma**-2
     BwBw, BuBu = nf.B1 @ nf.B1.T, nf.B2 @ nf.B2.T
     R = g2 * BwBw - BuBu if _form(form, "hamiltonian_h") == "standard" else g2 * BuBu - BwBw
@@ -176,14 +298,48 @@ def hamiltonian_h(nf: NormalForm, gamma: float, form: str = "standard") -> np.nd
 
 
 def hamiltonian_j(nf: NormalForm, gamma: float, form: str = "standard") -> np.ndarray:
-    """Eq. 5.22: ``[Aᵀ, γ⁻² C_zᵀC_z - C_yᵀC_y; -B_w B_wᵀ, -A]`` (standard) or with -B_u B_uᵀ below (printed)."""
+    """Eq. 5.22: ``[Aᵀ, γ⁻² C_zᵀC_z - C_yᵀC_y; -B_w B_wᵀ, -A]`` (standard) or with -B_u B_uᵀ below (printed).
+
+    Parameters
+    ----------
+    nf : NormalForm
+        The plant in normal form (:func:`normal_form`).
+    gamma : float
+        The level γ > 0.
+    form : {"standard", "printed"}
+        Which of the two forms (see the module docstring).
+
+    Returns
+    -------
+    numpy.ndarray
+        The 2n×2n Hamiltonian J.
+
+    Raises
+    ------
+    ValueError
+        If ``form`` is not one of :data:`FORMS`.
+    """
     lower = nf.B1 @ nf.B1.T if _form(form, "hamiltonian_j") == "standard" else nf.B2 @ nf.B2.T
     return np.block([[nf.A.T, gamma**-2 * nf.C1.T @ nf.C1 - nf.C2.T @ nf.C2], [-lower, -nf.A]])
 
 
 @dataclass
 class GammaTest:
-    """Eq. 5.23-5.25 at one γ: admissible or the first condition that fails."""
+    """Eq. 5.23-5.25 at one γ: admissible or the first condition that fails.
+
+    Parameters
+    ----------
+    gamma : float
+        The level tested.
+    admissible : bool
+        Whether every condition holds.
+    reason : str
+        ``"admissible"`` or the first failed condition.
+    X : numpy.ndarray or None
+        Ric(H) when it exists.
+    Y : numpy.ndarray or None
+        Ric(J) when it exists (and X does).
+    """
 
     gamma: float
     admissible: bool
@@ -193,7 +349,29 @@ class GammaTest:
 
 
 def gamma_test(nf: NormalForm, gamma: float, *, h_form: str = "standard", j_form: str = "standard") -> GammaTest:
-    """Eq. 5.23-5.25: H, J in dom(Ric), X = Ric(H) ≥ 0, Y = Ric(J) ≥ 0, ρ(XY) < γ²."""
+    """Eq. 5.23-5.25: H, J in dom(Ric), X = Ric(H) ≥ 0, Y = Ric(J) ≥ 0, ρ(XY) < γ².
+
+    Parameters
+    ----------
+    nf : NormalForm
+        The plant in normal form (:func:`normal_form`).
+    gamma : float
+        The level γ, finite and > 0.
+    h_form : {"standard", "printed"}
+        Form of H (eq. 5.21).
+    j_form : {"standard", "printed"}
+        Form of J (eq. 5.22).
+
+    Returns
+    -------
+    GammaTest
+        The outcome, with X and Y where they were computed.
+
+    Raises
+    ------
+    ValueError
+        If ``gamma`` is not a finite number > 0, or a form is unknown.
+    """
     if not (math.isfinite(gamma) and gamma > 0):
         raise ValueError(f"gamma_test: gamma must be a positive number, got {gamma!r}")
     X = synthesis._ric(hamiltonian_h(nf, gamma, h_form))
@@ -216,6 +394,23 @@ def central_controller(nf: NormalForm, test: GammaTest) -> ct.StateSpace:
 
     ``A∞ = A + γ⁻² B1B1ᵀX + B2F + ZLC2``, ``F = -B2ᵀX``, ``L = -YC2ᵀ``,
     ``Z = (I - γ⁻² YX)⁻¹``, ``K = [A∞, -ZL; F, 0]``; then ``K = S_u K̃ S_y``.
+
+    Parameters
+    ----------
+    nf : NormalForm
+        The plant in normal form (:func:`normal_form`).
+    test : GammaTest
+        An admissible result of :func:`gamma_test` on ``nf``.
+
+    Returns
+    -------
+    control.StateSpace
+        The central controller (continuous, D = 0), for the unscaled u and y.
+
+    Raises
+    ------
+    ValueError
+        If ``test`` is not admissible.
     """
     if not test.admissible:
         raise ValueError(f"central_controller: γ = {test.gamma:.6g} is not admissible ({test.reason})")
@@ -236,6 +431,32 @@ def optimal_gamma(nf: NormalForm, *, h_form: str = "standard", j_form: str = "st
     set is an interval [γ_opt, gamma_max] (``transitions`` = 1, as the
     theory says it is for the standard forms); the lowest grid point from
     which every larger one is admissible is then bisected to ``rtol``.
+
+    Parameters
+    ----------
+    nf : NormalForm
+        The plant in normal form (:func:`normal_form`).
+    h_form, j_form : {"standard", "printed"}
+        Forms of H and J.
+    gamma_min, gamma_max : float
+        Ends of the grid, 0 < gamma_min < gamma_max.
+    n_grid : int
+        Number of grid points, at least 3.
+    rtol : float
+        Relative width of the final bisection bracket, in (0, 1e-2).
+
+    Returns
+    -------
+    dict
+        ``"gamma_opt"`` (the upper end of the final bracket; ``math.inf`` when
+        ``gamma_max`` is not admissible), ``"transitions"`` (changes of
+        admissibility along the grid) and ``"admissible_at_gamma_max"``.
+
+    Raises
+    ------
+    ValueError
+        If the settings are out of range, or every grid γ is admissible (lower
+        ``gamma_min``).
     """
     if not (0 < gamma_min < gamma_max and n_grid >= 3 and 0 < rtol < 1e-2):
         raise ValueError(f"optimal_gamma: need 0 < gamma_min < gamma_max, n_grid >= 3 and 0 < rtol < 1e-2; "
@@ -275,6 +496,23 @@ def norm_hamiltonian(sys: ct.StateSpace, gamma: float) -> np.ndarray:
     ``H_γ = [A + BR⁻¹DᵀC, BR⁻¹Bᵀ; -Cᵀ(I + DR⁻¹Dᵀ)C, -(A + BR⁻¹DᵀC)ᵀ]``,
     ``R = γ²I - DᵀD``; for stable G it has an imaginary-axis eigenvalue iff
     γ ≤ ||G||∞.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A continuous-time system G.
+    gamma : float
+        The level γ, above σ̄(D).
+
+    Returns
+    -------
+    numpy.ndarray
+        The 2n×2n Hamiltonian.
+
+    Raises
+    ------
+    ValueError
+        If ``gamma`` ≤ σ̄(D), or ``sys`` is discrete.
     """
     A, B, C, D = _matrices(sys)
     if D.size and gamma <= np.linalg.norm(D, 2):
@@ -285,7 +523,20 @@ def norm_hamiltonian(sys: ct.StateSpace, gamma: float) -> np.ndarray:
 
 
 def has_imaginary_axis_eigenvalue(H: np.ndarray, rtol: float = AXIS_RTOL) -> bool:
-    """``λ(H) ∩ C⁰ ≠ ∅`` to a relative tolerance."""
+    """``λ(H) ∩ C⁰ ≠ ∅`` to a relative tolerance.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        A square matrix (a Hamiltonian).
+    rtol : float
+        An eigenvalue with |Re λ| ≤ rtol · max(1, |λ|) counts as on the axis.
+
+    Returns
+    -------
+    bool
+        Whether any eigenvalue is on the imaginary axis.
+    """
     lam = np.linalg.eigvals(H)
     return bool(np.any(np.abs(lam.real) <= rtol * np.maximum(1.0, np.abs(lam))))
 
@@ -295,6 +546,21 @@ def norm_bracket(sys: ct.StateSpace) -> tuple[float, float]:
 
     Both are standard bounds on ||G||∞ of a stable G (the upper one is Enns'
     and Glover's); the system must be stable.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A continuous-time system G.
+
+    Returns
+    -------
+    (float, float)
+        γ_l ≤ ||G||∞ ≤ γ_u.
+
+    Raises
+    ------
+    ValueError
+        If ``sys`` is discrete or not stable.
     """
     A, B, C, D = _matrices(sys)
     if np.max(np.linalg.eigvals(A).real) >= 0:
@@ -319,6 +585,34 @@ def bisection_section_5_1_2(sys: ct.StateSpace, gamma_l: float, gamma_u: float, 
     case makes γ the new lower bound and the second the new upper bound.
     ``γ_max`` is read as the current upper end: on every path the printed
     update can take it has not changed since step 1 when it is used.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A continuous-time system G.
+    gamma_l, gamma_u : float
+        Initial bracket, 0 < gamma_l < gamma_u (e.g. :func:`norm_bracket`).
+    eps : float
+        Relative stopping width, in (0, 1).
+    printed_estimate : bool
+        Use step 2's printed estimate ``(γ_u - γ_l)/2``.
+    printed_update : bool
+        Use step 5's printed update.
+    max_iter : int
+        Largest number of bisection steps.
+
+    Returns
+    -------
+    dict
+        ``"estimate"``, ``"bracket"`` (the final ``[γ_l, γ_u]``) and
+        ``"iterations"``.
+
+    Raises
+    ------
+    ValueError
+        If the bracket or ``eps`` is out of range, or ``sys`` is discrete.
+    RuntimeError
+        If the bracket has not narrowed to ``eps`` after ``max_iter`` steps.
     """
     if not (0 < gamma_l < gamma_u and 0 < eps < 1):
         raise ValueError(f"bisection_section_5_1_2: need 0 < gamma_l < gamma_u and 0 < eps < 1; "
