@@ -156,7 +156,36 @@ def interval(text: str, fmt: str) -> tuple[float, float]:
 
 
 def prints_as(value: float, text: str, fmt: str) -> bool:
-    """Whether ``value`` prints as ``text`` in ``fmt`` (``literal``: to the same last digit)."""
+    """Whether ``value`` prints as ``text`` in ``fmt`` (``literal``: to the same last digit).
+
+    Parameters
+    ----------
+    value : float
+        The number to test.
+    text : str
+        The printed entry (surrounding blanks ignored).
+    fmt : str
+        One of :data:`FORMATS`.  ``"%.4g"`` and ``"%.4f"`` compare the
+        formatted string (a printed zero such as ``"0"`` or ``"-0"`` also
+        matches an exact 0); ``"literal"`` (and any other string) tests
+        membership of ``interval(text, "literal")``.
+
+    Returns
+    -------
+    bool
+        Whether ``value`` is one of the numbers ``text`` stands for.
+
+    Raises
+    ------
+    PrecisionError
+        From :func:`interval`, on the ``"literal"`` path, if ``text`` is not
+        a decimal number.
+
+    Examples
+    --------
+    >>> prints_as(1.23449, "1.234", "%.4g"), prints_as(1.2346, "1.234", "%.4g")
+    (True, False)
+    """
     s = str(text).strip()
     if fmt == "%.4g":
         return f"{value:.4g}" == s or (_is_zero(s) and value == 0)
@@ -168,7 +197,21 @@ def prints_as(value: float, text: str, fmt: str) -> bool:
 
 @dataclass(frozen=True)
 class Entry:
-    """One free printed entry of a rounding set."""
+    """One free printed entry of a rounding set.
+
+    Parameters
+    ----------
+    block : str
+        Name of the block (a transcription key path).
+    index : tuple of int
+        Position of the entry in the block's array.
+    text : str
+        The entry as printed.
+    nominal : float
+        The printed value.
+    lo, hi : float
+        Ends of the entry's rounding interval (:func:`interval`), lo < hi.
+    """
 
     block: str
     index: tuple[int, ...]
@@ -258,11 +301,45 @@ class RoundingSet:
         return len(self.entries)
 
     def bounds(self, name: str) -> tuple[np.ndarray, np.ndarray]:
-        """Element-wise lower and upper ends of one block."""
+        """Element-wise lower and upper ends of one block.
+
+        Parameters
+        ----------
+        name : str
+            Block name, as given to the constructor.
+
+        Returns
+        -------
+        lo, hi : numpy.ndarray
+            Copies of the ends (equal to the printed value at exact entries).
+
+        Raises
+        ------
+        KeyError
+            If ``name`` is not a block of the set.
+        """
         return self._lo[name].copy(), self._hi[name].copy()
 
     def at(self, u: np.ndarray) -> dict[str, np.ndarray]:
-        """The member at ``u`` (values of every block)."""
+        """The member at ``u`` (values of every block).
+
+        Parameters
+        ----------
+        u : numpy.ndarray
+            Point of the box, shape ``(dim,)``, every coordinate in [-1, 1]: -1 is
+            an entry's lower end, 0 its printed value, +1 its upper end.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Every block's values at ``u`` (fresh arrays), tied entries set from
+            their sources.
+
+        Raises
+        ------
+        PrecisionError
+            If ``u`` has the wrong shape or leaves [-1, 1].
+        """
         u = np.asarray(u, dtype=float)
         if u.shape != (self.dim,):
             raise PrecisionError(f"u must have shape ({self.dim},), got {u.shape}")
@@ -276,7 +353,20 @@ class RoundingSet:
         return out
 
     def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
-        """``n`` points drawn uniformly from the box, shape (n, dim)."""
+        """``n`` points drawn uniformly from the box, shape (n, dim).
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            Source of the draws (seed it for reproducible results).
+        n : int
+            Number of points.
+
+        Returns
+        -------
+        numpy.ndarray
+            Points ``u`` in [-1, 1]^dim, one per row.
+        """
         return rng.uniform(-1.0, 1.0, size=(n, self.dim))
 
 
@@ -306,6 +396,9 @@ class Range:
     finite_only : bool
         Whether ``lo``/``hi`` bound the finite values only; infinite members,
         if any (``infinite_share > 0`` or an infinite nominal), exist beside them.
+    lo_at, hi_at : numpy.ndarray
+        The points ``u`` of the set (:meth:`RoundingSet.at`) where ``lo`` and
+        ``hi`` are attained.
     """
 
     nominal: float
@@ -321,7 +414,16 @@ class Range:
     finite_only: bool = False
 
     def as_result(self) -> dict[str, Any]:
-        """The JSON-able form a stage stores (``value`` is the nominal)."""
+        """The JSON-able form a stage stores (``value`` is the nominal).
+
+        Returns
+        -------
+        dict of str to Any
+            ``value``, ``range`` ([lo, hi]), ``quantiles``, ``n_evaluations``,
+            ``dominant_entries`` (``{"entry", "share"}`` each); ``range_first_order``
+            where both of its ends are finite; with ``finite_only`` also
+            ``infinite_members`` and ``infinite_share``.
+        """
         out = {"value": self.nominal, "range": [self.lo, self.hi], "quantiles": self.quantiles,
                "n_evaluations": self.n_evaluations,
                "dominant_entries": [{"entry": n, "share": s} for n, s in self.dominant]}
@@ -465,6 +567,29 @@ def fraction(predicate: Callable[[dict[str, np.ndarray]], bool], rset: RoundingS
 
     The fraction depends on the uniform measure put on the box; it says how
     much of the rounding set holds, not how likely the thesis's own values are.
+
+    Parameters
+    ----------
+    predicate : callable
+        Maps a member (dict of block name -> array) to a bool.
+    rset : RoundingSet
+        The set.
+    n : int
+        Number of uniform members drawn.
+    seed : int
+        Seed of the draws.
+
+    Returns
+    -------
+    float
+        Share of the members for which ``predicate`` is true, in [0, 1]; 0 or
+        1 for a set without free entries (its single member).
+
+    Examples
+    --------
+    >>> rs = RoundingSet({"a": ([["2.0"]], "literal", ())})
+    >>> 0.4 < fraction(lambda m: m["a"][0, 0] > 2.0, rs, n=1000) < 0.6
+    True
     """
     rng = np.random.default_rng(seed)
     if rset.dim == 0:
@@ -487,6 +612,25 @@ def verdict_from_sets(thesis: tuple[float, float], reproduced: tuple[float, floa
       flips inside the printed precision), and whenever the reproduced range
       is unbounded but not disjoint (the inputs do not even decide whether the
       quantity is finite, e.g. whether a loop is stable).
+
+    Parameters
+    ----------
+    thesis : (float, float)
+        Ends of the thesis's set (either order).
+    reproduced : (float, float)
+        Ends of the reproduced range (either order; ±inf allowed).
+
+    Returns
+    -------
+    str
+        ``"reproduced"``, ``"not_reproduced"`` or ``"inconclusive"``.
+
+    Examples
+    --------
+    >>> verdict_from_sets((1.365, 1.375), (1.3659, 1.3660))
+    'reproduced'
+    >>> verdict_from_sets((1.365, 1.375), (1.40, 1.41)), verdict_from_sets((1.365, 1.375), (1.37, 1.38))
+    ('not_reproduced', 'inconclusive')
     """
     t_lo, t_hi = sorted(float(x) for x in thesis)
     r_lo, r_hi = sorted(float(x) for x in reproduced)
@@ -506,6 +650,26 @@ def combine_verdicts(verdicts: Sequence[str]) -> str:
     same with every inconclusive element read as reproduced and as not
     reproduced, that verdict stands; otherwise the vector is inconclusive.
 
+    Parameters
+    ----------
+    verdicts : sequence of str
+        Element verdicts, each ``"reproduced"``, ``"not_reproduced"`` or
+        ``"inconclusive"``; at least one.
+
+    Returns
+    -------
+    str
+        ``"reproduced"`` (all elements), ``"not_reproduced"`` (none),
+        ``"partially"`` (some) or ``"inconclusive"``.
+
+    Raises
+    ------
+    PrecisionError
+        If ``verdicts`` is empty or holds anything but the three element
+        verdicts.
+
+    Examples
+    --------
     >>> combine_verdicts(["reproduced", "not_reproduced"])
     'partially'
     >>> combine_verdicts(["not_reproduced", "inconclusive", "reproduced"])
