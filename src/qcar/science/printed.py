@@ -35,7 +35,7 @@ import scipy.optimize
 from qcar.science import models, norms, plant, precision, printed_inputs, thesis
 
 __all__ = ["BLOCKS", "TIES", "Members", "rounding_set", "members", "fast_peak", "closed_loop", "open_loop",
-           "spectral_abscissa", "hinf_or_inf"]
+           "spectral_abscissa", "hinf_or_inf", "design_range"]
 
 # The printed blocks of each design, by part.
 BLOCKS: dict[str, dict[str, list[str]]] = {
@@ -107,6 +107,7 @@ def rounding_set(key: str, parts: Sequence[str] = ("plant", "controller"), *,
     Returns
     -------
     qcar.science.precision.RoundingSet
+        One coordinate per free entry of the varying parts.
 
     Raises
     ------
@@ -132,7 +133,18 @@ def rounding_set(key: str, parts: Sequence[str] = ("plant", "controller"), *,
 
 @dataclass(frozen=True)
 class Members:
-    """One member of a design's rounding set as state-space objects (see :class:`qcar.science.models.Design`)."""
+    """One member of a design's rounding set as state-space objects (see :class:`qcar.science.models.Design`).
+
+    Parameters
+    ----------
+    design_plant : control.StateSpace
+        The plant the controller was designed on (for N4S4 the filtered plant).
+    evaluation_plant : control.StateSpace
+        The plant the thesis evaluates the loop on (for N4S4 the unfiltered
+        model; otherwise the design plant itself).
+    controller : control.StateSpace
+        The controller ``DEFLECTION -> FORCE`` (``u = K y``).
+    """
 
     design_plant: ct.StateSpace
     evaluation_plant: ct.StateSpace
@@ -144,7 +156,36 @@ def _ss(m: dict[str, np.ndarray], pre: str, **kw) -> ct.StateSpace:
 
 
 def members(key: str, m: dict[str, np.ndarray]) -> Members:
-    """The plants and controller of a member ``m`` of :func:`rounding_set` (labels as :mod:`qcar.science.models`)."""
+    """The plants and controller of a member ``m`` of :func:`rounding_set` (labels as :mod:`qcar.science.models`).
+
+    For N4S4 the identified model's copy inside the filtered plant is replaced
+    by the member's model, so the two stay one set of values.
+
+    Parameters
+    ----------
+    key : str
+        The design: ``"mathematical"``, ``"tuned"`` or ``"n4s4"``.
+    m : dict of str to numpy.ndarray
+        A member, as :meth:`qcar.science.precision.RoundingSet.at` returns it
+        (every block of the design, by transcription key path).
+
+    Returns
+    -------
+    Members
+        The design plant, evaluation plant and controller, continuous, with
+        the signal names of :mod:`qcar.science.models`.
+
+    Raises
+    ------
+    KeyError
+        For an unknown design, or a member without one of its blocks.
+
+    Examples
+    --------
+    >>> rs = rounding_set("mathematical", ("controller",))
+    >>> members("mathematical", rs.at(np.zeros(rs.dim))).design_plant.input_labels
+    ['road_displacement_m', 'actuator_force_N']
+    """
     io = {"inputs": [models.ROAD, models.FORCE], "outputs": [models.ACCELERATION, models.DEFLECTION]}
     kio = {"inputs": [models.DEFLECTION], "outputs": [models.FORCE]}
     if key == "mathematical":
@@ -167,13 +208,48 @@ def members(key: str, m: dict[str, np.ndarray]) -> Members:
 
 
 def closed_loop(plant_model: ct.StateSpace, K: ct.StateSpace, *, both_outputs: bool = False) -> ct.StateSpace:
-    """Road → performance output (``both_outputs``: → [z; y]) with ``u = K y`` (:func:`qcar.science.plant.close_loop`)."""
+    """Road → performance output (``both_outputs``: → [z; y]) with ``u = K y`` (:func:`qcar.science.plant.close_loop`).
+
+    Parameters
+    ----------
+    plant_model : control.StateSpace
+        A design or evaluation plant of :class:`Members` (inputs ``[ROAD,
+        FORCE]``, performance output first, deflection second).
+    both_outputs : bool
+        Keep both outputs ``[z; y]`` instead of the performance output only.
+    K : control.StateSpace
+        The controller.
+
+    Returns
+    -------
+    control.StateSpace
+        The closed loop, input ``ROAD``.
+
+    Raises
+    ------
+    IllPosedLoopError
+        If the loop is ill-posed.
+    """
     perf = list(plant_model.output_labels) if both_outputs else [plant_model.output_labels[0]]
     return plant.close_loop(plant.generalized_plant(plant_model, performance=perf), K)
 
 
 def open_loop(plant_model: ct.StateSpace, *, both_outputs: bool = False) -> ct.StateSpace:
-    """Road → performance output (``both_outputs``: → [z; y]) with ``u = 0``."""
+    """Road → performance output (``both_outputs``: → [z; y]) with ``u = 0``.
+
+    Parameters
+    ----------
+    plant_model : control.StateSpace
+        A design or evaluation plant of :class:`Members` (inputs ``[ROAD,
+        FORCE]``, performance output first, deflection second).
+    both_outputs : bool
+        Keep both outputs ``[z; y]`` instead of the performance output only.
+
+    Returns
+    -------
+    control.StateSpace
+        The plant's road channel(s).
+    """
     perf = list(plant_model.output_labels) if both_outputs else [plant_model.output_labels[0]]
     return plant.open_loop(plant.generalized_plant(plant_model, performance=perf))
 
@@ -186,6 +262,21 @@ def fast_peak(sys: ct.StateSpace, *, n_grid: int = 300) -> float:
     trades the certified accuracy of :func:`qcar.science.norms.hinf_norm` for speed
     (about 100 times faster); stages re-evaluate the members it picks as
     extremes with the two checked methods of :mod:`qcar.science.verify`.
+    No stability check: for an unstable system it is the L∞ peak.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A continuous-time system.
+    n_grid : int
+        Number of logarithmic grid frequencies, from 1e-3 rad/s to ten times
+        the largest pole magnitude.
+
+    Returns
+    -------
+    float
+        The largest σ_max found (at least σ_max(D)), a lower estimate of the
+        peak.
 
     Examples
     --------
@@ -220,12 +311,34 @@ def fast_peak(sys: ct.StateSpace, *, n_grid: int = 300) -> float:
 
 
 def spectral_abscissa(sys: ct.StateSpace) -> float:
-    """Largest real part of the poles (< 0 iff a continuous system is stable)."""
+    """Largest real part of the poles (< 0 iff a continuous system is stable).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A continuous-time system.
+
+    Returns
+    -------
+    float
+        max Re λ(A) [rad/s].
+    """
     return float(np.max(np.linalg.eigvals(np.asarray(sys.A, dtype=float)).real))
 
 
 def hinf_or_inf(sys: ct.StateSpace) -> float:
-    """:func:`fast_peak` for a stable system, ``math.inf`` otherwise (the H∞ norm)."""
+    """:func:`fast_peak` for a stable system, ``math.inf`` otherwise (the H∞ norm).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A continuous-time system.
+
+    Returns
+    -------
+    float
+        The estimated H∞ norm, or ``math.inf`` when a pole has Re λ ≥ 0.
+    """
     return fast_peak(sys) if spectral_abscissa(sys) < 0 else math.inf
 
 
@@ -257,7 +370,17 @@ def design_range(key: str, parts: Sequence[str], fn, *, verify=None, seed: int =
     Returns
     -------
     dict
-        :meth:`qcar.science.precision.Range.as_result` plus ``parts`` and ``dim``.
+        :meth:`qcar.science.precision.Range.as_result` plus ``parts`` and ``dim``;
+        with ``verify``, ``value`` and ``range`` are the checked values and
+        ``search_range`` the search's own ends.
+
+    Raises
+    ------
+    KeyError
+        For an unknown design or part.
+    PrecisionError
+        From :func:`qcar.science.precision.value_range` (``fn`` returned NaN,
+        or no member gave a finite value with ``finite_only``).
     """
     rs = rounding_set(key, parts, tied=tied)
     r = precision.value_range(lambda m: fn(members(key, m)), rs, seed=seed, **search)
