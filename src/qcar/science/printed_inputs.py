@@ -61,6 +61,26 @@ def blocks(paths: Iterable[str]) -> dict[str, tuple[Any, str, list]]:
 
     A scalar entry (``"20"``) becomes a one-element block (``["20"]``), so its
     member value is ``m[path][0]``.
+
+    Parameters
+    ----------
+    paths : iterable of str
+        Transcription key paths of numbers or arrays of numbers (e.g.
+        ``"appendix_b.plant.A"``, ``"tuned_parameters.m_s_kg"``).
+
+    Returns
+    -------
+    dict of str to (list, str, list)
+        Per path: the printed texts, the printed format
+        (:func:`qcar.science.thesis.printed_format`) and the exact entries
+        (:func:`qcar.science.thesis.exact_entries`).
+
+    Raises
+    ------
+    PrecisionError
+        If a path holds a block of entries rather than a number or an array.
+    ThesisKeyError
+        If a path does not exist in the transcription.
     """
     out: dict[str, tuple[Any, str, list]] = {}
     for p in paths:
@@ -74,12 +94,49 @@ def blocks(paths: Iterable[str]) -> dict[str, tuple[Any, str, list]]:
 
 
 def rounding_set(paths: Iterable[str]) -> precision.RoundingSet:
-    """The rounding set of the printed numbers at some transcription paths."""
+    """The rounding set of the printed numbers at some transcription paths.
+
+    Parameters
+    ----------
+    paths : iterable of str
+        Transcription key paths of numbers or arrays of numbers (e.g.
+        ``"appendix_b.plant.A"``, ``"tuned_parameters.m_s_kg"``).
+
+    Returns
+    -------
+    qcar.science.precision.RoundingSet
+        One block per path, no ties.
+
+    Examples
+    --------
+    >>> rs = rounding_set(TUNED_PARAMETERS.values())
+    >>> tuned_params(rs.at(np.zeros(rs.dim)))
+    QuarterCarParams(m_s=20.0, m_u=10.0, k_s=100.0, k_t=100.0, c=20.0)
+    """
     return precision.RoundingSet(blocks(paths))
 
 
 def tuned_params(member: Mapping[str, np.ndarray]) -> models.QuarterCarParams:
-    """The :class:`~qcar.science.models.QuarterCarParams` of a member holding the §4.3.2 entries."""
+    """The :class:`~qcar.science.models.QuarterCarParams` of a member holding the §4.3.2 entries.
+
+    Parameters
+    ----------
+    member : mapping of str to numpy.ndarray
+        A member of a rounding set built from (at least) the paths of
+        :data:`TUNED_PARAMETERS`.
+
+    Returns
+    -------
+    QuarterCarParams
+        Masses [kg], stiffnesses [N/m] and damping [N s/m] of the member.
+
+    Raises
+    ------
+    KeyError
+        If the member lacks one of the §4.3.2 entries.
+    ValueError
+        If a value is not a valid parameter (see :class:`~qcar.science.models.QuarterCarParams`).
+    """
     missing = [p for p in TUNED_PARAMETERS.values() if p not in member]
     if missing:
         raise KeyError(f"member has no §4.3.2 parameter(s) {missing}; build the set from TUNED_PARAMETERS")
@@ -221,11 +278,51 @@ def paired_range(thesis_fn: Callable[[dict[str, np.ndarray]], float],
 
 
 def dominant_text(node: Mapping[str, Any], n: int = 2) -> str:
-    """The ``n`` entries with the largest share of a range node's spread, as ``"entry (share %)"``."""
+    """The ``n`` entries with the largest share of a range node's spread, as ``"entry (share %)"``.
+
+    Parameters
+    ----------
+    node : mapping
+        A result node with ``dominant_entries`` (``{"entry", "share"}`` each,
+        largest first), as :meth:`qcar.science.precision.Range.as_result`
+        writes it.
+    n : int
+        How many entries to name.
+
+    Returns
+    -------
+    str
+        Comma-separated ``"entry (share %)"``, or ``"none"`` when no entry
+        moves the value.
+
+    Examples
+    --------
+    >>> dominant_text({"dominant_entries": [{"entry": "a[0,0]", "share": 0.75}, {"entry": "b[1]", "share": 0.25}]})
+    'a[0,0] (75%), b[1] (25%)'
+    """
     return ", ".join(f"{d['entry']} ({d['share']:.0%})" for d in node["dominant_entries"][:n]) or "none"
 
 
 def spread_text(node: Mapping[str, Any] | precision.Range, fmt: str = ".6g") -> str:
-    """``"lo to hi"`` of a scalar range (a result node or a :class:`~qcar.science.precision.Range`)."""
+    """``"lo to hi"`` of a scalar range (a result node or a :class:`~qcar.science.precision.Range`).
+
+    Parameters
+    ----------
+    node : mapping or Range
+        A result node with a two-element ``range``, or a ``Range``.
+    fmt : str
+        Format specification of the two ends when both are finite.
+
+    Returns
+    -------
+    str
+        ``"<lo> to <hi>"``; infinite ends are written as Python prints them
+        (``inf``), with the other end unformatted.
+
+    Examples
+    --------
+    >>> spread_text({"range": [1.2345678, 2.0]}), spread_text({"range": [1.0, float("inf")]})
+    ('1.23457 to 2', '1.0 to inf')
+    """
     lo, hi = (node.lo, node.hi) if isinstance(node, precision.Range) else node["range"]
     return f"{lo:{fmt}} to {hi:{fmt}}" if math.isfinite(lo) and math.isfinite(hi) else f"{lo} to {hi}"
