@@ -1020,8 +1020,9 @@ def hinf_riccati(P: ct.StateSpace, nmeas: int, ncon: int, *, rtol: float = 1e-4,
     or discrete plants (a discrete plant is solved on its bilinear image,
     which has the same γ, and the controller is mapped back and verified on
     the discrete loop itself).  Checks the assumptions first (raises
-    :class:`AssumptionError` naming the violated one).  The search is bounded
-    (``gamma_max``, ``max_iter``), so it cannot loop for ever.
+    :class:`AssumptionError` naming the violated one).  The doubling and the
+    bisection are bounded (``gamma_max``, ``max_iter``); the verification
+    phase takes at most 40 steps up, each to the next admissible level.
 
     Parameters
     ----------
