@@ -1022,7 +1022,9 @@ def hinf_riccati(P: ct.StateSpace, nmeas: int, ncon: int, *, rtol: float = 1e-4,
     the discrete loop itself).  Checks the assumptions first (raises
     :class:`AssumptionError` naming the violated one).  The doubling and the
     bisection are bounded (``gamma_max``, ``max_iter``); the verification
-    phase takes at most 40 steps up, each to the next admissible level.
+    phase takes at most 40 steps up, each to the next admissible level
+    (itself searched for at most ``max_iter`` steps and up to ``gamma_max``),
+    so the search cannot loop for ever.
 
     Parameters
     ----------
@@ -1155,7 +1157,13 @@ def hinf_riccati(P: ct.StateSpace, nmeas: int, ncon: int, *, rtol: float = 1e-4,
                                          "iterations": len(history), "discrete_via_bilinear": bool(dt)})
         hi *= 1.0 + 10 * rtol
         r_hi = attempt(hi)
+        steps = 0
         while not r_hi.feasible:
+            # γ above a feasible one is feasible in exact arithmetic; bounded, as numerics may disagree
+            steps += 1
+            if hi > gamma_max or steps > max_iter:
+                raise SynthesisError(f"no admissible γ above the verified-candidate bound up to {gamma_max:g} "
+                                     f"within {max_iter} steps: last reason: {r_hi.reason}")
             hi *= 1.0 + 10 * rtol
             r_hi = attempt(hi)
     raise SynthesisError(f"no γ could be verified; last: {history[-1]}")
