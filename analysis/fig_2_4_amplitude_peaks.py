@@ -73,4 +73,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
+    plotting.use_pipeline_backend()
     main()

@@ -55,4 +55,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
+    plotting.use_pipeline_backend()
     main()

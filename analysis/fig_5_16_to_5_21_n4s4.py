@@ -4,13 +4,16 @@ The published controller and the one re-synthesised by the tab_5_synthesis
 stage, on both road profiles of §5.2, on the linear model (the published one
 also without saturation, to show the force it demands) and, for designs with
 physical states, on the MuJoCo rig with force limit and stroke stops on;
-actuator figures against the XTB38 data of §4.1.1 (qcar.sim.roadtest.stage).
+actuator figures against the XTB38 data of §4.1.1 (qcar.repro.roadtests.stage).
 
-Writes figures/fig_5_16_to_5_21_n4s4.png and results/fig_5_16_to_5_21_n4s4.json.
+Writes the overview grid figures/fig_5_16_to_5_21_n4s4.png, results/fig_5_16_to_5_21_n4s4.json, and
+each thesis figure's data (results/fig_5_<n>_n4s4_input<road>_<signal>.json
+and .csv), from which the fig_5_4_to_5_27 stage draws one file per figure.
 """
 
-from qcar.sim import roadtest
+from qcar.repro import plotting, roadtests
 
 if __name__ == "__main__":
-    v = roadtest.stage("fig_5_16_to_5_21_n4s4", "n4s4", "5.16-5.21")
+    plotting.use_pipeline_backend()
+    v = roadtests.stage("fig_5_16_to_5_21_n4s4", "n4s4", "5.16-5.21")
     print(v["published_peak_force"])

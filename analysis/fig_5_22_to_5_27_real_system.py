@@ -17,16 +17,18 @@ road -> body acceleration (qcar.sim.sweep), open and closed loop, next to the
 model's exact norm.  Road-test recordings a lab made on its own rig with
 the hardware backend (data/recordings/road_test, qcar.repro.datasource) are scored
 with the same metrics and drawn in figures/fig_5_22_to_5_27_rig_recordings.png
-(which says so when there are none).  Writes
-figures/fig_5_22_to_5_27_real_system.png and
-results/fig_5_22_to_5_27_real_system.json.
+(which says so when there are none).  Writes the overview grid
+figures/fig_5_22_to_5_27_real_system.png,
+results/fig_5_22_to_5_27_real_system.json, and each thesis figure's data
+(results/fig_5_<n>_real_system_input<road>_<signal>.json and .csv), from
+which the fig_5_4_to_5_27 stage draws one file per figure.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from qcar.repro import datasource, plotting, paths, results, standin
+from qcar.repro import datasource, plotting, paths, results, roadtests, standin
 
 from qcar.sim import experiment, roadtest, sweep
 
@@ -92,8 +94,9 @@ def main() -> None:
             ("closed loop, K designed for the fitted rig", "tab:green", "-", runs["designed_here"])]})
     values["roads"] = road_metrics
     t = np.arange(profiles[0][0].size) / fs
-    roadtest.plot_group(paths.figure(NAME), "Figs. 5.22-5.27 re-run: the MuJoCo rig (fitted to Table 4.1) as the real system",
-                        t, panels)
+    roadtests.plot_group(paths.figure(NAME), "Figs. 5.22-5.27 re-run: the MuJoCo rig (fitted to Table 4.1) as the real system",
+                         t, panels)
+    roadtests.write_thesis_figures(NAME, "the MuJoCo rig fitted to Table 4.1 as the real system", t, panels)
     recorded = datasource.hardware_recordings(
         "road_test", signals=(models.FORCE, models.DEFLECTION, models.ACCELERATION))
     values["rig_recordings"] = [{"folder": str(folder.relative_to(paths.ROOT)) if folder.is_relative_to(paths.ROOT)
@@ -131,9 +134,10 @@ def plot_recordings(recorded: list) -> None:
                                       f"{_controller(rec)}", "black", "-", {k: v[:n] for k, v in rec.signals.items()})]}
               for i, (folder, rec) in enumerate(recorded)]
     t = recorded[0][1].time_s[:n]
-    roadtest.plot_group(paths.figure(RECORDINGS_FIGURE), "Road tests recorded on the lab's rig "
-                        "(data/recordings/road_test)", t, panels)
+    roadtests.plot_group(paths.figure(RECORDINGS_FIGURE), "Road tests recorded on the lab's rig "
+                         "(data/recordings/road_test)", t, panels)
 
 
 if __name__ == "__main__":
+    plotting.use_pipeline_backend()
     main()

@@ -41,7 +41,7 @@ from qcar.sim import experiment, roadtest
 
 from qcar.science import iso2631, loworder, models, norms, plant, synthesis
 
-from qcar.repro import paths, results, standin
+from qcar.repro import paths, results, roadtests, standin
 
 NAME = "tab_6_2_controller_comparison"
 RS_STAGE = "fig_5_22_to_5_27_real_system"
@@ -122,7 +122,7 @@ def main() -> None:
     static = loworder.static_gain(Pe)
     first = loworder.first_order(Pe)
     # the comfort-only design of the real-system stage, as that stage verified and saved it
-    comfort_only = roadtest.saved_controller(RS_STAGE, "designed_controller", "K_comfort_only")
+    comfort_only = roadtests.saved_controller(RS_STAGE, "designed_controller", "K_comfort_only")
     ctrls = {"open_loop": None, "multi_objective_full_order": full.K, "static": static.K, "first_order": first.K,
              "comfort_only_full_order": comfort_only}
     rows, values = [], {"weights": {"a_ref_m_s2": p["a_ref_m_s2"], "stroke_m": cfg.stroke_m,

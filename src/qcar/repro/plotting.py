@@ -1,13 +1,17 @@
-"""Figure conventions: the non-interactive ``agg`` backend and byte-stable PNGs."""
+"""Figure conventions: the project style and byte-stable PNGs.
+
+Importing this module leaves matplotlib's backend alone (a notebook keeps its
+own); the pipeline's stage scripts call :func:`use_pipeline_backend` first.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import matplotlib
+import matplotlib.pyplot as plt
 
-matplotlib.use("agg")
-import matplotlib.pyplot as plt  # noqa: E402
+__all__ = ["STYLE", "COLORS", "use_pipeline_backend", "figure", "save"]
 
 STYLE = {
     "figure.figsize": (7.0, 4.2),
@@ -26,14 +30,49 @@ COLORS = {"mathematical": "tab:blue", "tuned": "tab:red", "n4s4": "tab:green",
           "measured": "black", "variant": "tab:orange", "variant2": "tab:purple"}
 
 
+def use_pipeline_backend() -> None:
+    """Switch matplotlib to the non-interactive ``agg`` backend, for the pipeline's stage scripts.
+
+    A stage draws to files only, and no display (or its absence) should
+    change what it draws.
+    """
+    matplotlib.use("agg")
+
+
 def figure(**kwargs):
-    """A new figure and axes with the project style."""
+    """A new figure and axes with the project style.
+
+    Parameters
+    ----------
+    **kwargs
+        Passed to :func:`matplotlib.pyplot.subplots`.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        The figure.
+    axes : matplotlib.axes.Axes or numpy.ndarray of them
+        Its axes.
+    """
     with plt.rc_context(STYLE):
         return plt.subplots(**kwargs)
 
 
 def save(fig, path: Path) -> Path:
-    """Save without the metadata that would change the bytes between runs."""
+    """Save without the metadata that would change the bytes between runs, and close the figure.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : pathlib.Path
+        The file to write (its folder is created).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     with plt.rc_context(STYLE):
         fig.savefig(path, metadata={"Software": None}, bbox_inches="tight")

@@ -1,4 +1,4 @@
-"""The closed-loop road tests of §5.2-5.3 (Figs. 5.3-5.27): runs, actuator figures, the figure grid.
+"""The closed-loop road tests of §5.2-5.3 (Figs. 5.3-5.27): runs and actuator figures.
 
 A road test applies one of the two §5.2 road profiles to a plant, open loop
 and with a controller u = K y running at the sample rate, on the linear model
@@ -25,13 +25,21 @@ from qcar.sim import catalog, experiment, rig
 
 from qcar.science import models, printed, thesis
 
-from qcar.repro import plotting
+__all__ = ["SEED", "xtb38_limits", "roads", "run", "metrics", "rig_params_of", "mujoco_backend",
+           "linear_backend", "design_runs", "linear_peak_force", "stable_members", "rounding_set_forces",
+           "rounding_note"]
 
 SEED = 20150429          # the thesis's approval date; any fixed seed would do
 
 
 def xtb38_limits() -> dict[str, float]:
-    """The lower ends of the XTB38 ranges of §4.1.1 (the thesis does not name the variant)."""
+    """The lower ends of the XTB38 ranges of §4.1.1 (the thesis does not name the variant).
+
+    Returns
+    -------
+    dict
+        Continuous and peak force [N], peak acceleration [m/s²], maximum velocity [m/s].
+    """
     return {
         "continuous_force_N": float(min(thesis.value("actuator_xtb38.continuous_force_N"))),
         "peak_force_N": float(min(thesis.value("actuator_xtb38.peak_force_N"))),
@@ -41,7 +49,18 @@ def xtb38_limits() -> dict[str, float]:
 
 
 def roads(section: dict[str, Any]) -> list[tuple[np.ndarray, dict[str, Any]]]:
-    """The two §5.2 road profiles from the ``fig_5_3_road_profiles`` settings."""
+    """The two §5.2 road profiles from the ``fig_5_3_road_profiles`` settings.
+
+    Parameters
+    ----------
+    section : dict
+        The ``fig_5_3_road_profiles`` section of params.yaml.
+
+    Returns
+    -------
+    list of (numpy.ndarray, dict)
+        Each profile's road displacement [m] and its description.
+    """
     return catalog.road_profiles(duration_s=section["duration_s"], sample_rate_Hz=section["sample_rate_Hz"],
                                  seeds=tuple(section["seeds"]), band_rad_s=tuple(section["band_rad_s"]),
                                  peak_m=section["peak_m"])
@@ -49,6 +68,27 @@ def roads(section: dict[str, Any]) -> list[tuple[np.ndarray, dict[str, Any]]]:
 
 def run(backend: experiment.LinearBackend | experiment.MujocoBackend, road: np.ndarray, fs: float,
         K: ct.StateSpace | None, name: str) -> dict[str, np.ndarray]:
+    """One road test: ``road`` into ``backend``, open loop or with ``K`` discretised at ``fs``.
+
+    Parameters
+    ----------
+    backend : LinearBackend or MujocoBackend
+        The plant to run.
+    road : numpy.ndarray
+        Road displacement [m] per sample.
+    fs : float
+        Sample rate [Hz].
+    K : control.StateSpace or None
+        Continuous controller (deflection in, force out); None for open loop.
+    name : str
+        Name of the experiment.
+
+    Returns
+    -------
+    dict
+        The recorded signals; a diverged run's keep their samples up to the
+        stop and add ``aborted`` (why) and ``aborted_at_s``.
+    """
     ctrl = None if K is None else experiment.DiscreteController.from_continuous(K, 1.0 / fs)
     exp = catalog.road_test(road, sample_rate_Hz=fs, controller=ctrl, name=name)
     # A published loop can diverge; the runner stops it at the first non-finite command, so
@@ -68,6 +108,20 @@ def metrics(sig: dict[str, np.ndarray], fs: float) -> dict[str, Any]:
     The motor's velocity and acceleration are those of its rod in the stator:
     the first and second differences of the deflection (noise in the
     deflection is amplified by them; the figures are upper estimates).
+
+    Parameters
+    ----------
+    sig : dict
+        Signals of a run (:func:`run`).
+    fs : float
+        Sample rate [Hz].
+
+    Returns
+    -------
+    dict
+        Peaks and RMS values in SI units and ``within_*`` flags against
+        :func:`xtb38_limits`; only ``finite: False`` and the flags for a
+        stopped run.
     """
     lim = xtb38_limits()
     if "aborted" in sig:
@@ -96,47 +150,21 @@ def metrics(sig: dict[str, np.ndarray], fs: float) -> dict[str, Any]:
     return out
 
 
-def plot_group(path, title: str, t: np.ndarray, panels: list[dict[str, Any]]) -> None:
-    """Rows: deflection, performance output, control signal; columns: the two roads.
-
-    Each panel dict has ``road`` (index), ``curves``: list of (label, color, style, signals).
-    Curves that leave the open loop's range (an unstable loop) are clipped and said so.
-    """
-    rows = [(models.DEFLECTION, "suspension deflection [m]"), (models.ACCELERATION, "performance output"),
-            (models.FORCE, "control signal u")]
-    fig, axes = plotting.figure(nrows=3, ncols=len(panels), figsize=(5.2 * len(panels), 8.0), sharex=True)
-    axes = np.atleast_2d(axes).reshape(3, len(panels))
-    for j, panel in enumerate(panels):
-        ref = {key: np.max(np.abs(panel["curves"][0][3][key])) for key, _ in rows if key in panel["curves"][0][3]}
-        for i, (key, ylabel) in enumerate(rows):
-            ax = axes[i, j]
-            span = 0.0
-            for label, color, style, sig in panel["curves"]:
-                if key not in sig or "aborted" in sig and np.size(sig[key]) < 2:
-                    continue
-                y = np.asarray(sig[key], dtype=float)
-                lim = 4.0 * max(ref.get(key, 0.0), 1e-12) if key != models.FORCE else None
-                shown = y if lim is None else np.clip(y, -lim, lim)
-                clipped = lim is not None and np.any(np.abs(y) > lim)
-                note = f" (diverged, stopped at {sig['aborted_at_s']:.2f} s)" if "aborted" in sig else ""
-                ax.plot(t[: y.size], shown, style, color=color, lw=0.9,
-                        label=label + (" (leaves the range: clipped)" if clipped else "") + note)
-                span = max(span, float(np.max(np.abs(shown))))
-            ax.set_ylabel(ylabel)
-            if i == 0:
-                ax.set_title(f"road {panel['road'] + 1}")
-            if i == 2:
-                ax.set_xlabel("time [s]")
-            ax.legend(loc="upper right", fontsize=6)
-    fig.suptitle(title)
-    plotting.save(fig, path)
-
-
 def rig_params_of(model: ct.StateSpace) -> models.QuarterCarParams:
     """Physical parameters a printed eq. 4.24-structured model implies.
 
     m_s from the force column (1/m_s), m_u from k_s/m_u, k_t from the road column;
     Appendix A prints its B_u(4) as "-0", so 1/m_u is not read from B.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        A plant with the eq. 4.24 structure (inputs road, force).
+
+    Returns
+    -------
+    QuarterCarParams
+        m_s, m_u, k_s, k_t, c.
     """
     A, B = np.asarray(model.A), np.asarray(model.B)
     m_s = 1.0 / B[2, 1]
@@ -146,10 +174,38 @@ def rig_params_of(model: ct.StateSpace) -> models.QuarterCarParams:
 
 
 def mujoco_backend(params: models.QuarterCarParams, rig_section: dict[str, Any]) -> experiment.MujocoBackend:
+    """The MuJoCo rig with physical parameters ``params``.
+
+    Parameters
+    ----------
+    params : QuarterCarParams
+        Masses, stiffnesses and damping.
+    rig_section : dict
+        The ``rig`` section of params.yaml (force limit, stroke, integrator).
+
+    Returns
+    -------
+    MujocoBackend
+        A fresh rig.
+    """
     return experiment.MujocoBackend(rig.RigConfig.from_params(rig_section, params=params))
 
 
 def linear_backend(model: ct.StateSpace, force_limit_N: float = math.inf) -> experiment.LinearBackend:
+    """The linear ``model`` as a backend, its force saturated at ``force_limit_N``.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The plant.
+    force_limit_N : float
+        Saturation of the force input (inf: none).
+
+    Returns
+    -------
+    LinearBackend
+        A fresh backend.
+    """
     return experiment.LinearBackend(model, force_limit_N=force_limit_N)
 
 
@@ -159,8 +215,29 @@ def design_runs(key: str, K_ours: ct.StateSpace | None, road_section: dict[str, 
 
     Linear model: open loop, published K without saturation (the force it demands),
     published K and ours with the force limit.  MuJoCo rig (for the designs with
-    physical states): the same with saturation and stroke stops.  Returns the
-    metrics, the figure panels and the time vector.
+    physical states): the same with saturation and stroke stops.
+
+    Parameters
+    ----------
+    key : str
+        Design key of :data:`qcar.science.models.DESIGNS`.
+    K_ours : control.StateSpace or None
+        The re-synthesised controller (None: published only).
+    road_section : dict
+        The ``fig_5_3_road_profiles`` section of params.yaml.
+    rig_section : dict
+        The ``rig`` section of params.yaml.
+    force_limit_N : float
+        Force limit of the saturated linear runs.
+
+    Returns
+    -------
+    values : dict
+        Design, source and per road the metrics of every run.
+    panels : list of dict
+        Per road its index and curves ``(label, color, style, signals)``.
+    t : numpy.ndarray
+        Sample times [s].
     """
     d = models.DESIGNS[key]
     model = d.evaluation_plant()
@@ -205,6 +282,22 @@ def linear_peak_force(model: ct.StateSpace, K: ct.StateSpace, profiles: list[tup
     The run is :func:`run` on a :func:`linear_backend` (the path of the
     published controllers' ``published_unsaturated`` runs); a run that
     diverges to a non-finite command gives ``math.inf``.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The plant.
+    K : control.StateSpace
+        The controller.
+    profiles : list of (numpy.ndarray, dict)
+        Road profiles (:func:`roads`).
+    fs : float
+        Sample rate [Hz].
+
+    Returns
+    -------
+    float
+        Peak |u| over the profiles, or inf.
     """
     peak = 0.0
     for road, _ in profiles:
@@ -221,6 +314,17 @@ def stable_members(key: str, n: int, *, seed: int = SEED,
 
     Uniform draws (seeded) are kept when every pole of the road → acceleration
     loop on the evaluation plant has a negative real part (rejection sampling).
+
+    Parameters
+    ----------
+    key : str
+        Design key of :data:`qcar.science.models.DESIGNS`.
+    n : int
+        Stable members wanted.
+    seed : int
+        Seed of the uniform draws.
+    max_draws : int
+        Draws after which to give up.
 
     Returns
     -------
@@ -257,6 +361,19 @@ def rounding_set_forces(key: str, road_section: dict[str, Any], limit_N: float, 
     saturation); an unstable member's force grows without bound in time, so
     it exceeds any limit, whatever a finite record of it shows.
 
+    Parameters
+    ----------
+    key : str
+        Design key of :data:`qcar.science.models.DESIGNS`.
+    road_section : dict
+        The ``fig_5_3_road_profiles`` section of params.yaml.
+    limit_N : float
+        The force limit to compare with.
+    n_stable : int
+        Stable members to run.
+    seed : int
+        Seed of the uniform draws.
+
     Returns
     -------
     dict
@@ -287,7 +404,23 @@ def rounding_set_forces(key: str, road_section: dict[str, Any], limit_N: float, 
     }
 
 
-def _rounding_note(rr: dict[str, Any], label: str, unit: str) -> str:
+def rounding_note(rr: dict[str, Any], label: str, unit: str) -> str:
+    """A sentence on :func:`rounding_set_forces`'s result, for a results note.
+
+    Parameters
+    ----------
+    rr : dict
+        The result of :func:`rounding_set_forces`.
+    label : str
+        The design's label.
+    unit : str
+        Unit of the force.
+
+    Returns
+    -------
+    str
+        The note.
+    """
     p = rr["stable_peak_force_N"]
     unstable = rr["n_draws"] - rr["n_stable"]
     parts = [f"over the printed digits of the {label} plant and controller: {rr['n_stable']} stable members "
@@ -299,54 +432,3 @@ def _rounding_note(rr: dict[str, Any], label: str, unit: str) -> str:
     if unstable:
         parts.append(f"the {unstable} unstable draws count as exceeding any limit (their force grows without bound)")
     return "; ".join(parts)
-
-
-SYNTHESIS_STAGE = "tab_5_synthesis"
-
-
-def saved_controller(stage_name: str, path: str, name: str) -> ct.StateSpace:
-    """A verified controller {A, B, C, D} that a stage saved at ``path`` (dotted) in its results."""
-    from qcar.repro import paths, results
-
-    m: Any = results.read_json(paths.result(stage_name))["values"]
-    for part in path.split("."):
-        m = m[part]
-    return ct.ss(np.array(m["A"]), np.array(m["B"]), np.array(m["C"]), np.array(m["D"]),
-                 inputs=[models.DEFLECTION], outputs=[models.FORCE], name=name)
-
-
-def synthesised_controller(key: str) -> ct.StateSpace:
-    """The verified controller the tab_5_synthesis stage saved for a design (N4S4: the pole-region one)."""
-    path = f"{key}.region_design.controller" if key == "n4s4" else f"{key}.controller"
-    return saved_controller(SYNTHESIS_STAGE, path, f"K_{key}_resynthesised")
-
-
-def stage(name: str, key: str, figures: str) -> dict[str, Any]:
-    """The body of each Figs. 5.x figure-group stage: runs, figure, results file."""
-    from qcar.repro import paths, results
-
-    road_section = results.params("fig_5_3_road_profiles")
-    limit = xtb38_limits()["continuous_force_N"]
-    values, panels, t = design_runs(key, synthesised_controller(key), road_section, results.params("rig"), limit)
-    pub = [r["published_unsaturated"] for r in values["roads"]]
-    values["published_peak_force"] = {"value": max(r["force_peak_N"] for r in pub),
-                                      "note": "largest |u| the published controller demands on the linear model over both "
-                                              f"roads (no saturation); XTB38 continuous {limit:g} N"}
-    rr = rounding_set_forces(key, road_section, limit)
-    values["rounding_set_force"] = rr
-    stable = bool(printed.spectral_abscissa(printed.closed_loop(models.DESIGNS[key].evaluation_plant(),
-                                                                 models.DESIGNS[key].controller())) < 0)
-    record = (f"the printed loop is {'stable' if stable else 'unstable'}; its {road_section['duration_s']:g} s records "
-              f"peak at {values['published_peak_force']['value']:.4g}")
-    unit = "N" if key in ("mathematical", "tuned") else "(the model's input units)"
-    note = f"{record} {unit}; {_rounding_note(rr, values['design'], unit)}"
-    lo, hi = rr["exceeds_range"]
-    values["published_exceeds_continuous_force"] = {
-        "value": bool(not all(r["within_continuous_force"] for r in pub)), "range": [lo, hi],
-        "fraction": rr["exceeds_fraction"], "printed_loop_stable": stable, "note": note}
-    values["published_within_continuous_force"] = {
-        "value": bool(all(r["within_continuous_force"] for r in pub)), "range": [not hi, not lo],
-        "fraction": 1.0 - rr["exceeds_fraction"], "printed_loop_stable": stable, "note": note}
-    plot_group(paths.figure(name), f"Figs. {figures}, {values['design']}", t, panels)
-    results.write_json(paths.result(name), {"stage": name, "values": values})
-    return values

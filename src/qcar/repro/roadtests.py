@@ -1,0 +1,421 @@
+"""The Figs. 5.4-5.27 stages: road-test runs to results, the overview grids, one file per thesis figure.
+
+The simulation (runs, metrics, rounding sets) is :mod:`qcar.sim.roadtest`;
+this module reads the pipeline's parameters and saved controllers, writes the
+results and draws the figures.
+
+Each road-test stage draws an overview grid (rows: deflection, performance
+output, control signal; columns: the two roads) from the full records, and
+writes what each thesis figure of the grid shows to
+``results/fig_5_<n>_<what>.json`` (the thesis caption, the curves' labels and
+styles) and ``results/fig_5_<n>_<what>.csv`` (the curves).  A 20 s record at
+1 kHz is 20 000 samples a curve, more than a figure has pixels across, so the
+CSV keeps each curve's minimum and maximum over every :data:`BUCKET`
+samples: the envelope a line drawn at the figure's resolution covers, peaks
+included.  :func:`draw_thesis_figure` draws one figure from those two files,
+so a figure is rebuilt without re-running the road tests.
+
+Examples
+--------
+>>> thesis_figure_names("fig_5_4_to_5_9_mathematical")[:2]
+['fig_5_4_mathematical_input1_deflection', 'fig_5_5_mathematical_input1_performance']
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import re
+import textwrap
+from pathlib import Path
+from typing import Any
+
+import control as ct
+import numpy as np
+
+from qcar.repro import paths, plotting, results
+from qcar.science import models, printed, thesis
+from qcar.sim import roadtest
+
+__all__ = ["SYNTHESIS_STAGE", "BUCKET", "ROWS", "GROUPS", "saved_controller", "synthesised_controller", "stage",
+           "plot_group", "thesis_figure_names", "figure_curves", "envelope", "write_thesis_figures",
+           "draw_thesis_figure"]
+
+SYNTHESIS_STAGE = "tab_5_synthesis"
+
+# Samples per envelope bucket: 25 ms at 1 kHz, about one pixel column of a
+# 20 s record drawn by draw_thesis_figure.
+BUCKET = 25
+
+# The grid's rows, each a thesis figure: signal, axis label, the figure name's suffix.
+ROWS = ((models.DEFLECTION, "suspension deflection [m]", "deflection"),
+        (models.ACCELERATION, "performance output", "performance"),
+        (models.FORCE, "control signal u", "control"))
+
+# Each road-test stage: its first thesis figure and the word its figure names carry.
+# The thesis numbers a stage's figures road by road, three a road (Figs. 5.4-5.6 road 1, 5.7-5.9 road 2).
+GROUPS = {"fig_5_4_to_5_9_mathematical": (4, "mathematical"), "fig_5_10_to_5_15_tuned": (10, "tuned"),
+          "fig_5_16_to_5_21_n4s4": (16, "n4s4"), "fig_5_22_to_5_27_real_system": (22, "real_system")}
+
+# Two captions of Figs. 5.22-5.27 name the other input than their place in
+# the sequence (5.23 "second input" among the first experiment's, 5.25 "first
+# input" among the second's); the figures follow the sequence.
+_CAPTION_NOTES = {
+    23: "the caption says 'second input'; the figure sits among the first experiment's (Figs. 5.22-5.24)",
+    25: "the caption says 'first input'; the figure sits among the second experiment's (Figs. 5.25-5.27)",
+}
+
+
+def saved_controller(stage_name: str, path: str, name: str) -> ct.StateSpace:
+    """A verified controller {A, B, C, D} that a stage saved in its results.
+
+    Parameters
+    ----------
+    stage_name : str
+        The stage whose ``results/<stage_name>.json`` holds the controller.
+    path : str
+        Dotted path of the controller's ``{A, B, C, D}`` under ``values``.
+    name : str
+        Name of the returned system.
+
+    Returns
+    -------
+    control.StateSpace
+        The controller, deflection in, force out.
+    """
+    m: Any = results.read_json(paths.result(stage_name))["values"]
+    for part in path.split("."):
+        m = m[part]
+    return ct.ss(np.array(m["A"]), np.array(m["B"]), np.array(m["C"]), np.array(m["D"]),
+                 inputs=[models.DEFLECTION], outputs=[models.FORCE], name=name)
+
+
+def synthesised_controller(key: str) -> ct.StateSpace:
+    """The verified controller the tab_5_synthesis stage saved for a design (N4S4: the pole-region one).
+
+    Parameters
+    ----------
+    key : str
+        Design key of :data:`qcar.science.models.DESIGNS`.
+
+    Returns
+    -------
+    control.StateSpace
+        The re-synthesised controller.
+    """
+    path = f"{key}.region_design.controller" if key == "n4s4" else f"{key}.controller"
+    return saved_controller(SYNTHESIS_STAGE, path, f"K_{key}_resynthesised")
+
+
+def stage(name: str, key: str, figures: str) -> dict[str, Any]:
+    """The body of each Figs. 5.x figure-group stage: runs, overview grid, figure data, results file.
+
+    Parameters
+    ----------
+    name : str
+        Stage name (a key of :data:`GROUPS`); names the grid and the results file.
+    key : str
+        Design key of :data:`qcar.science.models.DESIGNS`.
+    figures : str
+        The thesis figures the grid covers, for its title (``"5.4-5.9"``).
+
+    Returns
+    -------
+    dict
+        The values written to ``results/<name>.json``.
+    """
+    road_section = results.params("fig_5_3_road_profiles")
+    limit = roadtest.xtb38_limits()["continuous_force_N"]
+    values, panels, t = roadtest.design_runs(key, synthesised_controller(key), road_section, results.params("rig"),
+                                             limit)
+    pub = [r["published_unsaturated"] for r in values["roads"]]
+    values["published_peak_force"] = {"value": max(r["force_peak_N"] for r in pub),
+                                      "note": "largest |u| the published controller demands on the linear model over both "
+                                              f"roads (no saturation); XTB38 continuous {limit:g} N"}
+    rr = roadtest.rounding_set_forces(key, road_section, limit)
+    values["rounding_set_force"] = rr
+    stable = bool(printed.spectral_abscissa(printed.closed_loop(models.DESIGNS[key].evaluation_plant(),
+                                                                 models.DESIGNS[key].controller())) < 0)
+    record = (f"the printed loop is {'stable' if stable else 'unstable'}; its {road_section['duration_s']:g} s records "
+              f"peak at {values['published_peak_force']['value']:.4g}")
+    unit = "N" if key in ("mathematical", "tuned") else "(the model's input units)"
+    note = f"{record} {unit}; {roadtest.rounding_note(rr, values['design'], unit)}"
+    lo, hi = rr["exceeds_range"]
+    values["published_exceeds_continuous_force"] = {
+        "value": bool(not all(r["within_continuous_force"] for r in pub)), "range": [lo, hi],
+        "fraction": rr["exceeds_fraction"], "printed_loop_stable": stable, "note": note}
+    values["published_within_continuous_force"] = {
+        "value": bool(all(r["within_continuous_force"] for r in pub)), "range": [not hi, not lo],
+        "fraction": 1.0 - rr["exceeds_fraction"], "printed_loop_stable": stable, "note": note}
+    plot_group(paths.figure(name), f"Figs. {figures}, {values['design']}", t, panels)
+    write_thesis_figures(name, values["design"], t, panels)
+    results.write_json(paths.result(name), {"stage": name, "values": values})
+    return values
+
+
+def plot_group(path: Path, title: str, t: np.ndarray, panels: list[dict[str, Any]]) -> None:
+    """The overview grid. Rows: deflection, performance output, control signal; columns: the two roads.
+
+    Curves that leave the open loop's range (an unstable loop) are clipped and
+    said so.  The one-file-per-figure versions are :func:`draw_thesis_figure`'s.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The PNG to write.
+    title : str
+        The figure's title.
+    t : numpy.ndarray
+        Sample times [s].
+    panels : list of dict
+        One per column: ``road`` (index) and ``curves``, a list of
+        ``(label, color, style, signals)``.
+    """
+    fig, axes = plotting.figure(nrows=3, ncols=len(panels), figsize=(5.2 * len(panels), 8.0), sharex=True)
+    axes = np.atleast_2d(axes).reshape(3, len(panels))
+    for j, panel in enumerate(panels):
+        ref = {key: np.max(np.abs(panel["curves"][0][3][key])) for key, _, _ in ROWS if key in panel["curves"][0][3]}
+        for i, (key, ylabel, _) in enumerate(ROWS):
+            ax = axes[i, j]
+            span = 0.0
+            for label, color, style, sig in panel["curves"]:
+                if key not in sig or "aborted" in sig and np.size(sig[key]) < 2:
+                    continue
+                y = np.asarray(sig[key], dtype=float)
+                lim = 4.0 * max(ref.get(key, 0.0), 1e-12) if key != models.FORCE else None
+                shown = y if lim is None else np.clip(y, -lim, lim)
+                clipped = lim is not None and np.any(np.abs(y) > lim)
+                note = f" (diverged, stopped at {sig['aborted_at_s']:.2f} s)" if "aborted" in sig else ""
+                ax.plot(t[: y.size], shown, style, color=color, lw=0.9,
+                        label=label + (" (leaves the range: clipped)" if clipped else "") + note)
+                span = max(span, float(np.max(np.abs(shown))))
+            ax.set_ylabel(ylabel)
+            if i == 0:
+                ax.set_title(f"road {panel['road'] + 1}")
+            if i == 2:
+                ax.set_xlabel("time [s]")
+            ax.legend(loc="upper right", fontsize=6)
+    fig.suptitle(title)
+    plotting.save(fig, path)
+
+
+def thesis_figure_names(group: str) -> list[str]:
+    """The names of the thesis figures a road-test stage covers, in the thesis's order.
+
+    Parameters
+    ----------
+    group : str
+        A key of :data:`GROUPS`.
+
+    Returns
+    -------
+    list of str
+        ``fig_5_<n>_<design>_input<road>_<signal>``, road by road.
+
+    Raises
+    ------
+    KeyError
+        If ``group`` is not a road-test stage.
+    """
+    if group not in GROUPS:
+        raise KeyError(f"{group!r} is not a road-test stage; known: {sorted(GROUPS)}")
+    first, word = GROUPS[group]
+    return [f"fig_5_{first + 3 * road + i}_{word}_input{road + 1}_{suffix}"
+            for road in range(2) for i, (_, _, suffix) in enumerate(ROWS)]
+
+
+def _slug(label: str) -> str:
+    return re.sub(r"[^a-z0-9]+", "_", label.lower()).strip("_")
+
+
+def figure_curves(panel: dict[str, Any], key: str) -> list[dict[str, Any]]:
+    """The curves one thesis figure shows: one signal of one road's runs, clipped to a readable range.
+
+    A curve that leaves four times the reference range is clipped there and
+    its label says so; the reference is the open loop's peak, or for the
+    control signal (zero open loop) the second-largest peak, so that one
+    diverging loop cannot flatten the others.
+
+    Parameters
+    ----------
+    panel : dict
+        One road's panel (see :func:`plot_group`).
+    key : str
+        The signal (a :data:`ROWS` entry).
+
+    Returns
+    -------
+    list of dict
+        ``column`` (CSV column stem), ``label``, ``color``, ``style``, ``y``
+        (the clipped samples; shorter than the record for a stopped run).
+    """
+    shown = [(label, color, style, sig) for label, color, style, sig in panel["curves"]
+             if key in sig and not ("aborted" in sig and np.size(sig[key]) < 2)]
+    peaks = sorted(float(np.max(np.abs(sig[key]))) for *_, sig in shown)
+    if key == models.FORCE:
+        ref = peaks[-2] if len(peaks) > 1 else None
+    else:
+        first = panel["curves"][0][3]
+        ref = float(np.max(np.abs(first[key]))) if key in first else None
+    out = []
+    for label, color, style, sig in shown:
+        y = np.asarray(sig[key], dtype=float)
+        lim = None if ref is None else 4.0 * max(ref, 1e-12)
+        clipped = lim is not None and bool(np.any(np.abs(y) > lim))
+        note = f" (diverged, stopped at {sig['aborted_at_s']:.2f} s)" if "aborted" in sig else ""
+        out.append({"column": _slug(label), "color": color, "style": style,
+                    "label": label + (f" (leaves ±{lim:.3g}: clipped)" if clipped else "") + note,
+                    "y": np.clip(y, -lim, lim) if clipped else y})
+    return out
+
+
+def envelope(y: np.ndarray, n: int, bucket: int = BUCKET) -> tuple[np.ndarray, np.ndarray]:
+    """Minimum and maximum of ``y`` over consecutive buckets of samples, NaN past its end.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Samples (a stopped run's are fewer than the record's ``n``).
+    n : int
+        Samples in the full record.
+    bucket : int
+        Samples a bucket.
+
+    Returns
+    -------
+    lo, hi : numpy.ndarray
+        Per bucket of the full record; NaN where ``y`` has no sample.
+
+    Raises
+    ------
+    ValueError
+        If ``y`` is longer than the record or ``bucket`` is not positive.
+    """
+    if bucket < 1:
+        raise ValueError(f"bucket must be a positive number of samples, got {bucket}")
+    if y.size > n:
+        raise ValueError(f"{y.size} samples for a record of {n}")
+    m = -(-n // bucket)
+    padded = np.full(m * bucket, np.nan)
+    padded[: y.size] = y
+    blocks = padded.reshape(m, bucket)
+    filled = ~np.all(np.isnan(blocks), axis=1)
+    lo, hi = np.full(m, np.nan), np.full(m, np.nan)
+    lo[filled] = np.nanmin(blocks[filled], axis=1)
+    hi[filled] = np.nanmax(blocks[filled], axis=1)
+    return lo, hi
+
+
+def _number(name: str) -> int:
+    return int(name.split("_")[2])
+
+
+def write_thesis_figures(group: str, design: str, t: np.ndarray, panels: list[dict[str, Any]]) -> list[str]:
+    """Write each thesis figure's data: ``results/<figure>.json`` (caption, curves) and ``.csv`` (envelopes).
+
+    Parameters
+    ----------
+    group : str
+        The road-test stage (a key of :data:`GROUPS`).
+    design : str
+        What the figures show, for their titles (the design's label).
+    t : numpy.ndarray
+        Sample times of the full record [s].
+    panels : list of dict
+        The two roads' panels (see :func:`plot_group`), road 1 first.
+
+    Returns
+    -------
+    list of str
+        The figure names written.
+
+    Raises
+    ------
+    ValueError
+        If there are not two panels (the thesis's two inputs).
+    """
+    if len(panels) != 2:
+        raise ValueError(f"{group}: {len(panels)} road panels, the thesis figures have two inputs")
+    names = thesis_figure_names(group)
+    dt = float(t[1] - t[0])
+    for road, panel in enumerate(panels):
+        for i, (key, ylabel, _) in enumerate(ROWS):
+            name = names[3 * road + i]
+            n = _number(name)
+            curves = figure_curves(panel, key)
+            starts = t[::BUCKET]
+            columns = {"time_s": starts}
+            for c in curves:
+                columns[f"{c['column']}_min"], columns[f"{c['column']}_max"] = envelope(c["y"], t.size)
+            _write_csv(paths.result(name, ".csv"), columns)
+            meta = {"figure": f"5.{n}", "caption": thesis.value(f"captions.fig_5_{n}"),
+                    "stage": group, "design": design, "road": road + 1, "signal": key, "ylabel": ylabel,
+                    "sample_rate_Hz": 1.0 / dt, "bucket_samples": BUCKET, "record_s": t.size * dt,
+                    "data": f"results/{name}.csv",
+                    "curves": [{k: c[k] for k in ("column", "label", "color", "style")} for c in curves]}
+            if n in _CAPTION_NOTES and group == "fig_5_22_to_5_27_real_system":
+                meta["caption_note"] = _CAPTION_NOTES[n]
+            results.write_json(paths.result(name), {"stage": group, "values": meta})
+    return names
+
+
+def _write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
+    # 4 significant digits: a tenth of a pixel on any axis; empty cells past a stopped run.
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(columns)
+    for row in zip(*columns.values()):
+        w.writerow("" if np.isnan(v) else f"{v:.4g}" for v in row)
+    return results.write_text(path, buf.getvalue())
+
+
+def _read_csv(path: Path) -> dict[str, np.ndarray]:
+    with open(path, encoding="utf-8", newline="") as fh:
+        rows = list(csv.reader(fh))
+    head, body = rows[0], rows[1:]
+    return {h: np.array([float(r[j]) if r[j] else np.nan for r in body]) for j, h in enumerate(head)}
+
+
+def draw_thesis_figure(name: str) -> Path:
+    """Draw one thesis figure from its saved data, ``figures/<name>.png``.
+
+    Each curve is drawn through its bucket minima and maxima in turn, which
+    covers what the full record's line covers at this resolution.  The legend
+    sits below the axes, so it hides no data.
+
+    Parameters
+    ----------
+    name : str
+        The figure (one of :func:`thesis_figure_names`).
+
+    Returns
+    -------
+    pathlib.Path
+        The PNG written.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the road-test stage has not written the figure's data.
+    """
+    meta_path = paths.result(name)
+    if not meta_path.exists():
+        raise FileNotFoundError(f"{meta_path} missing: run the {name} road-test stage first")
+    meta = results.read_json(meta_path)["values"]
+    data = _read_csv(paths.ROOT / meta["data"])
+    t = data["time_s"]
+    half = 0.5 * meta["bucket_samples"] / meta["sample_rate_Hz"]
+    x = np.column_stack([t, t + half]).ravel()
+    fig, ax = plotting.figure(figsize=(8.0, 3.8))
+    for c in meta["curves"]:
+        y = np.column_stack([data[c["column"] + "_min"], data[c["column"] + "_max"]]).ravel()
+        ax.plot(x, y, c["style"], color=c["color"], lw=0.8, label=c["label"])
+    ax.set_xlim(0.0, meta["record_s"])
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(meta["ylabel"])
+    ax.ticklabel_format(axis="y", style="plain", useOffset=False)
+    title = f"Fig. {meta['figure']} re-run: {meta['design']}, road {meta['road']}"
+    caption = "thesis: " + meta["caption"] + (f" ({meta['caption_note']})" if "caption_note" in meta else "")
+    ax.set_title(title + "\n" + textwrap.fill(caption, 110), fontsize=8.5)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=7, frameon=False)
+    return plotting.save(fig, paths.figure(name))
