@@ -156,6 +156,18 @@ stages:
     outs:
       - figures/fig_5_4_to_5_9_mathematical.png: {cache: false}
       - results/fig_5_4_to_5_9_mathematical.json: {cache: false}
+      - results/fig_5_4_mathematical_input1_deflection.json: {cache: false}
+      - results/fig_5_4_mathematical_input1_deflection.csv: {cache: false}
+      - results/fig_5_5_mathematical_input1_performance.json: {cache: false}
+      - results/fig_5_5_mathematical_input1_performance.csv: {cache: false}
+      - results/fig_5_6_mathematical_input1_control.json: {cache: false}
+      - results/fig_5_6_mathematical_input1_control.csv: {cache: false}
+      - results/fig_5_7_mathematical_input2_deflection.json: {cache: false}
+      - results/fig_5_7_mathematical_input2_deflection.csv: {cache: false}
+      - results/fig_5_8_mathematical_input2_performance.json: {cache: false}
+      - results/fig_5_8_mathematical_input2_performance.csv: {cache: false}
+      - results/fig_5_9_mathematical_input2_control.json: {cache: false}
+      - results/fig_5_9_mathematical_input2_control.csv: {cache: false}
 
   fig_5_10_to_5_15_tuned:
     cmd: python analysis/fig_5_10_to_5_15_tuned.py
@@ -169,6 +181,18 @@ stages:
     outs:
       - figures/fig_5_10_to_5_15_tuned.png: {cache: false}
       - results/fig_5_10_to_5_15_tuned.json: {cache: false}
+      - results/fig_5_10_tuned_input1_deflection.json: {cache: false}
+      - results/fig_5_10_tuned_input1_deflection.csv: {cache: false}
+      - results/fig_5_11_tuned_input1_performance.json: {cache: false}
+      - results/fig_5_11_tuned_input1_performance.csv: {cache: false}
+      - results/fig_5_12_tuned_input1_control.json: {cache: false}
+      - results/fig_5_12_tuned_input1_control.csv: {cache: false}
+      - results/fig_5_13_tuned_input2_deflection.json: {cache: false}
+      - results/fig_5_13_tuned_input2_deflection.csv: {cache: false}
+      - results/fig_5_14_tuned_input2_performance.json: {cache: false}
+      - results/fig_5_14_tuned_input2_performance.csv: {cache: false}
+      - results/fig_5_15_tuned_input2_control.json: {cache: false}
+      - results/fig_5_15_tuned_input2_control.csv: {cache: false}
 
   fig_5_16_to_5_21_n4s4:
     cmd: python analysis/fig_5_16_to_5_21_n4s4.py
@@ -182,6 +206,18 @@ stages:
     outs:
       - figures/fig_5_16_to_5_21_n4s4.png: {cache: false}
       - results/fig_5_16_to_5_21_n4s4.json: {cache: false}
+      - results/fig_5_16_n4s4_input1_deflection.json: {cache: false}
+      - results/fig_5_16_n4s4_input1_deflection.csv: {cache: false}
+      - results/fig_5_17_n4s4_input1_performance.json: {cache: false}
+      - results/fig_5_17_n4s4_input1_performance.csv: {cache: false}
+      - results/fig_5_18_n4s4_input1_control.json: {cache: false}
+      - results/fig_5_18_n4s4_input1_control.csv: {cache: false}
+      - results/fig_5_19_n4s4_input2_deflection.json: {cache: false}
+      - results/fig_5_19_n4s4_input2_deflection.csv: {cache: false}
+      - results/fig_5_20_n4s4_input2_performance.json: {cache: false}
+      - results/fig_5_20_n4s4_input2_performance.csv: {cache: false}
+      - results/fig_5_21_n4s4_input2_control.json: {cache: false}
+      - results/fig_5_21_n4s4_input2_control.csv: {cache: false}
 
   fig_5_22_to_5_27_real_system:
     cmd: python analysis/fig_5_22_to_5_27_real_system.py
@@ -199,6 +235,57 @@ stages:
       - figures/fig_5_22_to_5_27_real_system.png: {cache: false}
       - figures/fig_5_22_to_5_27_rig_recordings.png: {cache: false}
       - results/fig_5_22_to_5_27_real_system.json: {cache: false}
+      - results/fig_5_22_real_system_input1_deflection.json: {cache: false}
+      - results/fig_5_22_real_system_input1_deflection.csv: {cache: false}
+      - results/fig_5_23_real_system_input1_performance.json: {cache: false}
+      - results/fig_5_23_real_system_input1_performance.csv: {cache: false}
+      - results/fig_5_24_real_system_input1_control.json: {cache: false}
+      - results/fig_5_24_real_system_input1_control.csv: {cache: false}
+      - results/fig_5_25_real_system_input2_deflection.json: {cache: false}
+      - results/fig_5_25_real_system_input2_deflection.csv: {cache: false}
+      - results/fig_5_26_real_system_input2_performance.json: {cache: false}
+      - results/fig_5_26_real_system_input2_performance.csv: {cache: false}
+      - results/fig_5_27_real_system_input2_control.json: {cache: false}
+      - results/fig_5_27_real_system_input2_control.csv: {cache: false}
+
+  # Figs. 5.4-5.27, one file each, drawn from the data the four road-test
+  # stages above saved (``dvc repro fig_5_4_to_5_27@fig_5_7`` draws Fig. 5.7
+  # alone); the stages' grids stay as overviews.
+  fig_5_4_to_5_27:
+    foreach:
+      fig_5_4: mathematical_input1_deflection
+      fig_5_5: mathematical_input1_performance
+      fig_5_6: mathematical_input1_control
+      fig_5_7: mathematical_input2_deflection
+      fig_5_8: mathematical_input2_performance
+      fig_5_9: mathematical_input2_control
+      fig_5_10: tuned_input1_deflection
+      fig_5_11: tuned_input1_performance
+      fig_5_12: tuned_input1_control
+      fig_5_13: tuned_input2_deflection
+      fig_5_14: tuned_input2_performance
+      fig_5_15: tuned_input2_control
+      fig_5_16: n4s4_input1_deflection
+      fig_5_17: n4s4_input1_performance
+      fig_5_18: n4s4_input1_control
+      fig_5_19: n4s4_input2_deflection
+      fig_5_20: n4s4_input2_performance
+      fig_5_21: n4s4_input2_control
+      fig_5_22: real_system_input1_deflection
+      fig_5_23: real_system_input1_performance
+      fig_5_24: real_system_input1_control
+      fig_5_25: real_system_input2_deflection
+      fig_5_26: real_system_input2_performance
+      fig_5_27: real_system_input2_control
+    do:
+      cmd: python analysis/fig_5_4_to_5_27.py ${key}_${item}
+      deps:
+        - analysis/fig_5_4_to_5_27.py
+        - src/qcar
+        - results/${key}_${item}.json
+        - results/${key}_${item}.csv
+      outs:
+        - figures/${key}_${item}.png: {cache: false}
 
   tab_6_2_controller_comparison:
     cmd: python analysis/tab_6_2_controller_comparison.py

@@ -1,22 +1,24 @@
-"""The claims ledger: paper/claims.yaml + stage results -> results/claims.json, .md.
+"""The claims ledger: paper/claims.yaml + stage results -> results/claims.json, .md, metrics.json.
 
 Every verdict is computed by :mod:`qcar.repro.claims` from the thesis value, the
 reproduced value and the claim's tolerance.  With ``--update-readme`` the
 README's generated verdict block is rewritten from the new counts (a test
-checks that README and results/claims.json agree).
+checks that README and results/claims.json agree).  results/metrics.json holds
+the verdict counts and a few headline values for ``dvc metrics show``/``diff``.
 """
 
 from __future__ import annotations
 
 import sys
 
-from qcar.repro import claims, paths, results
+from qcar.repro import claims, metrics, paths, results
 
 
 def main(argv: list[str]) -> None:
     ledger = claims.build()
     results.write_json(paths.CLAIMS_JSON, ledger)
     results.write_text(paths.CLAIMS_MD, claims.markdown(ledger))
+    metrics.write(ledger)
     print(claims.summary_line(ledger["counts"]))
     print(claims.summary_line(ledger["check_counts"], "checks"))
     if "--update-readme" in argv:

@@ -380,8 +380,9 @@ def draw_thesis_figure(name: str) -> Path:
     """Draw one thesis figure from its saved data, ``figures/<name>.png``.
 
     Each curve is drawn through its bucket minima and maxima in turn, which
-    covers what the full record's line covers at this resolution.  The legend
-    sits below the axes, so it hides no data.
+    covers what the full record's line covers at this resolution; the widest
+    curve is drawn at the back.  The legend sits below the axes, so it hides
+    no data.
 
     Parameters
     ----------
@@ -407,9 +408,12 @@ def draw_thesis_figure(name: str) -> Path:
     half = 0.5 * meta["bucket_samples"] / meta["sample_rate_Hz"]
     x = np.column_stack([t, t + half]).ravel()
     fig, ax = plotting.figure(figsize=(8.0, 3.8))
-    for c in meta["curves"]:
-        y = np.column_stack([data[c["column"] + "_min"], data[c["column"] + "_max"]]).ravel()
-        ax.plot(x, y, c["style"], color=c["color"], lw=0.8, label=c["label"])
+    ys = [np.column_stack([data[c["column"] + "_min"], data[c["column"] + "_max"]]).ravel() for c in meta["curves"]]
+    # the widest curve (a diverging loop) at the back, so that it does not cover the others
+    spans = [float(np.nanmax(np.abs(y))) if np.any(np.isfinite(y)) else 0.0 for y in ys]
+    order = {j: rank for rank, j in enumerate(sorted(range(len(ys)), key=lambda j: -spans[j]))}
+    for j, (c, y) in enumerate(zip(meta["curves"], ys)):
+        ax.plot(x, y, c["style"], color=c["color"], lw=0.8, label=c["label"], zorder=2 + order[j])
     ax.set_xlim(0.0, meta["record_s"])
     ax.set_xlabel("time [s]")
     ax.set_ylabel(meta["ylabel"])
