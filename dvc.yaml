@@ -52,6 +52,7 @@ stages:
     outs:
       - figures/fig_4_6_sine_test.png: {cache: false}
       - results/fig_4_6_sine_test.json: {cache: false}
+      - results/fig_4_6_sine_test_table_4_1.csv: {cache: false}
 
   fig_4_7_bode_tuned:
     cmd: python analysis/fig_4_7_bode_tuned.py
@@ -120,6 +121,7 @@ stages:
     outs:
       - figures/fig_4_5_transient_response.png: {cache: false}
       - results/fig_4_5_transient_response.json: {cache: false}
+      - results/fig_4_5_transient_response.csv: {cache: false}
 
   fig_5_3_road_profiles:
     cmd: python analysis/fig_5_3_road_profiles.py
@@ -566,6 +568,9 @@ stages:
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}
+    # verdict counts and headline values, for `dvc metrics show` and `dvc metrics diff`
+    metrics:
+      - results/metrics.json: {cache: false}
 
   # The replication report: the template's placeholders read these results and
   # figures (tests/test_report.py checks that the list covers them).  A PDF is
@@ -633,3 +638,18 @@ stages:
       - tab_5_synthesis
     outs:
       - paper/replication.html: {cache: false}
+
+# The curves a reader sets against the thesis, for `dvc plots show` / `dvc plots diff`.
+plots:
+  - results/fig_4_6_sine_test_table_4_1.csv:
+      title: "Fig. 4.6 / Table 4.1: measured ratios and each model's at the same frequencies"
+      x: frequency_rad_s
+      y: [table_4_1, mathematical, tuned, tuned_section_4_3_2, n4s4, fitted]
+      x_label: "frequency [rad/s]"
+      y_label: "||x_s|| / ||x_r|| [-]"
+  - results/fig_4_5_transient_response.csv:
+      title: "Fig. 4.5: road step into the passive MuJoCo rig"
+      x: time_s
+      y: [road_m, body_tuned_m, body_fitted_m]
+      x_label: "time [s]"
+      y_label: "displacement [m]"

@@ -17,8 +17,9 @@ Monte Carlo sampling of the same Gaussian.  The range written beside the
 read-off ζ is ±n σ (params.yaml), and the stage reports the cut-offs at which
 the verdict on 0.5 < ζ < 1 would change.
 
-Writes figures/fig_4_5_transient_response.png and
-results/fig_4_5_transient_response.json.
+Writes figures/fig_4_5_transient_response.png,
+results/fig_4_5_transient_response.json and
+results/fig_4_5_transient_response.csv (the step responses, for `dvc plots show`).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from qcar.sim import catalog, experiment
 
 from qcar.science import models, thesis, transient
 
-from qcar.repro import paths, plotting, results, standin
+from qcar.repro import paths, plotting, results, series, standin
 
 NAME = "fig_4_5_transient_response"
 
@@ -114,10 +115,13 @@ def main() -> None:
     ax.plot(exp.time_s, exp.road_m * 100, color="0.5", lw=1, ls="--", label="road step x_r")
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}
     values: dict = {"step": exp.describe()["inputs"]}
+    # every 5th sample (200 Hz) of the 1 kHz records: the rig's fast mode (110 rad/s) at 11 samples a period
+    step_curves = {"time_s": exp.time_s[::5], "road_m": exp.road_m[::5]}
     for key, (label, params) in cases.items():
         cfg = standin.rig_config(params)
         rec = experiment.run(exp, experiment.MujocoBackend(cfg, sensors=sensors))
         xs = rec.signals[models.BODY_DISPLACEMENT]
+        step_curves[f"body_{key}_m"] = xs[::5]
         m = transient.step_metrics(rec.time_s, xs, start_s=p["start_s"], final=p["amplitude_m"])
         model_modes = models.modes(models.physical_model(params))
         slow = model_modes[0]
@@ -147,6 +151,7 @@ def main() -> None:
     node["range"] = sens["range"]
     node["note"] += (f"; ±{sens['n_sigma']:g} σ of the Table 4.1 fit (delta method on its parameter covariance): "
                      f"[{sens['range'][0]:.3g}, {sens['range'][1]:.3g}]; " + sens["cutoffs"]["note"])
+    series.write_csv(paths.result(NAME, ".csv"), step_curves, digits=6)
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
     for key in cases:
         print(key, values[key]["zeta_from_response"])

@@ -17,7 +17,9 @@ Table 4.1 is largest, the low end of the tested band as params.yaml reads
 (qcar.science.frf.peak: the dense grid brackets the maximum, a bounded scalar search
 finds it; the H∞ norm's Hamiltonian method checks the value).
 
-Writes figures/fig_4_6_sine_test.png and results/fig_4_6_sine_test.json.
+Writes figures/fig_4_6_sine_test.png, results/fig_4_6_sine_test.json and
+results/fig_4_6_sine_test_table_4_1.csv (Table 4.1 beside each model at its
+frequencies, for `dvc plots show`).
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from matplotlib.ticker import NullFormatter
 
 from qcar.science import frf, models, norms, precision, printed, printed_inputs, thesis
 
-from qcar.repro import paths, plotting, results, standin
+from qcar.repro import paths, plotting, results, series, standin
 
 NAME = "fig_4_6_sine_test"
 RATIO = "sine_test.table_4_1.ratio"
@@ -179,6 +181,7 @@ def main() -> None:
                                   f"of the tested {band_lo:g}-{band_hi:g} rad/s band on Fig. 4.6's linear axis "
                                   f"(params.yaml)"},
     }}
+    table_vs_models = {"frequency_rad_s": w_meas, "table_4_1": r_meas}
     colors = {"mathematical": plotting.COLORS["mathematical"], "tuned": plotting.COLORS["tuned"],
               "tuned_section_4_3_2": plotting.COLORS["variant"], "n4s4": plotting.COLORS["n4s4"],
               "fitted": plotting.COLORS["variant2"]}
@@ -186,6 +189,7 @@ def main() -> None:
     for key, (label, fn) in curves().items():
         pred = fn(w_meas)
         dense = fn(w)
+        table_vs_models[key] = pred
         in_band = frf.peak(fn, w[(w >= w_meas[0]) & (w <= w_meas[-1])])
         pk = frf.peak(fn, w)
         values[key] = {
@@ -270,6 +274,7 @@ def main() -> None:
     axes[1].set_title("same, logarithmic axes")
     axes[1].legend(loc="lower left")
     plotting.save(fig, paths.figure(NAME))
+    series.write_csv(paths.result(NAME + "_table_4_1", ".csv"), table_vs_models)
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
     for k, v in values.items():
         print(k, v)

@@ -23,8 +23,6 @@ Examples
 
 from __future__ import annotations
 
-import csv
-import io
 import re
 import textwrap
 from pathlib import Path
@@ -33,7 +31,7 @@ from typing import Any
 import control as ct
 import numpy as np
 
-from qcar.repro import paths, plotting, results
+from qcar.repro import paths, plotting, results, series
 from qcar.science import models, printed, thesis
 from qcar.sim import roadtest
 
@@ -347,7 +345,8 @@ def write_thesis_figures(group: str, design: str, t: np.ndarray, panels: list[di
             columns = {"time_s": starts}
             for c in curves:
                 columns[f"{c['column']}_min"], columns[f"{c['column']}_max"] = envelope(c["y"], t.size)
-            _write_csv(paths.result(name, ".csv"), columns)
+            # 4 significant digits: a tenth of a pixel on any axis
+            series.write_csv(paths.result(name, ".csv"), columns, digits=4)
             meta = {"figure": f"5.{n}", "caption": thesis.value(f"captions.fig_5_{n}"),
                     "stage": group, "design": design, "road": road + 1, "signal": key, "ylabel": ylabel,
                     "sample_rate_Hz": 1.0 / dt, "bucket_samples": BUCKET, "record_s": t.size * dt,
@@ -357,23 +356,6 @@ def write_thesis_figures(group: str, design: str, t: np.ndarray, panels: list[di
                 meta["caption_note"] = _CAPTION_NOTES[n]
             results.write_json(paths.result(name), {"stage": group, "values": meta})
     return names
-
-
-def _write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
-    # 4 significant digits: a tenth of a pixel on any axis; empty cells past a stopped run.
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(columns)
-    for row in zip(*columns.values()):
-        w.writerow("" if np.isnan(v) else f"{v:.4g}" for v in row)
-    return results.write_text(path, buf.getvalue())
-
-
-def _read_csv(path: Path) -> dict[str, np.ndarray]:
-    with open(path, encoding="utf-8", newline="") as fh:
-        rows = list(csv.reader(fh))
-    head, body = rows[0], rows[1:]
-    return {h: np.array([float(r[j]) if r[j] else np.nan for r in body]) for j, h in enumerate(head)}
 
 
 def draw_thesis_figure(name: str) -> Path:
@@ -403,7 +385,7 @@ def draw_thesis_figure(name: str) -> Path:
     if not meta_path.exists():
         raise FileNotFoundError(f"{meta_path} missing: run the {name} road-test stage first")
     meta = results.read_json(meta_path)["values"]
-    data = _read_csv(paths.ROOT / meta["data"])
+    data = series.read_csv(paths.ROOT / meta["data"])
     t = data["time_s"]
     half = 0.5 * meta["bucket_samples"] / meta["sample_rate_Hz"]
     x = np.column_stack([t, t + half]).ravel()
