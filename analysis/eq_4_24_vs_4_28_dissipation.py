@@ -32,7 +32,7 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar.sim import catalog, experiment, fit
+from qcar.sim import backends, catalog, fit, runner
 
 from qcar.science import consistency, ident, models, precision, printed, printed_inputs, thesis
 
@@ -199,8 +199,8 @@ def main() -> None:
     q = int(s["decimate"])
     cfg = standin.rig_config(fitted)
     source = datasource.measured(
-        "sine_sum", lambda: experiment.run_many([catalog.sine_sum_from(s, s["seed_validation"])],
-                                                experiment.MujocoBackend(cfg, sensors=standin.sensors())),
+        "sine_sum", lambda: runner.run_many([catalog.sine_sum_from(s, s["seed_validation"])],
+                                                backends.MujocoBackend(cfg, sensors=standin.sensors())),
         signals=tuple(INPUTS + OUTPUTS))
     # on a lab's recordings the comparison stage validates on its second record; the same here
     rec = source.recordings[1] if len(source.recordings) > 1 else source.recordings[0]

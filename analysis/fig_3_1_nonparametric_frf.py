@@ -18,7 +18,7 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar.sim import catalog, experiment
+from qcar.sim import backends, catalog, runner
 
 from qcar.repro import datasource, paths, plotting, results, standin
 
@@ -35,7 +35,7 @@ def main() -> None:
     cfg = standin.rig_config(params)
     exp = catalog.sine_sum_from(p, p["seed_identification"])
     source = datasource.measured(
-        "sine_sum", lambda: experiment.run_many([exp], experiment.MujocoBackend(cfg, sensors=sensors)),
+        "sine_sum", lambda: runner.run_many([exp], backends.MujocoBackend(cfg, sensors=sensors)),
         signals=(models.ROAD, models.FORCE, models.ACCELERATION, models.DEFLECTION))
     rec = source.recordings[0]
     meta = rec.meta["experiment"]["inputs"]

@@ -36,7 +36,8 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from qcar.sim import catalog, experiment, rig
+from qcar.sim import backends, catalog, rig, runner
+from qcar.sim.sensors import SensorModel
 
 from qcar.repro import datasource, paths, plotting, results, standin
 
@@ -62,10 +63,10 @@ STYLE = {"mathematical": (plotting.COLORS["mathematical"], "-"), "tuned": (plott
 YLABEL = {0: "upper mass acceleration [m/s²]", 1: "suspension deflection [m]"}
 
 
-def simulated(p: dict, cfg: rig.RigConfig, sensors: experiment.SensorModel):
+def simulated(p: dict, cfg: rig.RigConfig, sensors: SensorModel):
     """The identification and validation records on the MuJoCo rig (seeds from params.yaml)."""
     exps = [catalog.sine_sum_from(p, seed) for seed in (p["seed_identification"], p["seed_validation"])]
-    return experiment.run_many(exps, experiment.MujocoBackend(cfg, sensors=sensors))
+    return runner.run_many(exps, backends.MujocoBackend(cfg, sensors=sensors))
 
 
 def arrays(rec, q: int) -> tuple[np.ndarray, ...]:

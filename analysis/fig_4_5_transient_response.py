@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from qcar.sim import catalog, experiment
+from qcar.sim import backends, catalog, runner
 
 from qcar.science import models, thesis, transient
 
@@ -116,7 +116,7 @@ def main() -> None:
     values: dict = {"step": exp.describe()["inputs"]}
     for key, (label, params) in cases.items():
         cfg = standin.rig_config(params)
-        rec = experiment.run(exp, experiment.MujocoBackend(cfg, sensors=sensors))
+        rec = runner.run(exp, backends.MujocoBackend(cfg, sensors=sensors))
         xs = rec.signals[models.BODY_DISPLACEMENT]
         m = transient.step_metrics(rec.time_s, xs, start_s=p["start_s"], final=p["amplitude_m"])
         model_modes = models.modes(models.physical_model(params))

@@ -32,7 +32,7 @@ import time
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
-from qcar.sim import catalog, experiment, fit, rig
+from qcar.sim import backends, catalog, fit, rig, runner
 
 from qcar.repro import datasource, paths, plotting, results, standin
 
@@ -77,9 +77,9 @@ def main() -> None:
     dense = np.geomspace(1.0, 100.0, 800)
     for key, (label, params) in cases.items():
         cfg = rig.RigConfig.from_params(rig_section, params=params)
-        backend = experiment.MujocoBackend(cfg, sensors=standin.sensors())
+        backend = backends.MujocoBackend(cfg, sensors=standin.sensors())
         t0 = time.perf_counter()
-        recs = experiment.run_many(runs, backend)
+        recs = runner.run_many(runs, backend)
         elapsed = time.perf_counter() - t0
         tab = catalog.sine_test_table(recs)
         steady = catalog.steady_state_table(recs)

@@ -28,7 +28,8 @@ import numpy as np
 
 from qcar.repro import datasource, plotting, paths, results, standin
 
-from qcar.sim import experiment, roadtest, sweep
+from qcar.sim import backends, roadtest, sweep
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models, plant, synthesis, verify
 
@@ -63,8 +64,8 @@ def main() -> None:
         controllers["published_appendix_c"] = K_pub
     measured = {}
     for key, K in controllers.items():
-        backend = experiment.MujocoBackend(cfg, sensors=sensors)
-        ctrl = None if K is None else experiment.DiscreteController.from_continuous(K, dt)
+        backend = backends.MujocoBackend(cfg, sensors=sensors)
+        ctrl = None if K is None else DiscreteController.from_continuous(K, dt)
         m = sweep.refined_peak(backend, w, amplitude_m=p["sweep_amplitude_m"], sample_rate_Hz=fs, controller=ctrl,
                                settle_s=p["sweep_settle_s"], seed=p["seed"], n_fine=p["sweep_n_fine"])
         measured[key] = {"measured_norm": m["measured_norm"], "peak_frequency_rad_s": m["peak_frequency_rad_s"],
@@ -82,9 +83,9 @@ def main() -> None:
     profiles = roadtest.roads(road_section)
     panels, road_metrics = [], []
     for i, (road, _) in enumerate(profiles):
-        runs = {"open_loop": roadtest.run(experiment.MujocoBackend(cfg, sensors=sensors), road, fs, None, "open"),
-                "published_appendix_c": roadtest.run(experiment.MujocoBackend(cfg, sensors=sensors), road, fs, K_pub, "pub"),
-                "designed_here": roadtest.run(experiment.MujocoBackend(cfg, sensors=sensors), road, fs, K_ours, "ours")}
+        runs = {"open_loop": roadtest.run(backends.MujocoBackend(cfg, sensors=sensors), road, fs, None, "open"),
+                "published_appendix_c": roadtest.run(backends.MujocoBackend(cfg, sensors=sensors), road, fs, K_pub, "pub"),
+                "designed_here": roadtest.run(backends.MujocoBackend(cfg, sensors=sensors), road, fs, K_ours, "ours")}
         road_metrics.append({k: roadtest.metrics(v, fs) for k, v in runs.items()})
         panels.append({"road": i, "curves": [
             ("open loop (MuJoCo rig, fitted)", "black", "-", runs["open_loop"]),

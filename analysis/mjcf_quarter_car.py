@@ -1,7 +1,7 @@
 """The MJCF rig: generate mjcf/*.xml from params.yaml and check it against the §4.2 model.
 
 1. Writes mjcf/quarter_car.xml (exact mocap road), mjcf/quarter_car_servo_road.xml
-   (lower motor as position servo) and their scene.xml files.
+   (lower motor as position servo), their scene.xml files and mjcf/README.md.
 2. Linearization: (A, B, C, D) of the MJCF by central differences of
    mj_forward, against qcar.science.models.physical_model with the same parameters;
    the mismatch of each matrix is max|ΔM| / max|M|.
@@ -22,11 +22,11 @@ import math
 
 import numpy as np
 
-from qcar.sim import catalog, experiment, rig
+from qcar.sim import backends, catalog, experiment, rig, runner
 
 from qcar.science import models
 
-from qcar.repro import paths, results
+from qcar.repro import mjcfdoc, paths, results
 
 NAME = "mjcf_quarter_car"
 MJCF_DIR = paths.ROOT / "mjcf"
@@ -36,6 +36,7 @@ def main() -> None:
     p = results.params(NAME)
     cfg = rig.RigConfig.from_params(results.params("rig"))
     files = rig.write_files(cfg, MJCF_DIR)
+    files["README.md"] = mjcfdoc.write_readme(cfg, MJCF_DIR)
 
     lin = rig.linearize(cfg, step=p["linearization_step"])
     ref = models.physical_model(cfg.params)
@@ -45,10 +46,10 @@ def main() -> None:
     exp = catalog.sine_sum(duration_s=p["check_duration_s"], sample_rate_Hz=p["check_sample_rate_Hz"],
                            seed=p["check_seed"], n_sines=p["check_n_sines"], band_rad_s=tuple(p["check_band_rad_s"]),
                            road_peak_m=p["check_road_peak_m"], force_peak_N=p["check_force_peak_N"])
-    lin_backend = experiment.LinearBackend.from_params(cfg.params, force_limit_N=cfg.force_limit_N)
-    mj_backend = experiment.MujocoBackend(cfg)
-    a = experiment.run(exp, lin_backend)
-    b = experiment.run(exp, mj_backend)
+    lin_backend = backends.LinearBackend.from_params(cfg.params, force_limit_N=cfg.force_limit_N)
+    mj_backend = backends.MujocoBackend(cfg)
+    a = runner.run(exp, lin_backend)
+    b = runner.run(exp, mj_backend)
     errors = {}
     for s in (models.DEFLECTION, models.ACCELERATION, models.BODY_DISPLACEMENT, models.UNSPRUNG_DISPLACEMENT):
         scale = float(np.max(np.abs(a.signals[s])))
@@ -58,11 +59,11 @@ def main() -> None:
     tol = 10.0 * (n * (rho * h) ** 5 / math.factorial(5) + n * np.finfo(float).eps)
     time_err = max(errors.values())
 
-    servo = experiment.MujocoBackend(cfg.with_road("servo"))
+    servo = backends.MujocoBackend(cfg.with_road("servo"))
     road_only = experiment.Experiment("servo_tracking", exp.sample_rate_Hz, road_m=exp.road_m, seed=exp.seed)
-    c = experiment.run(road_only, servo)
+    c = runner.run(road_only, servo)
     track = c.signals[models.ROAD] - road_only.road_m
-    d = experiment.run(road_only, mj_backend)
+    d = runner.run(road_only, mj_backend)
 
     m = mj_backend.rig.model
     values = {

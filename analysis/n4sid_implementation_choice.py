@@ -28,7 +28,8 @@ import warnings
 import control as ct
 import numpy as np
 
-from qcar.sim import catalog, experiment
+from qcar.sim import backends, catalog, runner
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import ident, models, norms
 
@@ -39,10 +40,10 @@ INPUTS = [models.ROAD, models.FORCE]
 OUTPUTS = [models.ACCELERATION, models.DEFLECTION]
 
 
-def record(p: dict, truth: models.QuarterCarParams, sensors: experiment.SensorModel | None, seed: int):
+def record(p: dict, truth: models.QuarterCarParams, sensors: SensorModel | None, seed: int):
     exp = catalog.sine_sum_from(p, seed)
-    backend = experiment.LinearBackend.from_params(truth, force_limit_N=np.inf, sensors=sensors)
-    rec = experiment.run_many([exp], backend)[0]
+    backend = backends.LinearBackend.from_params(truth, force_limit_N=np.inf, sensors=sensors)
+    rec = runner.run_many([exp], backend)[0]
     u = np.column_stack([rec.signals[s] for s in INPUTS])
     y = np.column_stack([rec.signals[s] for s in OUTPUTS])
     return ident.decimate(u, p["decimate"]), ident.decimate(y, p["decimate"])

@@ -37,7 +37,7 @@ import math
 import control as ct
 import numpy as np
 
-from qcar.sim import experiment, roadtest
+from qcar.sim import backends, roadtest
 
 from qcar.science import iso2631, loworder, models, norms, plant, synthesis
 
@@ -138,7 +138,7 @@ def main() -> None:
             hinf, order = verify_norm, int(K.nstates)
         per_road = []
         for road, _ in profiles:
-            sig = roadtest.run(experiment.MujocoBackend(cfg, sensors=sensors), road, fs, K, key)
+            sig = roadtest.run(backends.MujocoBackend(cfg, sensors=sensors), road, fs, K, key)
             m = roadtest.metrics(sig, fs)
             if "aborted" not in sig:
                 m["iso2631_weighted_rms_m_s2"] = iso2631.weighted_rms(sig[models.ACCELERATION], fs)

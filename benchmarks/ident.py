@@ -21,7 +21,7 @@ import tracemalloc
 import numpy as np
 from scipy import signal
 
-from qcar.sim import catalog, experiment
+from qcar.sim import backends, catalog, runner
 
 from qcar.science import ident, models
 
@@ -31,7 +31,7 @@ TRUTH = models.QuarterCarParams(m_s=20, m_u=10, k_s=2342, k_t=1.21e5, c=203)
 def data(duration_s: float):
     exp = catalog.sine_sum(duration_s=duration_s, sample_rate_Hz=1000.0, seed=41, n_sines=40, band_rad_s=(1.0, 150.0),
                            road_peak_m=0.005, force_peak_N=30.0)
-    rec = experiment.run_many([exp], experiment.LinearBackend.from_params(TRUTH, force_limit_N=np.inf))[0]
+    rec = runner.run_many([exp], backends.LinearBackend.from_params(TRUTH, force_limit_N=np.inf))[0]
     u = np.column_stack([rec.signals[models.ROAD], rec.signals[models.FORCE]])
     y = np.column_stack([rec.signals[models.ACCELERATION], rec.signals[models.DEFLECTION]])
     return ident.decimate(u, 2), ident.decimate(y, 2)

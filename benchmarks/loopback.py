@@ -37,6 +37,7 @@ import numpy as np
 import yaml
 
 from qcar.sim import experiment, signals
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models
 
@@ -46,11 +47,11 @@ from qcar.hardware import backend, config, emulator
 FS = 1000.0
 
 
-def controller() -> experiment.DiscreteController:
+def controller() -> DiscreteController:
     # A spring and a filtered damper across the suspension (stable on the §4.3.2 rig).
     K = ct.ss(ct.tf([-50.0, 0.0], [1 / 100**2, 2 / 100, 1.0])) + ct.ss([], [], [], [[-200.0]])
     K = ct.ss(K.A, K.B, K.C, K.D, inputs=[models.DEFLECTION], outputs=[models.FORCE], name="K_bench")
-    return experiment.DiscreteController.from_continuous(K, 1 / FS)
+    return DiscreteController.from_continuous(K, 1 / FS)
 
 
 def pct(x: np.ndarray) -> str:

@@ -26,7 +26,8 @@ import control as ct
 import mujoco
 import numpy as np
 
-from qcar.sim import catalog, experiment, rig, signals
+from qcar.sim import backends, catalog, experiment, rig, runner, signals
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models
 
@@ -42,12 +43,12 @@ def best(fn, repeats: int = 3) -> float:
     return min(times)
 
 
-def controller(dt: float) -> experiment.DiscreteController:
+def controller(dt: float) -> DiscreteController:
     # Spring + filtered damper across the suspension, with four extra lags: 6 states like App. C.
     K = ct.ss(ct.tf([-50.0, 0.0], [1 / 100**2, 2 / 100, 1.0]) * ct.tf([1.0], [1 / 400, 1.0]) ** 4) + \
         ct.ss([], [], [], [[-200.0]])
     K = ct.ss(K.A, K.B, K.C, K.D, inputs=[models.DEFLECTION], outputs=[models.FORCE], name="K_bench")
-    return experiment.DiscreteController.from_continuous(K, dt)
+    return DiscreteController.from_continuous(K, dt)
 
 
 def main() -> None:
@@ -59,19 +60,19 @@ def main() -> None:
 
     t = signals.time_vector(9.0, fs)
     runs = [experiment.Experiment(f"s{i}", fs, road_m=signals.sine(t, 0.005, 3.0 + i)) for i in range(20)]
-    single = experiment.MujocoBackend(cfg, nthread=1)
-    open_batch = 20 * t.size / best(lambda: experiment.run_many(runs, single))
-    open_sample = t.size / best(lambda: experiment.run(runs[0], single))
+    single = backends.MujocoBackend(cfg, nthread=1)
+    open_batch = 20 * t.size / best(lambda: runner.run_many(runs, single))
+    open_sample = t.size / best(lambda: runner.run(runs[0], single))
 
     K = controller(1.0 / fs)
     closed = experiment.Experiment("cl", fs, road_m=runs[5].road_m, controller=K)
-    rec = experiment.run(closed, single)
+    rec = runner.run(closed, single)
     assert np.all(np.isfinite(rec.signals[models.FORCE]))
-    closed_rate = t.size / best(lambda: experiment.run(closed, single))
+    closed_rate = t.size / best(lambda: runner.run(closed, single))
 
     sine = catalog.sine_test(amplitude_m=0.005, sample_rate_Hz=fs, seed=1)
-    allcores = experiment.MujocoBackend(cfg)
-    sine_time = best(lambda: experiment.run_many(sine, allcores), repeats=2)
+    allcores = backends.MujocoBackend(cfg)
+    sine_time = best(lambda: runner.run_many(sine, allcores), repeats=2)
     ncpu = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 
     print(f"model: {cfg.integrator}, dt = {cfg.timestep_s} s, nv = {r.model.nv}, {r.model.ntendon} tendons; {ncpu} cores")

@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from qcar.sim import catalog, experiment, fit, signals
+from qcar.sim import backends, catalog, fit, runner, signals
 
 from qcar.science import frf, ident, models, thesis, transient
 
@@ -65,7 +65,7 @@ step = catalog.step(amplitude_m=sp["amplitude_m"], start_s=sp["start_s"],
 fig, ax = plt.subplots()
 ax.plot(step.time_s, step.road_m * 100, "--", color="0.5", label="road step")
 for label, p, color in (("tuned §4.3.2", tuned, "tab:red"), ("fitted to Table 4.1", fitted, "tab:orange")):
-    rec = experiment.run(step, experiment.LinearBackend.from_params(p, force_limit_N=np.inf))
+    rec = runner.run(step, backends.LinearBackend.from_params(p, force_limit_N=np.inf))
     xs = rec.signals[models.BODY_DISPLACEMENT]
     m = transient.step_metrics(rec.time_s, xs, start_s=sp["start_s"], final=sp["amplitude_m"])
     ax.plot(rec.time_s, xs * 100, color=color, label=f"{label}: ζ ≈ {m['zeta_log_decrement']:.3f}")
@@ -160,8 +160,8 @@ ss = results.params("sine_sum")
 dur = 20.0 if FAST else 40.0
 exp = catalog.sine_sum(duration_s=dur, sample_rate_Hz=ss["sample_rate_Hz"], seed=ss["seed"], n_sines=ss["n_sines"],
                        band_rad_s=tuple(ss["band_rad_s"]), road_peak_m=ss["road_peak_m"], force_peak_N=ss["force_peak_N"])
-lin = experiment.LinearBackend.from_params(fitted, force_limit_N=np.inf, sensors=standin.sensors())
-rec = experiment.run(exp, lin)
+lin = backends.LinearBackend.from_params(fitted, force_limit_N=np.inf, sensors=standin.sensors())
+rec = runner.run(exp, lin)
 fs = ss["sample_rate_Hz"]
 skip = int(5.0 * fs)
 u, y = rec.signals[models.ROAD][skip:], rec.signals[models.DEFLECTION][skip:]

@@ -28,7 +28,7 @@ import mujoco
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from qcar.sim import catalog, experiment, rig
+from qcar.sim import backends, catalog, rig, runner
 
 from qcar.science import models
 
@@ -112,8 +112,8 @@ dur = 3.0 if FAST else cp["check_duration_s"]
 exp = catalog.sine_sum(duration_s=dur, sample_rate_Hz=cp["check_sample_rate_Hz"], seed=cp["check_seed"],
                        n_sines=cp["check_n_sines"], band_rad_s=tuple(cp["check_band_rad_s"]),
                        road_peak_m=cp["check_road_peak_m"], force_peak_N=cp["check_force_peak_N"])
-a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, force_limit_N=cfg.force_limit_N))
-b = experiment.run(exp, experiment.MujocoBackend(cfg))
+a = runner.run(exp, backends.LinearBackend.from_params(cfg.params, force_limit_N=cfg.force_limit_N))
+b = runner.run(exp, backends.MujocoBackend(cfg))
 fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
 for ax, sig, scale, label in ((axes[0], models.DEFLECTION, 100, "deflection x_s - x_u [cm]"),
                               (axes[1], models.ACCELERATION, 1, "body acceleration [m/s²]")):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar.sim import catalog, experiment, recording
+from qcar.sim import backends, catalog, recording, runner
 
 from qcar.repro import datasource
 
@@ -16,7 +16,7 @@ def _write(folder, backend_name: str, status: str = "complete", seed: int = 0, l
            unmeasured: str | None = None, rate: float = 200.0) -> None:
     exp = catalog.sine_sum(duration_s=1.0, sample_rate_Hz=rate, seed=seed, n_sines=5, band_rad_s=(2.0, 50.0),
                            road_peak_m=0.005, force_peak_N=10.0)
-    rec = experiment.run(exp, experiment.LinearBackend.from_params(models.QuarterCarParams.tuned(), 137.0))
+    rec = runner.run(exp, backends.LinearBackend.from_params(models.QuarterCarParams.tuned(), 137.0))
     meta = dict(rec.meta, backend={"backend": backend_name})
     if lose is not None:
         rec.signals[models.ACCELERATION][lose] = np.nan

@@ -9,12 +9,14 @@ import numpy as np
 import pytest
 from scipy.signal import cont2discrete, dlsim
 
-from qcar.sim import catalog, experiment, recording, rig, signals
+from qcar.sim import backends, catalog, experiment, recording, rig, runner, signals
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import models
 
 from qcar.repro import results
-from qcar.sim.experiment import DiscreteController, Experiment, ExperimentError, Limits
+from qcar.sim.controller import DiscreteController
+from qcar.sim.experiment import Experiment, ExperimentError, Limits
 
 
 @pytest.fixture(scope="module")
@@ -39,8 +41,8 @@ def test_open_loop_same_samples_on_linear_and_mujoco(cfg):
     # 3 N peak: the §4.3.2 rig is soft (k_s = 100 N/m), larger forces reach the stroke stops.
     exp = catalog.sine_sum(duration_s=3.0, sample_rate_Hz=1000.0, seed=2, n_sines=10, band_rad_s=(1.0, 60.0),
                            road_peak_m=0.01, force_peak_N=3.0)
-    a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
-    b = experiment.run(exp, experiment.MujocoBackend(cfg))
+    a = runner.run(exp, backends.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
+    b = runner.run(exp, backends.MujocoBackend(cfg))
     assert set(a.signals) == set(b.signals) == set(experiment.ALL_SIGNALS)
     for s in a.signals:
         scale = max(np.max(np.abs(a.signals[s])), 1e-300)
@@ -49,14 +51,14 @@ def test_open_loop_same_samples_on_linear_and_mujoco(cfg):
 
 def test_batch_path_gives_the_per_sample_samples(cfg):
     runs = catalog.sine_test(amplitude_m=0.005, sample_rate_Hz=1000.0, seed=1, frequencies_rad_s=[4.0, 30.0])
-    sm = experiment.SensorModel(noise_std={models.DEFLECTION: 1e-5, models.ACCELERATION: 0.01},
+    sm = SensorModel(noise_std={models.DEFLECTION: 1e-5, models.ACCELERATION: 0.01},
                                 quantum={models.BODY_DISPLACEMENT: 1e-6})
-    for backend in (experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N), experiment.MujocoBackend(cfg),
-                    experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N, sensors=sm),
-                    experiment.MujocoBackend(cfg, sensors=sm)):
-        batch = experiment.run_many(runs, backend)
+    for backend in (backends.LinearBackend.from_params(cfg.params, cfg.force_limit_N), backends.MujocoBackend(cfg),
+                    backends.LinearBackend.from_params(cfg.params, cfg.force_limit_N, sensors=sm),
+                    backends.MujocoBackend(cfg, sensors=sm)):
+        batch = runner.run_many(runs, backend)
         for exp, rb in zip(runs[:2], batch[:2]):
-            rs = experiment.run(exp, backend)
+            rs = runner.run(exp, backend)
             for s in rs.signals:
                 np.testing.assert_allclose(rb.signals[s], rs.signals[s], rtol=0, atol=1e-14 * max(1, np.max(np.abs(rs.signals[s]))))
 
@@ -68,7 +70,7 @@ def test_closed_loop_on_the_linear_backend_equals_the_discrete_interconnection(c
     K = _stable_controller(dt)
     road = _road()
     exp = Experiment("cl", fs, road_m=road, controller=K)
-    rec = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, force_limit_N=1e9))
+    rec = runner.run(exp, backends.LinearBackend.from_params(cfg.params, force_limit_N=1e9))
     G = models.physical_model(cfg.params, outputs=[models.ACCELERATION, models.DEFLECTION])
     Ad, Bd, Cd, Dd, _ = cont2discrete((np.asarray(G.A), np.asarray(G.B), np.asarray(G.C), np.asarray(G.D)), dt)
     Ak, Bk, Ck, Dk = K.A, K.B, K.C, K.D
@@ -86,26 +88,54 @@ def test_closed_loop_on_the_linear_backend_equals_the_discrete_interconnection(c
 
 def test_tight_mujoco_loop_equals_the_generic_step_path(cfg):
     # run() takes MujocoBackend.run_block; the Backend protocol's feedback()/step() must give the same samples.
-    class Generic:
+    class Generic(backends.Backend):   # the sample-by-sample interface only: no block or batch path
         name = "generic"
         def __init__(self, inner):
             self.inner = inner
-        def __getattr__(self, attr):
-            if attr in ("run_block", "block_signals"):
-                raise AttributeError(attr)
-            return getattr(self.inner, attr)
-    sm = experiment.SensorModel(noise_std={models.DEFLECTION: 1e-5}, quantum={models.DEFLECTION: 1e-6})
+        def reset(self, experiment):
+            self.inner.reset(experiment)
+        def feedback(self):
+            return self.inner.feedback()
+        def step(self, road_m, force_N):
+            return self.inner.step(road_m, force_N)
+        def describe(self):
+            return self.inner.describe()
+    sm = SensorModel(noise_std={models.DEFLECTION: 1e-5}, quantum={models.DEFLECTION: 1e-6})
     exp = Experiment("cl", 1000.0, road_m=_road(duration=2.0), controller=_stable_controller(1e-3), seed=4)
-    fast = experiment.run(exp, experiment.MujocoBackend(cfg, sensors=sm))
-    slow = experiment.run(exp, Generic(experiment.MujocoBackend(cfg, sensors=sm)))
+    fast = runner.run(exp, backends.MujocoBackend(cfg, sensors=sm))
+    slow = runner.run(exp, Generic(backends.MujocoBackend(cfg, sensors=sm)))
     for s in fast.signals:
         np.testing.assert_array_equal(fast.signals[s], slow.signals[s])
 
 
+def test_block_path_stops_at_a_stroke_violation_on_the_last_sample_of_a_block(cfg):
+    # With block=1 every sample is the last of its block: the block path must still stop at the
+    # first violating sample, the one the sample-by-sample path stops at.
+    t = signals.time_vector(1.0, 1000.0)
+    exp = Experiment("stroke", 1000.0, road_m=np.zeros_like(t), force_N=np.full_like(t, 1.0),
+                     limits=Limits(force_N=100.0, stroke_m=0.002, abort=True))
+    stops = []
+    for backend, block in ((backends.MujocoBackend(cfg), 1), (backends.MujocoBackend(cfg), 1000),
+                           (backends.LinearBackend.from_params(cfg.params, cfg.force_limit_N), 1)):
+        rec = runner.run(exp, backend, block=block, keep_partial=True)
+        assert "stroke limit" in rec.meta["aborted"]
+        stops.append(len(rec))
+    assert stops[0] == stops[1] == stops[2] < exp.n_samples
+    assert abs(rec.signals[models.DEFLECTION][-1]) > 0.002 >= np.max(np.abs(rec.signals[models.DEFLECTION][:-1]))
+
+
+def test_run_refuses_an_object_that_is_not_a_backend():
+    exp = Experiment("x", 1000.0, road_m=np.zeros(10))
+    with pytest.raises(ExperimentError, match="run: backend must be a qcar.sim.backends.Backend"):
+        runner.run(exp, object())
+    with pytest.raises(ExperimentError, match="run_many: backend must be"):
+        runner.run_many([exp], object())
+
+
 def test_closed_loop_same_on_linear_and_mujoco(cfg):
     exp = Experiment("cl", 1000.0, road_m=_road(), controller=_stable_controller(1e-3))
-    a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
-    b = experiment.run(exp, experiment.MujocoBackend(cfg))
+    a = runner.run(exp, backends.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
+    b = runner.run(exp, backends.MujocoBackend(cfg))
     for s in (models.DEFLECTION, models.FORCE, models.ACCELERATION):
         assert np.max(np.abs(a.signals[s] - b.signals[s])) / np.max(np.abs(a.signals[s])) < 1e-8, s
 
@@ -113,31 +143,31 @@ def test_closed_loop_same_on_linear_and_mujoco(cfg):
 def test_saturation_is_the_same_on_both_backends(cfg):
     t = signals.time_vector(1.0, 1000.0)
     exp = Experiment("sat", 1000.0, road_m=np.zeros_like(t), force_N=400.0 * np.sin(10 * t))
-    a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
-    b = experiment.run(exp, experiment.MujocoBackend(cfg))
+    a = runner.run(exp, backends.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
+    b = runner.run(exp, backends.MujocoBackend(cfg))
     assert np.max(np.abs(a.signals[models.FORCE])) == pytest.approx(cfg.force_limit_N)
     np.testing.assert_allclose(a.signals[models.FORCE], b.signals[models.FORCE], atol=1e-12)
     assert a.meta["force_peak_commanded_N"] == pytest.approx(400.0, rel=1e-4)
 
 
 def test_sensor_noise_is_seeded_and_differs_between_seeds(cfg):
-    sm = experiment.SensorModel(noise_std={models.BODY_DISPLACEMENT: 1e-4}, quantum={models.DEFLECTION: 1e-5})
-    backend = experiment.MujocoBackend(cfg, sensors=sm)
+    sm = SensorModel(noise_std={models.BODY_DISPLACEMENT: 1e-4}, quantum={models.DEFLECTION: 1e-5})
+    backend = backends.MujocoBackend(cfg, sensors=sm)
     runs = catalog.sine_test(amplitude_m=0.005, sample_rate_Hz=1000.0, seed=3, frequencies_rad_s=[10.0])[:2]
-    r1, r2 = experiment.run_many(runs, backend), experiment.run_many(runs, backend)
+    r1, r2 = runner.run_many(runs, backend), runner.run_many(runs, backend)
     np.testing.assert_array_equal(r1[0].signals[models.BODY_DISPLACEMENT], r2[0].signals[models.BODY_DISPLACEMENT])
     assert not np.array_equal(r1[0].signals[models.BODY_DISPLACEMENT], r1[1].signals[models.BODY_DISPLACEMENT])
     q = r1[0].signals[models.DEFLECTION] / 1e-5
     np.testing.assert_allclose(q, np.round(q), atol=1e-6)
-    noise = r1[0].signals[models.BODY_DISPLACEMENT] - experiment.run_many(runs[:1], experiment.MujocoBackend(cfg))[0].signals[models.BODY_DISPLACEMENT]
+    noise = r1[0].signals[models.BODY_DISPLACEMENT] - runner.run_many(runs[:1], backends.MujocoBackend(cfg))[0].signals[models.BODY_DISPLACEMENT]
     assert np.std(noise) == pytest.approx(1e-4, rel=0.05)   # 9000 samples: the std estimate is within ~1.5 %
 
 
 def test_controller_sees_the_recorded_noisy_deflection(cfg):
-    sm = experiment.SensorModel(noise_std={models.DEFLECTION: 1e-4})
+    sm = SensorModel(noise_std={models.DEFLECTION: 1e-4})
     K = DiscreteController(np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), [[-100.0]], 1e-3)   # u = -100 y
     exp = Experiment("p", 1000.0, road_m=_road(duration=1.0), controller=K)
-    rec = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, 1e9, sensors=sm))
+    rec = runner.run(exp, backends.LinearBackend.from_params(cfg.params, 1e9, sensors=sm))
     np.testing.assert_allclose(rec.signals[models.FORCE], -100.0 * rec.signals[models.DEFLECTION], rtol=1e-12)
 
 
@@ -158,7 +188,7 @@ def test_bad_experiment_names_the_field(kwargs, field):
 def test_backend_refuses_a_sample_period_that_is_not_a_multiple_of_the_step(cfg):
     exp = Experiment("x", 300.0, road_m=np.zeros(10))
     with pytest.raises(ExperimentError, match="multiple"):
-        experiment.run(exp, experiment.MujocoBackend(cfg))
+        runner.run(exp, backends.MujocoBackend(cfg))
 
 
 def test_stroke_limit_abort_keeps_the_samples(cfg, tmp_path):
@@ -167,7 +197,7 @@ def test_stroke_limit_abort_keeps_the_samples(cfg, tmp_path):
                      limits=Limits(force_N=137.0, stroke_m=0.02, abort=True))
     w = recording.Writer(tmp_path / "rec", list(exp.record), {"experiment": exp.describe()}, flush_every=100)
     with pytest.raises(experiment.LimitExceeded, match="stroke"):
-        experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, 137.0), writer=w)
+        runner.run(exp, backends.LinearBackend.from_params(cfg.params, 137.0), writer=w)
     rec = recording.read(tmp_path / "rec")
     assert rec.meta["status"] == "aborted" and "stroke" in rec.meta["reason"]
     assert 0 < len(rec) < exp.n_samples
@@ -178,7 +208,7 @@ def test_recording_round_trip_is_exact_and_never_overwrites(cfg, tmp_path):
     exp = catalog.step(amplitude_m=0.01, start_s=0.1, duration_s=2.5, sample_rate_Hz=1000.0)
     folder = tmp_path / "step"
     w = recording.Writer(folder, list(exp.record), {"experiment": exp.describe()}, flush_every=500)
-    rec = experiment.run(exp, experiment.MujocoBackend(cfg), writer=w)
+    rec = runner.run(exp, backends.MujocoBackend(cfg), writer=w)
     back = recording.read(folder)
     assert back.meta["status"] == "complete" and back.meta["n_samples"] == exp.n_samples
     for s in exp.record:
@@ -210,9 +240,9 @@ def test_ctrl_c_marks_the_recording_aborted(tmp_path):
 
 def test_recording_metadata_names_backend_parameters_and_software(cfg, tmp_path):
     exp = catalog.step(amplitude_m=0.01, start_s=0.1, duration_s=0.2, sample_rate_Hz=1000.0, seed=9)
-    backend = experiment.MujocoBackend(cfg)
+    backend = backends.MujocoBackend(cfg)
     w = recording.Writer(tmp_path / "m", list(exp.record), {"experiment": exp.describe(), "backend": backend.describe()})
-    experiment.run(exp, backend, writer=w)
+    runner.run(exp, backend, writer=w)
     meta = recording.read(tmp_path / "m").meta
     assert meta["backend"]["rig"]["params"]["k_t"] == cfg.params.k_t
     assert meta["experiment"]["seed"] == 9 and meta["software"]["mujoco"] != "not installed"

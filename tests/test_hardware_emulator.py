@@ -17,7 +17,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar.sim import catalog, experiment, recording, signals
+from qcar.sim import backends, catalog, experiment, recording, runner, signals
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models
 
@@ -47,7 +48,7 @@ def _stable_controller():
     # test_experiment's spring and filtered damper: u = -(200 + 50 s / (s/100 + 1)^2) y, a stable loop on the rig.
     K = ct.ss(ct.tf([-50.0, 0.0], [1 / 100**2, 2 / 100, 1.0])) + ct.ss([], [], [], [[-200.0]])
     K = ct.ss(K.A, K.B, K.C, K.D, inputs=[models.DEFLECTION], outputs=[models.FORCE], name="K_test")
-    return experiment.DiscreteController.from_continuous(K, 1 / FS)
+    return DiscreteController.from_continuous(K, 1 / FS)
 
 
 def _closed_loop(duration_s=0.6, seed=11):
@@ -83,7 +84,7 @@ def _assert_matches_log(rec, log):
 
 
 def _direct(rig_cfg, exp):
-    return experiment.run(exp, experiment.MujocoBackend(rig_cfg, sensors=SENSORS))
+    return runner.run(exp, backends.MujocoBackend(rig_cfg, sensors=SENSORS))
 
 
 # --------------------------------------------------------------------------
@@ -107,7 +108,7 @@ def test_sine_test_subset_equals_the_direct_mujoco_run_bit_for_bit(rig_cfg, tmp_
 def test_closed_loop_appendix_b_equals_the_direct_mujoco_run_bit_for_bit(rig_cfg):
     # The printed Appendix B controller (its loop with the tuned plant is slowly unstable, +0.23 /s:
     # run_experiment's check would refuse it, so this drives the backend directly for 1 s).
-    K = experiment.DiscreteController.from_continuous(models.appendix_b_controller(), 1 / FS)
+    K = DiscreteController.from_continuous(models.appendix_b_controller(), 1 / FS)
     road = catalog.road_profiles(duration_s=1.0, sample_rate_Hz=FS, seeds=(1, 2), band_rad_s=(1.0, 100.0),
                                  peak_m=0.045)[1][0]
     exp = catalog.road_test(road, sample_rate_Hz=FS, controller=K, name="road_test_profile2_appendix_b", seed=3)
@@ -122,7 +123,7 @@ def test_closed_loop_appendix_b_equals_the_direct_mujoco_run_bit_for_bit(rig_cfg
         with UdpTransport(peer=emu.address) as tr:
             hw = hb.HardwareBackend(tr, sample_rate_Hz=FS, watchdog_s=HOST_WATCHDOG_S,
                                     force_limit_N=cfg.safety.effective("upper_force_N"))
-            rec = experiment.run(exp, safety.Guard(hw, cfg.safety))
+            rec = runner.run(exp, safety.Guard(hw, cfg.safety))
             hw.finish(0.01)
     assert np.max(np.abs(ref.signals[models.FORCE])) > 1.0     # the controller acts
     for s in ref.signals:
@@ -348,7 +349,7 @@ def test_a_target_without_post_command_sampling_gives_the_documented_one_sample_
         with UdpTransport(peer=emu.address) as tr:
             hw = hb.HardwareBackend(tr, sample_rate_Hz=FS, watchdog_s=HOST_WATCHDOG_S,
                                     force_limit_N=cfg.safety.effective("upper_force_N"))
-            rec = experiment.run(exp, safety.Guard(hw, cfg.safety))
+            rec = runner.run(exp, safety.Guard(hw, cfg.safety))
             hw.finish(0.01)
     assert "one-sample offset" in rec.meta["backend"]["timing"]["acceleration"]
     assert "POST_COMMAND_SAMPLE" not in rec.meta["backend"]["rig"]["capabilities"]

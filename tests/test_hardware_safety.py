@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 import yaml
 
-from qcar.sim import catalog, experiment, recording, signals
+from qcar.sim import backends, catalog, experiment, recording, runner, signals
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models
 
@@ -123,14 +124,40 @@ def test_the_guard_ramps_every_command_and_clamps_force_to_the_effective_limit()
     cfg = safety.SafetyConfig.from_mapping(dict(safety.EXAMPLE, ramp_in_s=0.1))
     t = signals.time_vector(0.5, FS)
     exp = experiment.Experiment("g", FS, road_m=np.full_like(t, 0.001), force_N=np.full_like(t, 500.0))
-    guard = safety.Guard(experiment.LinearBackend.from_params(P0, force_limit_N=1e9), cfg)
+    guard = safety.Guard(backends.LinearBackend.from_params(P0, force_limit_N=1e9), cfg)
     with pytest.raises(safety.SafetyStop):   # the unclamped demand would push the rig past its stroke: stopped
-        experiment.run(exp, guard)
+        runner.run(exp, guard)
     w = safety.envelope(exp.n_samples, FS, 0.1)
-    rec = experiment.run(exp, safety.Guard(experiment.LinearBackend.from_params(P0, force_limit_N=1e9), cfg,
+    rec = runner.run(exp, safety.Guard(backends.LinearBackend.from_params(P0, force_limit_N=1e9), cfg,
                                            enforce=False))
     np.testing.assert_allclose(rec.signals[models.ROAD], 0.001 * w, rtol=0, atol=1e-18)
     np.testing.assert_allclose(rec.signals[models.FORCE], np.minimum(500.0 * w, 137.0 * 0.8), rtol=1e-12)
+
+
+def test_the_guard_clamps_a_block_and_batch_backend_sample_by_sample():
+    # The MuJoCo backend has a tight block loop and a batch path that never call step(); wrapped in a
+    # guard, the run must still go through the guard's ramp and clamp (109.6 N), not the rig's own
+    # actuator limit (137 N) that its fast paths would leave in place.
+    cfg = safety.SafetyConfig.from_mapping(dict(safety.EXAMPLE, ramp_in_s=0.05))
+    inner = backends.MujocoBackend(standin.rig_config(P0))
+    assert isinstance(inner, backends.BlockBackend) and isinstance(inner, backends.BatchBackend)
+    guard = safety.Guard(inner, cfg, enforce=False)
+    assert not isinstance(guard, (backends.BlockBackend, backends.BatchBackend))
+    t = signals.time_vector(0.3, FS)
+    exp = experiment.Experiment("clamp", FS, road_m=np.zeros_like(t), force_N=np.full_like(t, 130.0))
+    w = safety.envelope(exp.n_samples, FS, 0.05)
+    expected = np.minimum(130.0 * w, 137.0 * 0.8)
+    for rec in (runner.run(exp, guard), runner.run_many([exp, exp], guard)[1]):
+        np.testing.assert_allclose(rec.signals[models.FORCE], expected, rtol=1e-12, atol=1e-12)
+        assert np.max(rec.signals[models.FORCE]) == pytest.approx(109.6, rel=1e-12)
+    assert guard.counts["force_clamped"] == int(np.sum(130.0 * w > 109.6))
+    unguarded = runner.run(exp, inner)
+    assert np.max(unguarded.signals[models.FORCE]) == pytest.approx(130.0)   # what the fast path alone applies
+
+
+def test_the_guard_refuses_an_object_that_is_not_a_backend():
+    with pytest.raises(TypeError, match="must be a qcar.sim.backends.Backend"):
+        safety.Guard(object(), safety.SafetyConfig.from_mapping(safety.EXAMPLE))
 
 
 # --------------------------------------------------------------------------
@@ -198,7 +225,7 @@ def test_an_unstable_closed_loop_is_refused_and_a_stable_one_accepted(tmp_path):
     controllers.save(tmp_path / "sd.yaml", _spring_damper())
     K, report = controllers.load(tmp_path / "sd.yaml", 1 / FS, P0)
     assert report["stable"] and report["spectral_radius"] < 1 and K.order == 2
-    ref = experiment.DiscreteController.from_continuous(_spring_damper(), 1 / FS)
+    ref = DiscreteController.from_continuous(_spring_damper(), 1 / FS)
     for m in "ABCD":
         np.testing.assert_array_equal(getattr(K, m), getattr(ref, m))   # the file carries the exact doubles
     # npz holds the same fields

@@ -6,7 +6,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from qcar.sim import catalog, experiment
+from qcar.sim import backends, catalog, runner
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import ident, models
 
@@ -17,9 +18,9 @@ PARAMS = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)
 def _data(seed: int, noise: float):
     exp = catalog.sine_sum(duration_s=60.0, sample_rate_Hz=1000.0, seed=seed, n_sines=40, band_rad_s=(1.0, 150.0),
                            road_peak_m=0.005, force_peak_N=30.0)
-    sm = experiment.SensorModel(noise_std={models.ACCELERATION: noise * 1.0, models.DEFLECTION: noise * 1e-3})
-    backend = experiment.LinearBackend.from_params(PARAMS, force_limit_N=np.inf, sensors=sm)
-    rec = experiment.run_many([exp], backend)[0]
+    sm = SensorModel(noise_std={models.ACCELERATION: noise * 1.0, models.DEFLECTION: noise * 1e-3})
+    backend = backends.LinearBackend.from_params(PARAMS, force_limit_N=np.inf, sensors=sm)
+    rec = runner.run_many([exp], backend)[0]
     u = np.column_stack([rec.signals[models.ROAD], rec.signals[models.FORCE]])
     y = np.column_stack([rec.signals[models.ACCELERATION], rec.signals[models.DEFLECTION]])
     return ident.decimate(u, 2), ident.decimate(y, 2)

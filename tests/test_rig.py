@@ -8,11 +8,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from qcar.sim import experiment, rig
+from qcar.sim import backends, rig, runner
 
 from qcar.science import models
 
-from qcar.repro import paths, results
+from qcar.repro import mjcfdoc, paths, results
 
 MJCF_DIR = paths.ROOT / "mjcf"
 MODEL_FILES = sorted(MJCF_DIR.glob("*.xml"))
@@ -47,7 +47,7 @@ def test_committed_mjcf_is_what_params_yaml_generates(cfg):
     assert (MJCF_DIR / "quarter_car.xml").read_text() == rig.mjcf(cfg.with_road("mocap"))
     assert (MJCF_DIR / "quarter_car_servo_road.xml").read_text() == rig.mjcf(cfg.with_road("servo"))
     assert (MJCF_DIR / "scene.xml").read_text() == rig.scene("quarter_car.xml")
-    assert (MJCF_DIR / "README.md").read_text() == rig.readme(cfg)
+    assert (MJCF_DIR / "README.md").read_text() == mjcfdoc.readme(cfg)
 
 
 def test_every_joint_actuator_and_sensor_is_named(cfg):
@@ -170,8 +170,8 @@ def test_time_domain_matches_exact_discretisation_within_the_rk4_bound(cfg):
     from qcar.sim import catalog
     exp = catalog.sine_sum(duration_s=3.0, sample_rate_Hz=1000.0, seed=11, n_sines=8, band_rad_s=(1.0, 80.0),
                            road_peak_m=0.01, force_peak_N=30.0)
-    a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
-    b = experiment.run(exp, experiment.MujocoBackend(cfg))
+    a = runner.run(exp, backends.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
+    b = runner.run(exp, backends.MujocoBackend(cfg))
     rho = float(np.max(np.abs(np.linalg.eigvals(np.asarray(models.physical_model(cfg.params).A)))))
     tol = 10 * exp.n_samples * ((rho * cfg.timestep_s) ** 5 / 120 + np.finfo(float).eps)
     for s in (models.DEFLECTION, models.ACCELERATION, models.BODY_DISPLACEMENT):
@@ -185,7 +185,7 @@ def test_euler_integrator_is_measurably_worse_than_the_bound(cfg):
     exp = catalog.sine_sum(duration_s=3.0, sample_rate_Hz=1000.0, seed=11, n_sines=8, band_rad_s=(1.0, 80.0),
                            road_peak_m=0.01, force_peak_N=30.0)
     euler = rig.RigConfig(params=cfg.params, integrator="Euler")
-    a = experiment.run(exp, experiment.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
-    b = experiment.run(exp, experiment.MujocoBackend(euler))
+    a = runner.run(exp, backends.LinearBackend.from_params(cfg.params, cfg.force_limit_N))
+    b = runner.run(exp, backends.MujocoBackend(euler))
     err = np.max(np.abs(a.signals[models.DEFLECTION] - b.signals[models.DEFLECTION])) / np.max(np.abs(a.signals[models.DEFLECTION]))
     assert err > 1e-5

@@ -83,11 +83,11 @@ def test_road_profiles_are_twenty_sines_at_the_requested_peak():
 
 
 def test_steady_state_sine_analysis_equals_the_analytic_gain_and_phase():
-    from qcar.sim import experiment, fit
+    from qcar.sim import backends, fit, runner
     from qcar.science import models
     p = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)
     runs = catalog.sine_test(amplitude_m=0.005, sample_rate_Hz=1000.0, seed=2, frequencies_rad_s=[8.0, 40.0])
-    recs = experiment.run_many(runs, experiment.LinearBackend.from_params(p, force_limit_N=np.inf))
+    recs = runner.run_many(runs, backends.LinearBackend.from_params(p, force_limit_N=np.inf))
     tab = catalog.steady_state_table(recs)
     w = np.array(tab["frequency_rad_s"])
     np.testing.assert_allclose(tab["gain_mean"], fit.transmissibility(p, w), rtol=2e-3)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qcar.sim import experiment, rig, sweep
+from qcar.sim import backends, rig, sweep
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models, norms, plant, verify
 
@@ -14,7 +15,7 @@ PARAMS = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)
 
 
 def test_measured_open_loop_norm_equals_the_exact_norm():
-    lin = experiment.LinearBackend.from_params(PARAMS, force_limit_N=np.inf)
+    lin = backends.LinearBackend.from_params(PARAMS, force_limit_N=np.inf)
     m = sweep.refined_peak(lin, np.geomspace(20, 300, 16), amplitude_m=1e-3, sample_rate_Hz=1000.0,
                            settle_s=3.0, n_fine=31)
     exact = verify.open_loop_norm(models.physical_model(PARAMS))
@@ -29,8 +30,8 @@ def test_closed_loop_sweep_on_mujoco_matches_the_closed_loop_response():
     import control as ct
     K = ct.ss([], [], [], [[-500.0]])
     cfg = rig.RigConfig(params=PARAMS, force_limit_N=1e6, stroke_m=1.0)
-    ctrl = experiment.DiscreteController(np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), [[-500.0]], 1e-3)
-    m = sweep.stepped_sine(experiment.MujocoBackend(cfg), [10.0, 60.0], amplitude_m=1e-3, sample_rate_Hz=1000.0,
+    ctrl = DiscreteController(np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1)), [[-500.0]], 1e-3)
+    m = sweep.stepped_sine(backends.MujocoBackend(cfg), [10.0, 60.0], amplitude_m=1e-3, sample_rate_Hz=1000.0,
                            controller=ctrl, settle_s=3.0)
     CL = plant.close_loop(plant.generalized_plant(models.physical_model(PARAMS)), K)
     exact = norms.frequency_response(CL, np.array([10.0, 60.0]))[:, 0, 0]

@@ -39,7 +39,8 @@ from typing import Any, Sequence
 
 import yaml
 
-from qcar.sim import catalog, experiment, recording, rig
+from qcar.sim import backends, catalog, experiment, recording, rig, runner
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models
 
@@ -99,14 +100,14 @@ def build_experiments(name: str, s: dict[str, Any]) -> list[experiment.Experimen
                                            seeds=tuple(s["seeds"]), band_rad_s=tuple(s["band_rad_s"]),
                                            peak_m=s["peak_m"])[s["profile"] - 1]
         make = CONTROLLERS[s["controller"]]
-        ctrl = None if make is None else experiment.DiscreteController.from_continuous(make(), 1.0 / s["sample_rate_Hz"])
+        ctrl = None if make is None else DiscreteController.from_continuous(make(), 1.0 / s["sample_rate_Hz"])
         return [catalog.road_test(road, sample_rate_Hz=s["sample_rate_Hz"], controller=ctrl,
                                   name=f"road_test_profile{s['profile']}_{s['controller']}",
                                   meta={"road": info, "controller": s["controller"]})]
     raise CliError(f"unknown experiment {name!r}; expected one of {list(DEFAULTS)}")
 
 
-def make_backend(name: str, parameters: str) -> experiment.LinearBackend | experiment.MujocoBackend:
+def make_backend(name: str, parameters: str) -> backends.LinearBackend | backends.MujocoBackend:
     if parameters == "tuned":
         params = models.QuarterCarParams.tuned()
     elif parameters == "fitted":
@@ -119,11 +120,11 @@ def make_backend(name: str, parameters: str) -> experiment.LinearBackend | exper
     cfg = standin.rig_config(params)
     sensors = standin.sensors()
     if name == "linear":
-        return experiment.LinearBackend.from_params(params, cfg.force_limit_N, sensors=sensors)
+        return backends.LinearBackend.from_params(params, cfg.force_limit_N, sensors=sensors)
     if name == "mujoco":
-        return experiment.MujocoBackend(cfg, sensors=sensors)
+        return backends.MujocoBackend(cfg, sensors=sensors)
     if name == "mujoco_servo_road":
-        return experiment.MujocoBackend(cfg.with_road("servo"), sensors=sensors)
+        return backends.MujocoBackend(cfg.with_road("servo"), sensors=sensors)
     raise CliError(f"--backend must be one of {SIMULATED} (hardware runs through run_hardware), got {name!r}")
 
 
@@ -148,7 +149,7 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
         out = paths.ROOT / "recordings" / f"{name}-{backend_name}-{stamp}"
     if out.exists():
         raise CliError(f"--out {out}: exists; recordings are never overwritten")
-    recs = experiment.run_many(exps, backend, progress=progress)
+    recs = runner.run_many(exps, backend, progress=progress)
     for exp, rec in zip(exps, recs):
         w = recording.Writer(out / exp.name, list(rec.signals), dict(rec.meta, settings=settings, parameters=parameters))
         w.append(rec.time_s, rec.signals)
@@ -218,7 +219,7 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
     link = transport.UdpTransport(hw_cfg.host_bind, peer=hw_cfg.rig_address, allow_remote=hw_cfg.allow_remote)
     with link, safety.EmergencyStop() as estop:
         for exp in exps:
-            bar = experiment._progress_bar(exp.n_samples, progress, exp.name)
+            bar = runner.progress_bar(exp.n_samples, progress, exp.name)
             try:
                 recs.append(hw_backend.run_experiment(
                     exp, hw_cfg, out / exp.name, transport=link, progress=_live(bar) if progress else None,

@@ -41,7 +41,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from qcar.sim import experiment, recording
+from qcar.sim import backends, experiment, recording, runner
 
 from qcar.science import models
 from qcar.hardware import controllers, protocol as P
@@ -80,8 +80,8 @@ def _now_ns() -> int:
     return time.monotonic_ns()
 
 
-class HardwareBackend:
-    """The Backend protocol over a :class:`~qcar.hardware.transport.Transport`; see the module docstring.
+class HardwareBackend(backends.Backend):
+    """The Backend interface (:class:`qcar.sim.backends.Backend`) over a :class:`~qcar.hardware.transport.Transport`; see the module docstring.
 
     Parameters
     ----------
@@ -495,14 +495,14 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
     settings = loop_settings()
     settings.__enter__()   # GC paused, GIL hand-off 0.5 ms (see qcar.hardware.realtime) until the STOP is sent
     try:
-        rec = experiment.run(exp, guard, writer=writer, block=block,
+        rec = runner.run(exp, guard, writer=writer, block=block,
                              progress=None if progress is None else (lambda n: progress(n, hw.counts)))
     except BaseException as exc:
         if isinstance(exc, EmergencyStopped):
             ramp, reason, text = cfg.safety.estop_ramp_s, P.StopReason.EMERGENCY_STOP, "emergency stop"
         else:
             ramp, reason, text = cfg.safety.estop_ramp_s, P.StopReason.HOST_ABORT, "host abort"
-        if not writer.ended:   # experiment.run() resets the backend (the handshake) before it guards the writer
+        if not writer.ended:   # runner.run() resets the backend (the handshake) before it guards the writer
             writer.close("aborted", f"{type(exc).__name__}: {exc}")
         raise
     finally:

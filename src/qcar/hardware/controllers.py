@@ -49,7 +49,7 @@ import control as ct
 import numpy as np
 import yaml
 
-from qcar.sim import experiment
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models
 
@@ -62,9 +62,9 @@ class ControllerFileError(ValueError):
     """A controller file is unreadable or fails validation (the message names the file and field)."""
 
 
-def save(path: Path, K: ct.StateSpace | experiment.DiscreteController, description: str = "") -> None:
+def save(path: Path, K: ct.StateSpace | DiscreteController, description: str = "") -> None:
     """Write a controller file (YAML; floats in repr so the file carries the exact doubles)."""
-    if isinstance(K, experiment.DiscreteController):
+    if isinstance(K, DiscreteController):
         d: dict[str, Any] = {"time": "discrete", "dt_s": K.dt_s, "A": K.A, "B": K.B, "C": K.C, "D": K.D,
                              "input": K.input_name, "output": K.output_name}
     else:
@@ -117,14 +117,14 @@ def nominal_plant(params: models.QuarterCarParams, dt_s: float) -> tuple[np.ndar
     return Ad, Bd[:, iu:iu + 1], np.asarray(G.C)
 
 
-def closed_loop_poles(K: experiment.DiscreteController, params: models.QuarterCarParams) -> np.ndarray:
+def closed_loop_poles(K: DiscreteController, params: models.QuarterCarParams) -> np.ndarray:
     """Eigenvalues of the discrete loop plant (ZOH) + K, u = +K y (the runner's sign)."""
     Ad, Bu, Cy = nominal_plant(params, K.dt_s)
     Acl = np.block([[Ad + Bu @ K.D @ Cy, Bu @ K.C], [K.B @ Cy, K.A]])
     return np.linalg.eigvals(Acl)
 
 
-def validate(K: experiment.DiscreteController, params: models.QuarterCarParams, where: str = "controller") -> dict[str, Any]:
+def validate(K: DiscreteController, params: models.QuarterCarParams, where: str = "controller") -> dict[str, Any]:
     """Finite, SISO deflection → force, and a stable discrete closed loop with the nominal plant."""
     for name in "ABCD":
         if not np.all(np.isfinite(getattr(K, name))):
@@ -145,7 +145,7 @@ def validate(K: experiment.DiscreteController, params: models.QuarterCarParams, 
     return report
 
 
-def load(path: Path, dt_s: float, params: models.QuarterCarParams) -> tuple[experiment.DiscreteController, dict[str, Any]]:
+def load(path: Path, dt_s: float, params: models.QuarterCarParams) -> tuple[DiscreteController, dict[str, Any]]:
     """Read, discretise if continuous, and :func:`validate` a controller file."""
     where = str(path)
     d = _read(Path(path))
@@ -167,14 +167,14 @@ def load(path: Path, dt_s: float, params: models.QuarterCarParams) -> tuple[expe
         method = d.get("method", "tustin")
         sys = ct.ss(A, B, C, D, inputs=[models.DEFLECTION], outputs=[models.FORCE], name=Path(path).stem)
         try:
-            K = experiment.DiscreteController.from_continuous(sys, dt_s, method=method, description=desc)
+            K = DiscreteController.from_continuous(sys, dt_s, method=method, description=desc)
         except ValueError as exc:
             raise ControllerFileError(f"{where}.method: {exc}") from None
     elif time_kind == "discrete":
         file_dt = d.get("dt_s")
         if not isinstance(file_dt, (int, float)) or not math.isclose(float(file_dt), dt_s, rel_tol=1e-12):
             raise ControllerFileError(f"{where}.dt_s: the controller samples at {file_dt!r} s, the experiment at {dt_s} s")
-        K = experiment.DiscreteController(A, B, C, D, dt_s, description=desc)
+        K = DiscreteController(A, B, C, D, dt_s, description=desc)
     else:
         raise ControllerFileError(f"{where}.time: expected 'continuous' or 'discrete', got {time_kind!r}")
     return K, {"file": str(path), **validate(K, params, where)}

@@ -30,7 +30,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from qcar.sim import experiment, rig
+from qcar.sim import backends, experiment, rig
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import models
 from qcar.hardware import protocol as P
@@ -92,13 +93,13 @@ class Emulator:
         term of command k-1 (PROTOCOL.md, Timing).
     """
 
-    def __init__(self, cfg: rig.RigConfig, sensors: experiment.SensorModel | None = None,
+    def __init__(self, cfg: rig.RigConfig, sensors: SensorModel | None = None,
                  transport: Transport | None = None, bind: tuple[str, int] = ("127.0.0.1", 0),
                  speed: float = 1.0, faults: FaultConfig | None = None, target_watchdog_s: float = 0.05,
                  lockstep_timeout_s: float = 0.05, name: str = TARGET_NAME, post_command_sample: bool = True) -> None:
         if not math.isfinite(speed) or speed < 0:
             raise ValueError(f"Emulator.speed: expected a finite number >= 0, got {speed!r}")
-        self.cfg, self.sensors = cfg, sensors or experiment.SensorModel()
+        self.cfg, self.sensors = cfg, sensors or SensorModel()
         self.transport = transport if transport is not None else UdpTransport(bind, peer=None)
         self.speed, self.faults = float(speed), faults or FaultConfig()
         self.target_watchdog_s, self.lockstep_timeout_s = float(target_watchdog_s), float(lockstep_timeout_s)
@@ -114,7 +115,7 @@ class Emulator:
         self._held: bytes | None = None                  # a packet held back by the reorder fault
         # A transport without a fixed peer locks onto each session's host and is released after it.
         self._relock = getattr(self.transport, "peer", "fixed") is None
-        self.backend = experiment.MujocoBackend(cfg, sensors=self.sensors)
+        self.backend = backends.MujocoBackend(cfg, sensors=self.sensors)
 
     # ------------------------------------------------------------------ lifecycle
     @property
@@ -236,7 +237,7 @@ class Emulator:
             if dead and k == faults.dead_after_samples:
                 log.events.append(f"link dead from tick {k}")
             if k == n:
-                b.sensors = experiment.SensorModel()  # the ramp-out tail beyond the experiment is noise-free
+                b.sensors = SensorModel()  # the ramp-out tail beyond the experiment is noise-free
             tf = plan.at(k)
             # --- tick k: sample the position sensors (before command k)
             t_tick = _now_ns()

@@ -43,7 +43,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from qcar.sim import experiment
+from qcar.sim import backends, experiment, runner
 
 from qcar.science import models
 
@@ -202,19 +202,55 @@ def check_experiment(exp: experiment.Experiment, cfg: SafetyConfig) -> list[str]
     return problems
 
 
-class Guard:
-    """Enforce a :class:`SafetyConfig` around any backend (the Backend protocol, passed through).
+class Guard(backends.Backend):
+    """Enforce a :class:`SafetyConfig` around any backend.
 
+    The guard is a :class:`qcar.sim.backends.Backend` of the sample-by-sample
+    interface only (not a block or batch backend), so the runner always goes
+    through its :meth:`step` and :meth:`after_sample`, whatever fast paths the
+    wrapped backend has: every command is ramped and clamped here.
     ``enforce=False`` (the dry run) applies envelope and clamp but only
     records the peaks instead of stopping.
+
+    Parameters
+    ----------
+    backend : qcar.sim.backends.Backend
+        The backend that runs the guarded commands.
+    cfg : SafetyConfig
+        Limits, margin and ramps.
+    enforce : bool
+        Stop runs that exceed a limit (False: only record the peaks).
+    estop : EmergencyStop, optional
+        Checked before every command.
+
+    Raises
+    ------
+    TypeError
+        If ``backend`` is not a :class:`qcar.sim.backends.Backend`.
     """
 
-    def __init__(self, backend: experiment.Backend, cfg: SafetyConfig, enforce: bool = True,
+    def __init__(self, backend: backends.Backend, cfg: SafetyConfig, enforce: bool = True,
                  estop: "EmergencyStop | None" = None) -> None:
+        if not isinstance(backend, backends.Backend):
+            raise TypeError(f"Guard: backend must be a qcar.sim.backends.Backend, got {type(backend).__name__}")
         self.inner, self.cfg, self.enforce, self.estop = backend, cfg, enforce, estop
         self.name = backend.name
+        self.counts: dict[str, int] = {}
+        self.peaks: dict[str, float] = {}
 
     def reset(self, exp: experiment.Experiment) -> None:
+        """Check the experiment's road commands, start the ramp, reset the inner backend.
+
+        Parameters
+        ----------
+        exp : qcar.sim.experiment.Experiment
+            The run about to start.
+
+        Raises
+        ------
+        SafetyStop
+            If the road commands exceed a limit (when enforcing).
+        """
         problems = check_experiment(exp, self.cfg)
         if problems and self.enforce:
             raise SafetyStop(f"experiment {exp.name!r} refused before start: " + "; ".join(problems))
@@ -228,9 +264,30 @@ class Guard:
         self.inner.reset(exp)
 
     def feedback(self) -> dict[str, float]:
+        """The inner backend's feedback, unchanged.
+
+        Returns
+        -------
+        dict of str to float
+            The measurements at the current sample.
+        """
         return self.inner.feedback()
 
     def step(self, road_m: float, force_N: float) -> dict[str, float]:
+        """Ramp both commands, clamp the force to the effective limit, then step the inner backend.
+
+        Parameters
+        ----------
+        road_m : float
+            Road displacement command [m].
+        force_N : float
+            Upper-motor force command [N].
+
+        Returns
+        -------
+        dict of str to float
+            The inner backend's sample.
+        """
         if self.estop is not None:
             self.estop.check()
         k, w = self._k, self._w[self._k]
@@ -245,10 +302,27 @@ class Guard:
         self._k += 1
         return out
 
-    def after_sample(self, k: int, out: dict[str, float]) -> None:
-        """Measured stroke and stroke velocity of sample k against their limits (called by ``experiment.run``
-        once sample k is stored, so the sample that tripped a limit is in the recording)."""
-        d = out.get(models.DEFLECTION)
+    def after_sample(self, k: int, measured: dict[str, float]) -> None:
+        """Measured stroke and stroke velocity of sample k against their limits.
+
+        Called by :func:`qcar.sim.runner.run` once sample k is stored, so the
+        sample that tripped a limit is in the recording; the inner backend's
+        own ``after_sample`` runs first.
+
+        Parameters
+        ----------
+        k : int
+            Index of the sample just stored.
+        measured : dict of str to float
+            What :meth:`step` returned for it.
+
+        Raises
+        ------
+        SafetyStop
+            If the stroke or its velocity exceeds its effective limit (when enforcing).
+        """
+        self.inner.after_sample(k, measured)
+        d = measured.get(models.DEFLECTION)
         if d is None or not math.isfinite(d):
             return   # a lost sample: nothing measured to check
         self.peaks["upper_stroke_m"] = max(self.peaks["upper_stroke_m"], abs(d))
@@ -264,16 +338,16 @@ class Guard:
                                      f"{self.cfg.effective(name):.4g}")
 
     def describe(self) -> dict[str, Any]:
-        d = dict(self.inner.describe())
-        d["safety"] = {**self.cfg.describe(), "counts": dict(getattr(self, "counts", {})),
-                       "peaks": dict(getattr(self, "peaks", {}))}
-        return d
+        """The inner backend's description with the safety settings, counts and peaks added.
 
-    def __getattr__(self, attr: str) -> Any:
-        # Only the Backend protocol goes through: never the MuJoCo fast path (run_block), which would bypass the guard.
-        if attr in ("run_block", "block_signals", "run_batch"):
-            raise AttributeError(attr)
-        return getattr(self.inner, attr)
+        Returns
+        -------
+        dict
+            JSON-ready description.
+        """
+        d = dict(self.inner.describe())
+        d["safety"] = {**self.cfg.describe(), "counts": dict(self.counts), "peaks": dict(self.peaks)}
+        return d
 
 
 def dry_run(exp: experiment.Experiment, cfg: SafetyConfig, params: models.QuarterCarParams) -> dict[str, Any]:
@@ -284,8 +358,8 @@ def dry_run(exp: experiment.Experiment, cfg: SafetyConfig, params: models.Quarte
     Returns the predicted peaks (stored in the recording's metadata).
     """
     problems = check_experiment(exp, cfg)
-    guard = Guard(experiment.LinearBackend.from_params(params, force_limit_N=math.inf), cfg, enforce=False)
-    rec = experiment.run(exp, guard, keep_partial=True)
+    guard = Guard(backends.LinearBackend.from_params(params, force_limit_N=math.inf), cfg, enforce=False)
+    rec = runner.run(exp, guard, keep_partial=True)
     peaks = dict(guard.peaks)
     if "aborted" in rec.meta:
         problems.append(f"the linear prediction stopped: {rec.meta['aborted']}")

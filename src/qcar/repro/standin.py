@@ -8,7 +8,8 @@ physical parameters fitted to Table 4.1 by the ``fig_4_6_sine_test_rig`` stage
 
 from __future__ import annotations
 
-from qcar.sim import experiment, rig
+from qcar.sim import rig
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import models
 
@@ -17,9 +18,9 @@ from qcar.repro import paths, results
 FIT_STAGE = "fig_4_6_sine_test_rig"
 
 
-def sensors() -> experiment.SensorModel:
+def sensors() -> SensorModel:
     s = results.params("sensors")
-    return experiment.SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
+    return SensorModel(noise_std=s["noise_std"], quantum=s["quantum"])
 
 
 def fitted_params() -> models.QuarterCarParams:

@@ -21,6 +21,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from qcar.sim import experiment, signals
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import thesis
 from qcar.sim.experiment import Experiment, Limits
@@ -151,7 +152,7 @@ def sine_sum_from(settings: Mapping[str, Any], seed: int, limits: Limits | None 
                     road_peak_m=settings["road_peak_m"], force_peak_N=settings["force_peak_N"], limits=limits)
 
 
-def road_test(road_m: np.ndarray, *, sample_rate_Hz: float, controller: experiment.DiscreteController | None,
+def road_test(road_m: np.ndarray, *, sample_rate_Hz: float, controller: DiscreteController | None,
               name: str, seed: int = 0, limits: Limits | None = None, meta: Mapping[str, Any] | None = None) -> Experiment:
     """§5.2/§5.3: a road profile with the H∞ controller in the loop (or open loop if None)."""
     return Experiment(name=name, sample_rate_Hz=float(sample_rate_Hz), road_m=road_m, controller=controller,

@@ -33,7 +33,7 @@ from typing import Any, Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
-from qcar.sim import catalog, experiment, signals
+from qcar.sim import backends, catalog, experiment, signals
 
 from qcar.science import models
 
@@ -48,7 +48,7 @@ def sine_test_ratios(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray, 
     exps = [experiment.Experiment(f"w{w:g}", sample_rate_Hz, road_m=signals.sine(t, 1.0, float(w)),
                                   record=(models.ROAD, models.BODY_DISPLACEMENT))
             for w in np.asarray(frequencies_rad_s, dtype=float)]
-    lin = experiment.LinearBackend.from_params(p, force_limit_N=np.inf)
+    lin = backends.LinearBackend.from_params(p, force_limit_N=np.inf)
     runs = lin.run_batch(exps)
     return np.array([catalog.ratio_2norm(r[models.BODY_DISPLACEMENT], r[models.ROAD]) for r in runs])
 

@@ -21,7 +21,8 @@ from typing import Any
 import control as ct
 import numpy as np
 
-from qcar.sim import catalog, experiment, rig
+from qcar.sim import backends, catalog, rig, runner
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models, printed, thesis
 
@@ -47,14 +48,14 @@ def roads(section: dict[str, Any]) -> list[tuple[np.ndarray, dict[str, Any]]]:
                                  peak_m=section["peak_m"])
 
 
-def run(backend: experiment.LinearBackend | experiment.MujocoBackend, road: np.ndarray, fs: float,
+def run(backend: backends.LinearBackend | backends.MujocoBackend, road: np.ndarray, fs: float,
         K: ct.StateSpace | None, name: str) -> dict[str, np.ndarray]:
-    ctrl = None if K is None else experiment.DiscreteController.from_continuous(K, 1.0 / fs)
+    ctrl = None if K is None else DiscreteController.from_continuous(K, 1.0 / fs)
     exp = catalog.road_test(road, sample_rate_Hz=fs, controller=ctrl, name=name)
     # A published loop can diverge; the runner stops it at the first non-finite command, so
     # the overflow on the way there is expected, not an error.
     with np.errstate(over="ignore", invalid="ignore"):
-        rec = experiment.run(exp, backend, keep_partial=True)
+        rec = runner.run(exp, backend, keep_partial=True)
     out = dict(rec.signals)
     if "aborted" in rec.meta:
         out["aborted"] = rec.meta["aborted"]
@@ -145,12 +146,12 @@ def rig_params_of(model: ct.StateSpace) -> models.QuarterCarParams:
     return models.QuarterCarParams(m_s=m_s, m_u=m_u, k_s=k_s, k_t=B[3, 0] * m_u, c=-A[2, 2] * m_s)
 
 
-def mujoco_backend(params: models.QuarterCarParams, rig_section: dict[str, Any]) -> experiment.MujocoBackend:
-    return experiment.MujocoBackend(rig.RigConfig.from_params(rig_section, params=params))
+def mujoco_backend(params: models.QuarterCarParams, rig_section: dict[str, Any]) -> backends.MujocoBackend:
+    return backends.MujocoBackend(rig.RigConfig.from_params(rig_section, params=params))
 
 
-def linear_backend(model: ct.StateSpace, force_limit_N: float = math.inf) -> experiment.LinearBackend:
-    return experiment.LinearBackend(model, force_limit_N=force_limit_N)
+def linear_backend(model: ct.StateSpace, force_limit_N: float = math.inf) -> backends.LinearBackend:
+    return backends.LinearBackend(model, force_limit_N=force_limit_N)
 
 
 def design_runs(key: str, K_ours: ct.StateSpace | None, road_section: dict[str, Any],

@@ -16,7 +16,7 @@ Examples
 >>> from qcar.sim import experiment, sweep
 >>> from qcar.science import models, frf
 >>> p = models.QuarterCarParams(m_s=20, m_u=10, k_s=2300, k_t=1.2e5, c=200)   # slowest decay 5 1/s
->>> lin = experiment.LinearBackend.from_params(p, force_limit_N=np.inf)
+>>> lin = backends.LinearBackend.from_params(p, force_limit_N=np.inf)
 >>> res = sweep.stepped_sine(lin, [5.0, 20.0], amplitude_m=0.001, sample_rate_Hz=1000.0)
 >>> G = models.physical_model(p)
 >>> exact = np.abs(frf.response(G, np.array([5.0, 20.0]), models.ACCELERATION, models.ROAD))
@@ -31,10 +31,11 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from qcar.sim import experiment, signals
+from qcar.sim import backends, runner, signals
 
 from qcar.science import models
-from qcar.sim.experiment import DiscreteController, Experiment
+from qcar.sim.controller import DiscreteController
+from qcar.sim.experiment import Experiment
 
 
 def fit_phasor(t: np.ndarray, y: np.ndarray, w: float) -> complex:
@@ -57,7 +58,7 @@ def stepped_sine(backend: Any, frequencies_rad_s: Sequence[float], *, amplitude_
         t = np.arange(n_settle + n_meas) / sample_rate_Hz
         exp = Experiment(f"sweep_{w:g}", sample_rate_Hz, road_m=signals.sine(t, amplitude_m, w),
                          controller=controller, seed=seed + i)
-        rec = experiment.run(exp, backend)
+        rec = runner.run(exp, backend)
         # whole periods only, so the fit's regressors are orthogonal
         k_periods = int(math.floor((t[-1] - t[n_settle]) / period))
         sel = slice(n_settle, n_settle + max(2, int(round(k_periods * period * sample_rate_Hz))))
