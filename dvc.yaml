@@ -102,7 +102,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_4_6_sine_test_rig
+      - sine_test
     outs:
       - figures/fig_4_6_sine_test_rig.png: {cache: false}
       - results/fig_4_6_sine_test_rig.json: {cache: false}
@@ -116,7 +116,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_4_5_transient_response
+      - step_test
     outs:
       - figures/fig_4_5_transient_response.png: {cache: false}
       - results/fig_4_5_transient_response.json: {cache: false}
@@ -127,7 +127,7 @@ stages:
       - analysis/fig_5_3_road_profiles.py
       - src/qcar
     params:
-      - fig_5_3_road_profiles
+      - road_test
     outs:
       - figures/fig_5_3_road_profiles.png: {cache: false}
       - results/fig_5_3_road_profiles.json: {cache: false}
@@ -152,7 +152,7 @@ stages:
       - results/tab_5_synthesis.json
     params:
       - rig
-      - fig_5_3_road_profiles
+      - road_test
     outs:
       - figures/fig_5_4_to_5_9_mathematical.png: {cache: false}
       - results/fig_5_4_to_5_9_mathematical.json: {cache: false}
@@ -165,7 +165,7 @@ stages:
       - results/tab_5_synthesis.json
     params:
       - rig
-      - fig_5_3_road_profiles
+      - road_test
     outs:
       - figures/fig_5_10_to_5_15_tuned.png: {cache: false}
       - results/fig_5_10_to_5_15_tuned.json: {cache: false}
@@ -178,7 +178,7 @@ stages:
       - results/tab_5_synthesis.json
     params:
       - rig
-      - fig_5_3_road_profiles
+      - road_test
     outs:
       - figures/fig_5_16_to_5_21_n4s4.png: {cache: false}
       - results/fig_5_16_to_5_21_n4s4.json: {cache: false}
@@ -193,7 +193,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_5_3_road_profiles
+      - road_test
       - fig_5_22_to_5_27_real_system
     outs:
       - figures/fig_5_22_to_5_27_real_system.png: {cache: false}
@@ -210,7 +210,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_5_3_road_profiles
+      - road_test
       - fig_5_22_to_5_27_real_system
       - tab_6_2_controller_comparison
     outs:
@@ -317,8 +317,8 @@ stages:
       - sine_sum
       - mjcf_quarter_car
       - fig_4_7_bode_tuned
-      - fig_4_5_transient_response
-      - fig_4_6_sine_test_rig
+      - step_test
+      - sine_test
       - tab_5_synthesis
       - eq_2_13_to_4_40_formulas
     outs:
@@ -411,7 +411,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_4_6_sine_test_rig
+      - sine_test
       - fig_4_3_to_4_15_model_comparison
       - eq_4_24_vs_4_28_dissipation
     outs:
@@ -542,7 +542,7 @@ stages:
       - figures/fig_5_22_to_5_27_rig_recordings.png
     params:
       - rig
-      - fig_5_3_road_profiles
+      - road_test
       - tab_5_synthesis
     outs:
       - paper/replication.html: {cache: false}

@@ -67,13 +67,13 @@ fig_rig:
   height_px: 720
   camera: front
 
-fig_4_6_sine_test_rig:
+sine_test:
   amplitude_m: 0.005                # road sine amplitude; not stated in the thesis
   sample_rate_Hz: 1000.0
   seed: 20150
   fit_grid: [0.1, 1.0, 10.0, 100.0, 1000.0]
 
-fig_4_5_transient_response:
+step_test:
   amplitude_m: 0.01                 # "shortened unit step" read as a 1 cm step (see qcar.sim.signals.step)
   start_s: 0.5
   duration_s: 12.0
@@ -83,7 +83,7 @@ fig_4_5_transient_response:
   zeta_range_sigmas: 2              # the fitted rig's ζ is reported with ±2 σ of the Table 4.1 fit
   zeta_mc_samples: 4000             # Monte Carlo cross-check of the delta-method σ (seeded with `seed`)
 
-fig_5_3_road_profiles:
+road_test:
   duration_s: 20.0
   sample_rate_Hz: 1000.0
   seeds: [1, 2]

@@ -120,7 +120,7 @@ def output_errors(G: ct.StateSpace, rec, q: int) -> tuple[np.ndarray, np.ndarray
 
 def main() -> None:
     p = results.params(NAME)
-    rig_stage = results.params(standin.FIT_STAGE)
+    rig_stage = results.params("sine_test")
     table = thesis.value("sine_test.table_4_1")
     w = np.array(table["frequency_rad_s"], dtype=float)
     measured = np.array(table["ratio"], dtype=float)

@@ -34,6 +34,7 @@ from qcar.science import models, thesis, transient
 from qcar.repro import paths, plotting, results, standin
 
 NAME = "fig_4_5_transient_response"
+SECTION = "step_test"
 
 
 def slow_mode_zeta(params: models.QuarterCarParams) -> float:
@@ -104,12 +105,11 @@ def fitted_zeta_sensitivity(fitted: dict[str, Any], p: dict[str, Any]) -> dict[s
 
 
 def main() -> None:
-    p = results.params(NAME)
+    p = results.params(SECTION)
     sensors = standin.sensors()
     cases = {"tuned": ("§4.3.2 tuned parameters", models.QuarterCarParams.tuned()),
              "fitted": ("fitted to Table 4.1", standin.fitted_params())}
-    exp = catalog.step(amplitude_m=p["amplitude_m"], start_s=p["start_s"], duration_s=p["duration_s"],
-                       sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed"], rise_s=p["rise_s"])
+    exp = catalog.step_test_from(p)
     fig, ax = plotting.figure(figsize=(8, 4.2))
     ax.plot(exp.time_s, exp.road_m * 100, color="0.5", lw=1, ls="--", label="road step x_r")
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}

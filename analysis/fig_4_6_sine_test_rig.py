@@ -39,6 +39,7 @@ from qcar.repro import datasource, paths, plotting, results, standin
 from qcar.science import frf, models, printed_inputs, thesis
 
 NAME = "fig_4_6_sine_test_rig"
+SECTION = "sine_test"
 FREE = ("k_s", "k_t", "c")
 # One linear sine test (48 frequencies x 9 s) per member: a vertex-and-sample
 # search without local refinement (the ratios are smooth in five ±2.5 % parameters).
@@ -54,7 +55,7 @@ def tuned_ratio_range(w: np.ndarray, duration_s: float, sample_rate_Hz: float, s
 
 
 def main() -> None:
-    p = results.params(NAME)
+    p = results.params(SECTION)
     table = thesis.value("sine_test.table_4_1")
     w = np.array(table["frequency_rad_s"], dtype=float)
     measured = np.array(table["ratio"], dtype=float)
@@ -71,7 +72,7 @@ def main() -> None:
                     "identifiability": dict(ident, note="Jacobian of log|x_s/x_r| at the Table 4.1 frequencies w.r.t. "
                                             "log(m_s, m_u, k_s, k_t, c) at the fitted point; the smallest singular value "
                                             "is the common scaling (exactly unidentifiable)")}
-    runs = catalog.sine_test(amplitude_m=p["amplitude_m"], sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed"])
+    runs = catalog.sine_test_from(p)
     fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 4.4))
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}
     dense = np.geomspace(1.0, 100.0, 800)

@@ -39,7 +39,7 @@ RECORDINGS_FIGURE = "fig_5_22_to_5_27_rig_recordings"
 
 def main() -> None:
     p = results.params(NAME)
-    road_section = results.params("fig_5_3_road_profiles")
+    road_section = results.params("road_test")
     fs = float(road_section["sample_rate_Hz"])
     params = standin.fitted_params()
     cfg = standin.rig_config(params)

@@ -18,12 +18,12 @@ from qcar.sim import catalog, signals
 from qcar.repro import paths, plotting, results
 
 NAME = "fig_5_3_road_profiles"
+SECTION = "road_test"
 
 
 def main() -> None:
-    p = results.params(NAME)
-    profiles = catalog.road_profiles(duration_s=p["duration_s"], sample_rate_Hz=p["sample_rate_Hz"],
-                                     seeds=tuple(p["seeds"]), band_rad_s=tuple(p["band_rad_s"]), peak_m=p["peak_m"])
+    p = results.params(SECTION)
+    profiles = catalog.road_profiles_from(p)
     t = signals.time_vector(p["duration_s"], p["sample_rate_Hz"])
     iso = p["iso_8608"]
     x_iso, iso_info = signals.iso_8608(t, road_class=iso["road_class"], speed_m_s=iso["speed_m_s"], seed=iso["seed"],

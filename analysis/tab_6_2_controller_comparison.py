@@ -110,7 +110,7 @@ def norm_reduction(controllers: dict, params: models.QuarterCarParams, p: dict, 
 
 def main() -> None:
     p = results.params(NAME)
-    road_section = results.params("fig_5_3_road_profiles")
+    road_section = results.params("road_test")
     fs = float(road_section["sample_rate_Hz"])
     params = standin.fitted_params()
     cfg = standin.rig_config(params)

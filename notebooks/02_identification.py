@@ -58,10 +58,8 @@ print("fitted to Table 4.1 (pipeline):", fitted)
 # Here the step of the pipeline's settings on the linear model, noise-free:
 
 # %%
-sp = results.params("fig_4_5_transient_response")
-step = catalog.step(amplitude_m=sp["amplitude_m"], start_s=sp["start_s"],
-                    duration_s=min(sp["duration_s"], 6.0) if FAST else sp["duration_s"],
-                    sample_rate_Hz=sp["sample_rate_Hz"], seed=sp["seed"])
+sp = results.params("step_test")
+step = catalog.step_test_from(dict(sp, duration_s=min(sp["duration_s"], 6.0) if FAST else sp["duration_s"]))
 fig, ax = plt.subplots()
 ax.plot(step.time_s, step.road_m * 100, "--", color="0.5", label="road step")
 for label, p, color in (("tuned §4.3.2", tuned, "tab:red"), ("fitted to Table 4.1", fitted, "tab:orange")):
@@ -106,7 +104,7 @@ w_tab = np.array(tab["frequency_rad_s"], dtype=float)
 rho_tab = np.array(tab["ratio"], dtype=float)
 w_sim = w_tab[::4] if FAST else w_tab
 dense = np.linspace(1.0, 90.0, 500)
-rs = results.params("fig_4_6_sine_test_rig")
+rs = results.params("sine_test")
 fig, ax = plt.subplots()
 ax.plot(w_tab, rho_tab, "ko", ms=4, label="Table 4.1 (real rig)")
 for label, p, color in (("tuned §4.3.2", tuned, "tab:red"), ("fitted", fitted, "tab:orange")):
@@ -158,8 +156,7 @@ print("MuJoCo rig re-run of the sine test: fitted", round(rig_fit["fitted"]["rms
 # %%
 ss = results.params("sine_sum")
 dur = 20.0 if FAST else 40.0
-exp = catalog.sine_sum(duration_s=dur, sample_rate_Hz=ss["sample_rate_Hz"], seed=ss["seed"], n_sines=ss["n_sines"],
-                       band_rad_s=tuple(ss["band_rad_s"]), road_peak_m=ss["road_peak_m"], force_peak_N=ss["force_peak_N"])
+exp = catalog.sine_sum_from(dict(ss, duration_s=dur))
 lin = backends.LinearBackend.from_params(fitted, force_limit_N=np.inf, sensors=standin.sensors())
 rec = runner.run(exp, lin)
 fs = ss["sample_rate_Hz"]

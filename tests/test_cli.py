@@ -55,5 +55,65 @@ def test_existing_output_folder_is_refused(tmp_path, capsys):
 
 def test_python_dash_m_entry_point_lists_experiments():
     out = subprocess.run([sys.executable, "-m", "qcar", "list"], capture_output=True, text=True, check=True).stdout
-    for name in cli.DEFAULTS:
+    from qcar.sim import registry
+
+    for name in registry.EXPERIMENTS:
         assert name in out
+
+
+def test_a_bad_name_is_refused_with_the_registered_names(tmp_path, capsys):
+    from qcar.sim import registry
+
+    with pytest.raises(registry.RegistryError, match=r"unknown experiment 'nope'; registered: \['sine_test', 'step'"):
+        cli.build_experiments("nope", {})
+    cfg = tmp_path / "road.yaml"
+    cfg.write_text("duration_s: 0.5\ncontroller: appendix_z\n")
+    assert cli.main(["run", "road_test", "--backend", "linear", "--config", str(cfg), "--out", str(tmp_path / "r"),
+                     "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "appendix_z" in err and all(name in err for name in registry.CONTROLLERS.names())
+    assert not (tmp_path / "r").exists()
+
+
+def test_the_choices_and_the_listing_come_from_the_registries(capsys):
+    from qcar.sim import registry
+
+    assert cli.main(["list"]) == 0
+    out = capsys.readouterr().out
+    for reg in (registry.EXPERIMENTS, registry.BACKENDS, registry.CONTROLLERS):
+        for entry in reg.values():
+            assert f"  {entry.name}: {entry.description}" in out
+    with pytest.raises(SystemExit):
+        cli.main(["run", "sine_test", "--backend", "warp"])
+    err = capsys.readouterr().err
+    assert all(repr(name) in err for name in registry.BACKENDS.names())
+
+
+def test_every_experiment_section_exists_and_its_constructor_accepts_it():
+    from qcar.repro import results
+    from qcar.sim import registry
+
+    for entry in registry.EXPERIMENTS.values():
+        section = dict(results.params(entry.section), **entry.extra_settings)
+        if "duration_s" in section:
+            section["duration_s"] = 0.5   # the constructors only; the runs are tested elsewhere
+        exps = entry.build(section)
+        assert exps and all(e.sample_rate_Hz == section["sample_rate_Hz"] for e in exps)
+
+
+def test_the_details_page_lists_exactly_the_registered_experiments_backends_and_controllers():
+    from qcar.repro import paths
+    from qcar.sim import registry
+
+    text = (paths.ROOT / "paper" / "DETAILS.md").read_text(encoding="utf-8")
+
+    def table(header: str) -> list[list[str]]:
+        block = text[text.index(header):].split("\n\n")[0].splitlines()[2:]
+        return [[c.strip() for c in row.strip("|").split("|")] for row in block]
+
+    assert table("| experiment | params.yaml section | what |") == [
+        [f"`{e.name}`", f"`{e.section}`", e.description] for e in registry.EXPERIMENTS.values()]
+    assert table("| backend | simulated | what |") == [
+        [f"`{b.name}`", "yes" if b.simulated else "no", b.description] for b in registry.BACKENDS.values()]
+    assert table("| road-test controller | what |") == [
+        [f"`{c.name}`", c.description] for c in registry.CONTROLLERS.values()]

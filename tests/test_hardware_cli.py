@@ -44,6 +44,37 @@ def test_example_rig_config_is_valid_and_states_a_source_for_every_limit():
     assert set(cfg.safety.sources) == set(cfg.safety.limits) and all(cfg.safety.sources.values())
 
 
+def test_the_adapter_takes_fitted_parameters_from_its_caller_and_reads_no_pipeline_output(tmp_path):
+    d = yaml.safe_load(config.EXAMPLE_PATH.read_text())
+    d["dry_run"]["parameters"] = "fitted"
+    (tmp_path / "rig.yaml").write_text(yaml.safe_dump(d))
+    cfg = config.load(tmp_path / "rig.yaml")
+    with pytest.raises(config.RigFileError, match=r"dry_run.parameters: 'fitted' needs the fitted parameters"):
+        cfg.nominal_params()
+    fitted = models.QuarterCarParams(m_s=21.0, m_u=9.0, k_s=4000.0, k_t=9000.0, c=40.0)
+    assert cfg.nominal_params(fitted) is fitted
+    assert config.load(config.EXAMPLE_PATH).nominal_params(fitted) == models.QuarterCarParams.tuned()
+
+
+def test_no_simulation_or_hardware_module_imports_the_reproduction_layer():
+    import ast
+    import pathlib
+
+    import qcar
+
+    root = pathlib.Path(qcar.__file__).parent
+    offenders = []
+    for layer in ("sim", "hardware"):
+        for path in sorted((root / layer).glob("*.py")):
+            if path.name == "roadtest.py":   # its figure and results part is on its way out of the layer
+                continue
+            for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+                names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                         [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+                offenders += [f"{layer}/{path.name}: {n}" for n in names if n == "qcar.repro" or n.startswith("qcar.repro.")]
+    assert not offenders
+
+
 def test_dry_run_only_predicts_and_sends_nothing(emu, tmp_path, capsys):
     (tmp_path / "s.yaml").write_text("duration_s: 2.0\n")
     assert cli.main(["run", "sine_sum", "--backend", "hardware", "--rig-config", str(_rig_yaml(tmp_path, emu.address[1])),

@@ -92,7 +92,7 @@ def test_members_drawn_as_stable_are_stable_and_their_force_matches_direct_simul
     _, M = kept[0]
     Acl, Bcl, Ccl, *_ = _assembled_loop(M)
     assert np.max(scipy.linalg.eigvals(Acl).real) < 0
-    sec = results.params("fig_5_3_road_profiles")
+    sec = results.params("road_test")
     fs = float(sec["sample_rate_Hz"])
     profile = roadtest.roads(sec)[:1]
     road = profile[0][0]
@@ -108,7 +108,7 @@ def test_members_drawn_as_stable_are_stable_and_their_force_matches_direct_simul
 
 def test_rounding_set_forces_count_unstable_members_as_exceeding():
     from qcar.repro import results
-    sec = dict(results.params("fig_5_3_road_profiles"), duration_s=2.0)
+    sec = dict(results.params("road_test"), duration_s=2.0)
     rr = roadtest.rounding_set_forces("tuned", sec, 137.0, n_stable=2, seed=5)
     assert rr["n_stable"] == 2 and rr["n_draws"] > 2            # Appendix B: about a fifth of the set is stable
     assert rr["exceeds_range"] == [False, True]                  # stable members within, unstable beyond

@@ -10,8 +10,10 @@ Usage::
     python -m qcar run step --backend hardware --rig-config rig.yaml [--dry-run-only]
     python -m qcar run road_test --backend hardware --rig-config rig.yaml --controller-file K.yaml
 
-The experiment's settings default to its ``params.yaml`` section (see
-:data:`DEFAULTS`); ``--config`` is a YAML mapping that overrides some of them
+Experiments, backends and road-test controllers are those of the registries
+of :mod:`qcar.sim.registry` (``python -m qcar list`` prints them).  The
+experiment's settings default to its ``params.yaml`` section (named in its
+registry entry); ``--config`` is a YAML mapping that overrides some of them
 (unknown keys are refused).  ``--parameters`` picks the rig's physical
 parameters: ``tuned`` (§4.3.2) or ``fitted`` (the Table 4.1 fit of the
 ``fig_4_6_sine_test_rig`` stage).  Every run is written as a recording
@@ -39,23 +41,16 @@ from typing import Any, Sequence
 
 import yaml
 
-from qcar.sim import backends, catalog, experiment, recording, rig, runner
-from qcar.sim.controller import DiscreteController
+from qcar.sim import backends, catalog, experiment, recording, registry, rig, runner
 
 from qcar.science import models
 
 from qcar.repro import paths, results, standin
 
-DEFAULTS = {
-    "sine_test": "fig_4_6_sine_test_rig",
-    "step": "fig_4_5_transient_response",
-    "sine_sum": "sine_sum",
-    "road_test": "fig_5_3_road_profiles",
-}
-BACKENDS = ("linear", "mujoco", "mujoco_servo_road", "hardware")
-SIMULATED = BACKENDS[:3]
-CONTROLLERS = {"none": None, "appendix_a": models.appendix_a_controller, "appendix_b": models.appendix_b_controller,
-               "appendix_c": models.appendix_c_controller}
+__all__ = ["CliError", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
+           "main"]
+
+PARAMETERS = ("tuned", "fitted")
 
 
 class CliError(ValueError):
@@ -63,9 +58,9 @@ class CliError(ValueError):
 
 
 def _settings(name: str, config: Path | None) -> dict[str, Any]:
-    section = dict(results.params(DEFAULTS[name]))
-    if name == "road_test":
-        section.update(profile=1, controller="none")
+    entry = registry.EXPERIMENTS[name]
+    section = dict(results.params(entry.section))
+    section.update(entry.extra_settings)
     if config is not None:
         try:
             override = yaml.safe_load(Path(config).read_text(encoding="utf-8")) or {}
@@ -81,51 +76,77 @@ def _settings(name: str, config: Path | None) -> dict[str, Any]:
 
 
 def build_experiments(name: str, s: dict[str, Any]) -> list[experiment.Experiment]:
-    """The experiment(s) ``name`` with settings ``s``."""
-    if name == "sine_test":
-        return catalog.sine_test(amplitude_m=s["amplitude_m"], sample_rate_Hz=s["sample_rate_Hz"], seed=s["seed"],
-                                 frequencies_rad_s=s.get("frequencies_rad_s"))
-    if name == "step":
-        return [catalog.step(amplitude_m=s["amplitude_m"], start_s=s["start_s"], duration_s=s["duration_s"],
-                             sample_rate_Hz=s["sample_rate_Hz"], hold_s=s.get("hold_s"), seed=s["seed"],
-                             rise_s=s.get("rise_s", 0.0))]
-    if name == "sine_sum":
-        return [catalog.sine_sum_from(s, s["seed"])]
-    if name == "road_test":
-        if s["profile"] not in (1, 2):
-            raise CliError(f"road_test: 'profile' must be 1 or 2, got {s['profile']!r}")
-        if s["controller"] not in CONTROLLERS:
-            raise CliError(f"road_test: 'controller' must be one of {sorted(CONTROLLERS)}, got {s['controller']!r}")
-        road, info = catalog.road_profiles(duration_s=s["duration_s"], sample_rate_Hz=s["sample_rate_Hz"],
-                                           seeds=tuple(s["seeds"]), band_rad_s=tuple(s["band_rad_s"]),
-                                           peak_m=s["peak_m"])[s["profile"] - 1]
-        make = CONTROLLERS[s["controller"]]
-        ctrl = None if make is None else DiscreteController.from_continuous(make(), 1.0 / s["sample_rate_Hz"])
-        return [catalog.road_test(road, sample_rate_Hz=s["sample_rate_Hz"], controller=ctrl,
-                                  name=f"road_test_profile{s['profile']}_{s['controller']}",
-                                  meta={"road": info, "controller": s["controller"]})]
-    raise CliError(f"unknown experiment {name!r}; expected one of {list(DEFAULTS)}")
+    """The experiment(s) ``name`` with settings ``s``, by the registry's constructor.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`qcar.sim.registry.EXPERIMENTS`.
+    s : dict
+        Its settings (the params.yaml section with any overrides).
+
+    Returns
+    -------
+    list of Experiment
+        The experiments to run.
+    """
+    return registry.EXPERIMENTS[name].build(s)
 
 
-def make_backend(name: str, parameters: str) -> backends.LinearBackend | backends.MujocoBackend:
+def nominal_params(parameters: str) -> models.QuarterCarParams:
+    """The physical parameters named ``parameters``: ``tuned`` (§4.3.2) or ``fitted`` (the Table 4.1 fit).
+
+    Parameters
+    ----------
+    parameters : str
+        ``"tuned"`` or ``"fitted"``.
+
+    Returns
+    -------
+    QuarterCarParams
+        The parameters.
+
+    Raises
+    ------
+    CliError
+        If the name is neither, or the fit's results file is missing.
+    """
     if parameters == "tuned":
-        params = models.QuarterCarParams.tuned()
-    elif parameters == "fitted":
+        return models.QuarterCarParams.tuned()
+    if parameters == "fitted":
         try:
-            params = standin.fitted_params()
+            return standin.fitted_params()
         except FileNotFoundError as exc:
             raise CliError(f"--parameters fitted: {exc}") from None
-    else:
-        raise CliError(f"--parameters must be 'tuned' or 'fitted', got {parameters!r}")
-    cfg = standin.rig_config(params)
-    sensors = standin.sensors()
-    if name == "linear":
-        return backends.LinearBackend.from_params(params, cfg.force_limit_N, sensors=sensors)
-    if name == "mujoco":
-        return backends.MujocoBackend(cfg, sensors=sensors)
-    if name == "mujoco_servo_road":
-        return backends.MujocoBackend(cfg.with_road("servo"), sensors=sensors)
-    raise CliError(f"--backend must be one of {SIMULATED} (hardware runs through run_hardware), got {name!r}")
+    raise CliError(f"--parameters must be one of {list(PARAMETERS)}, got {parameters!r}")
+
+
+def make_backend(name: str, parameters: str) -> backends.Backend:
+    """A simulated backend of :data:`qcar.sim.registry.BACKENDS` with the project's rig and sensors.
+
+    Parameters
+    ----------
+    name : str
+        The backend's registered name.
+    parameters : str
+        ``"tuned"`` or ``"fitted"`` (see :func:`nominal_params`).
+
+    Returns
+    -------
+    Backend
+        The backend.
+
+    Raises
+    ------
+    CliError
+        If the backend is not simulated (the hardware runs through :func:`run_hardware`).
+    """
+    entry = registry.BACKENDS[name]
+    if not entry.simulated or entry.make is None:
+        simulated = [b.name for b in registry.BACKENDS.values() if b.simulated]
+        raise CliError(f"--backend must be one of {simulated} here (hardware runs through run_hardware), got {name!r}")
+    params = nominal_params(parameters)
+    return entry.make(params, standin.rig_config(params), standin.sensors())
 
 
 def _summary(recs: list[recording.Recording]) -> str:
@@ -141,6 +162,33 @@ def _summary(recs: list[recording.Recording]) -> str:
 
 def run(name: str, backend_name: str, config: Path | None, out: Path | None, parameters: str,
         progress: bool = True) -> list[recording.Recording]:
+    """``run <experiment> --backend <simulated>``: build, run, and write the recordings.
+
+    Parameters
+    ----------
+    name : str
+        A registered experiment.
+    backend_name : str
+        A registered simulated backend.
+    config : Path or None
+        YAML overrides of the experiment's settings.
+    out : Path or None
+        The recordings' folder (must not exist; a time-stamped one under ``recordings/`` if None).
+    parameters : str
+        ``"tuned"`` or ``"fitted"``.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    list of Recording
+        The recordings, in run order.
+
+    Raises
+    ------
+    CliError
+        If ``out`` exists.
+    """
     settings = _settings(name, config)
     exps = build_experiments(name, settings)
     backend = make_backend(backend_name, parameters)
@@ -169,7 +217,7 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
 
 
 def _hardware_experiments(name: str, settings: dict[str, Any], controller_file: Path | None,
-                          hw_cfg: Any) -> list[experiment.Experiment]:
+                          nominal: models.QuarterCarParams) -> list[experiment.Experiment]:
     from qcar.hardware import controllers
 
     exps = build_experiments(name, settings)
@@ -179,7 +227,7 @@ def _hardware_experiments(name: str, settings: dict[str, Any], controller_file: 
         raise CliError(f"--controller-file: only road_test runs a controller, not {name}")
     if settings.get("controller", "none") != "none":
         raise CliError("--controller-file and the config key 'controller' both name a controller; give one")
-    K, report = controllers.load(controller_file, 1.0 / settings["sample_rate_Hz"], hw_cfg.nominal_params())
+    K, report = controllers.load(controller_file, 1.0 / settings["sample_rate_Hz"], nominal)
     return [dataclasses.replace(e, controller=K, name=f"road_test_profile{settings['profile']}_{Path(controller_file).stem}",
                                 meta=dict(e.meta, controller=str(controller_file), closed_loop=True))
             for e in exps]
@@ -196,13 +244,45 @@ def _live(bar: Any) -> Any:
 
 def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: Path, dry_run_only: bool,
                  controller_file: Path | None = None, progress: bool = True) -> list[recording.Recording]:
-    """``run <experiment> --backend hardware``: checks and dry runs first, then each experiment on the rig."""
+    """``run <experiment> --backend hardware``: checks and dry runs first, then each experiment on the rig.
+
+    The dry run's nominal parameters (the rig config's ``dry_run.parameters``)
+    are resolved here and passed to the adapter, which reads no pipeline output.
+
+    Parameters
+    ----------
+    name : str
+        A registered experiment.
+    config : Path or None
+        YAML overrides of the experiment's settings.
+    out : Path or None
+        The recordings' folder (must not exist; a time-stamped one under ``recordings/`` if None).
+    rig_config : Path
+        The rig configuration file.
+    dry_run_only : bool
+        Stop after the checks and dry runs (nothing is sent).
+    controller_file : Path, optional
+        A controller file for a road test.
+    progress : bool
+        Show a progress bar with the packet counters.
+
+    Returns
+    -------
+    list of Recording
+        The recordings (empty with ``dry_run_only``).
+
+    Raises
+    ------
+    CliError
+        If ``out`` exists.
+    """
     from qcar.hardware import backend as hw_backend, config as hw_config, safety, transport
 
     hw_cfg = hw_config.load(rig_config)
+    nominal = nominal_params(hw_cfg.dry_run_parameters)
     settings = _settings(name, config)
-    exps = _hardware_experiments(name, settings, controller_file, hw_cfg)
-    checks = [hw_backend.preflight(e, hw_cfg) for e in exps]   # raises before anything is sent
+    exps = _hardware_experiments(name, settings, controller_file, nominal)
+    checks = [hw_backend.preflight(e, hw_cfg, nominal) for e in exps]   # raises before anything is sent
     worst = {k: max(c["dry_run"]["predicted_peaks"][k] for c in checks) for k in checks[0]["dry_run"]["predicted_peaks"]}
     print(f"dry run on the linear model ({hw_cfg.dry_run_parameters} parameters): {len(exps)} experiment(s) within limits")
     for k, v in worst.items():
@@ -223,7 +303,8 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
             try:
                 recs.append(hw_backend.run_experiment(
                     exp, hw_cfg, out / exp.name, transport=link, progress=_live(bar) if progress else None,
-                    estop=estop, extra_meta={"settings": settings, "parameters": hw_cfg.dry_run_parameters}))
+                    estop=estop, extra_meta={"settings": settings, "parameters": hw_cfg.dry_run_parameters},
+                    fitted=nominal))
             finally:
                 bar.close()
     print(f"{len(recs)} recording(s) in {out}")
@@ -237,12 +318,38 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
 
 def emulate(rig_config: Path, speed: float | None, faults: Path | None, port: int | None, sessions: int | None,
             log: Path | None) -> int:
-    """``emulate``: serve the rig protocol with the MuJoCo rig until Ctrl-C (or ``sessions`` sessions)."""
+    """``emulate``: serve the rig protocol with the MuJoCo rig until Ctrl-C (or ``sessions`` sessions).
+
+    Parameters
+    ----------
+    rig_config : Path
+        The rig configuration file (its ``emulator`` section).
+    speed : float or None
+        Override of ``emulator.speed``.
+    faults : Path or None
+        YAML of :class:`qcar.hardware.faults.FaultConfig` fields.
+    port : int or None
+        Override of ``emulator.port``.
+    sessions : int or None
+        Exit after this many sessions.
+    log : Path or None
+        Write the session logs to this JSON file at exit.
+
+    Returns
+    -------
+    int
+        The exit status (0).
+
+    Raises
+    ------
+    CliError
+        If the faults file cannot be read.
+    """
     from qcar.hardware import config as hw_config, emulator, faults as hw_faults, transport
 
     cfg = hw_config.load(rig_config)
     e = cfg.emulator
-    params = models.QuarterCarParams.tuned() if e.parameters == "tuned" else standin.fitted_params()
+    params = nominal_params(e.parameters)
     fault_cfg = hw_faults.FaultConfig()
     if faults is not None:
         try:
@@ -272,16 +379,47 @@ def emulate(rig_config: Path, speed: float | None, faults: Path | None, port: in
     return 0
 
 
+def _listing() -> str:
+    lines = ["experiments:"]
+    lines += [f"  {e.name}: {e.description} (settings: params.yaml {e.section})" for e in registry.EXPERIMENTS.values()]
+    lines.append("backends:")
+    lines += [f"  {b.name}: {b.description}"
+              for b in registry.BACKENDS.values()]
+    lines.append("road_test controllers:")
+    lines += [f"  {c.name}: {c.description}" for c in registry.CONTROLLERS.values()]
+    return "\n".join(lines)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="qcar", description=__doc__.split("\n\n")[0])
+    """The command line (see the module docstring).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (``sys.argv[1:]`` if omitted).
+
+    Returns
+    -------
+    int
+        The exit status: 0 done, 2 bad input or a refused dry run, 3 a hardware run stopped,
+        130 an emergency stop.
+
+    Raises
+    ------
+    CliError
+        On bad options (caught here and reported with status 2).
+    """
+    ap = argparse.ArgumentParser(prog="qcar", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_listing())
     sub = ap.add_subparsers(dest="command", required=True)
-    sub.add_parser("list", help="list experiments and backends")
-    r = sub.add_parser("run", help="run an experiment on a backend and record it")
-    r.add_argument("experiment", choices=list(DEFAULTS))
-    r.add_argument("--backend", default="mujoco", choices=BACKENDS)
+    sub.add_parser("list", help="list experiments, backends and road-test controllers")
+    r = sub.add_parser("run", help="run an experiment on a backend and record it",
+                       formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_listing())
+    r.add_argument("experiment", choices=registry.EXPERIMENTS.names())
+    r.add_argument("--backend", default="mujoco", choices=registry.BACKENDS.names())
     r.add_argument("--config", type=Path, help="YAML overriding the experiment's params.yaml settings")
     r.add_argument("--out", type=Path, help="recording folder (must not exist)")
-    r.add_argument("--parameters", default="tuned", choices=("tuned", "fitted"))
+    r.add_argument("--parameters", default="tuned", choices=PARAMETERS)
     r.add_argument("--no-progress", action="store_true")
     r.add_argument("--rig-config", type=Path, help="hardware: the rig configuration (see src/qcar/hardware/rig.example.yaml)")
     r.add_argument("--dry-run-only", action="store_true", help="hardware: checks and dry run only, nothing sent")
@@ -295,19 +433,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     e.add_argument("--log", type=Path, help="write the session logs (timing, counters) to this JSON file at exit")
     args = ap.parse_args(argv)
     if args.command == "list":
-        print("experiments:", ", ".join(f"{k} (defaults: params.yaml {v})" for k, v in DEFAULTS.items()))
-        print("backends:", ", ".join(BACKENDS))
-        print("road_test controllers:", ", ".join(CONTROLLERS))
+        print(_listing())
         return 0
     from qcar.hardware import backend as hw_backend, config as hw_config, controllers, faults, safety, transport
 
-    bad_input = (CliError, experiment.ExperimentError, rig.RigConfigError, recording.RecordingError,
+    bad_input = (CliError, registry.RegistryError, experiment.ExperimentError, rig.RigConfigError, recording.RecordingError,
                  hw_config.RigFileError, controllers.ControllerFileError, safety.SafetyConfigError,
                  faults.FaultConfigError)
     try:
         if args.command == "emulate":
             return emulate(args.rig_config, args.speed, args.faults, args.port, args.sessions, args.log)
-        if args.backend == "hardware":
+        if not registry.BACKENDS[args.backend].simulated:
             if args.rig_config is None:
                 raise CliError("--backend hardware needs --rig-config (see src/qcar/hardware/rig.example.yaml)")
             if args.parameters != "tuned":

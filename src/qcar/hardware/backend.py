@@ -441,16 +441,37 @@ class _HardwareWriter(recording.Writer):
         recording._dump_meta(self._meta_path, self.meta)
 
 
-def preflight(exp: experiment.Experiment, cfg: RigAdapterConfig) -> dict[str, Any]:
+def preflight(exp: experiment.Experiment, cfg: RigAdapterConfig,
+              fitted: models.QuarterCarParams | None = None) -> dict[str, Any]:
     """Every check that needs no rig: sample rate, controller (dimensions, closed-loop stability), dry run.
 
     Raises (:class:`HandshakeError`, :class:`~qcar.hardware.controllers.ControllerFileError`,
     :class:`~qcar.hardware.safety.DryRunRefused`) before anything is sent.
+
+    Parameters
+    ----------
+    exp : qcar.sim.experiment.Experiment
+        The experiment to check.
+    cfg : RigAdapterConfig
+        The rig configuration.
+    fitted : QuarterCarParams, optional
+        The fitted parameters, when the configuration's dry run uses them
+        (see :meth:`RigAdapterConfig.nominal_params`).
+
+    Returns
+    -------
+    dict
+        ``controller_check`` (if the experiment has a controller) and ``dry_run`` reports.
+
+    Raises
+    ------
+    HandshakeError
+        If the experiment's sample rate is not the rig's.
     """
     if not math.isclose(exp.sample_rate_Hz, cfg.sample_rate_Hz, rel_tol=1e-12):
         raise HandshakeError(f"experiment {exp.name!r}: sample_rate_Hz {exp.sample_rate_Hz} differs from the rig "
                              f"config's sample_rate_Hz {cfg.sample_rate_Hz}")
-    params = cfg.nominal_params()
+    params = cfg.nominal_params(fitted)
     out: dict[str, Any] = {}
     if exp.controller is not None:
         out["controller_check"] = controllers.validate(exp.controller, params, where=f"experiment {exp.name!r} controller")
@@ -462,7 +483,7 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
                    transport: Transport | None = None,
                    progress: Callable[[int, dict[str, int]], None] | None = None,
                    estop: EmergencyStop | None = None, extra_meta: dict[str, Any] | None = None,
-                   block: int = 100) -> recording.Recording:
+                   block: int = 100, fitted: models.QuarterCarParams | None = None) -> recording.Recording:
     """Preflight, then the run on the rig streamed to a new recording ``folder``, then ramp-out and STOP.
 
     Whatever ends the run (completion, a safety stop, Ctrl-C, the watchdog,
@@ -470,8 +491,39 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
     meta.json says how it ended (``status``, ``reason``, ``backend.shutdown``).
     ``progress(n, counts)`` is called every ``block`` samples with the
     packet counters (the CLI's live summary).
+
+    Parameters
+    ----------
+    exp : qcar.sim.experiment.Experiment
+        The experiment.
+    cfg : RigAdapterConfig
+        The rig configuration (address, rate, safety).
+    folder : Path
+        The new recording's folder (must not exist).
+    transport : Transport, optional
+        The link to the target (a UDP link from ``cfg`` is opened and closed here if omitted).
+    progress : callable, optional
+        ``progress(n, counts)``, called every ``block`` samples.
+    estop : EmergencyStop, optional
+        The operator's emergency stop, checked every sample.
+    extra_meta : dict, optional
+        More fields for the recording's meta.json.
+    block : int
+        Samples per progress call and writer block.
+    fitted : QuarterCarParams, optional
+        The fitted parameters, when the configuration's dry run uses them (see :func:`preflight`).
+
+    Returns
+    -------
+    qcar.sim.recording.Recording
+        The run, with the checks and the backend's account in its metadata.
+
+    Raises
+    ------
+    RecordingError
+        If ``folder`` exists.
     """
-    checks = preflight(exp, cfg)
+    checks = preflight(exp, cfg, fitted)
     if Path(folder).exists():
         raise recording.RecordingError(f"{folder}: a recording (or file) already exists there; "
                                        "recordings are never overwritten")

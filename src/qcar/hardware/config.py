@@ -101,13 +101,34 @@ class RigAdapterConfig:
     dry_run_parameters: str
     emulator: EmulatorSettings = field(default_factory=EmulatorSettings)
 
-    def nominal_params(self) -> models.QuarterCarParams:
-        """The nominal physical parameters of the dry run and the controller check."""
-        from qcar.repro import standin
+    def nominal_params(self, fitted: models.QuarterCarParams | None = None) -> models.QuarterCarParams:
+        """The nominal physical parameters of the dry run and the controller check.
 
+        The adapter reads no pipeline output: with ``dry_run.parameters:
+        fitted`` the caller passes the fitted parameters in (the command line
+        takes them from :func:`qcar.repro.standin.fitted_params`).
+
+        Parameters
+        ----------
+        fitted : QuarterCarParams, optional
+            The fitted parameters; needed when ``dry_run_parameters`` is ``"fitted"``.
+
+        Returns
+        -------
+        QuarterCarParams
+            The §4.3.2 tuned parameters, or ``fitted``.
+
+        Raises
+        ------
+        RigFileError
+            If the configuration asks for fitted parameters and none are given.
+        """
         if self.dry_run_parameters == "tuned":
             return models.QuarterCarParams.tuned()
-        return standin.fitted_params()
+        if fitted is None:
+            raise RigFileError(f"{self.path}.dry_run.parameters: 'fitted' needs the fitted parameters passed in "
+                               "(the command line reads them from the sine-test fit)")
+        return fitted
 
     def describe(self) -> dict[str, Any]:
         return {"path": self.path, "rig_name": self.rig_name, "rig_address": list(self.rig_address),

@@ -1,8 +1,11 @@
 """The thesis's experiments as :class:`qcar.sim.experiment.Experiment` definitions.
 
-Each factory takes the experiment's own settings (a ``params.yaml`` section
-or keyword arguments) and returns experiments that run unchanged on any
-backend.  Thesis numbers (the 48 frequencies, five repeats, 9 s, 20 sines,
+Each factory takes the experiment's own settings as keyword arguments and
+returns experiments that run unchanged on any backend; each experiment's
+``params.yaml`` section has exactly one constructor taking the section
+(:func:`sine_test_from`, :func:`step_test_from`, :func:`sine_sum_from`,
+:func:`road_test_from`), which the pipeline stages and the command line
+(through :data:`qcar.sim.registry.EXPERIMENTS`) both use.  Thesis numbers (the 48 frequencies, five repeats, 9 s, 20 sines,
 4-5 cm) come from the transcription; the rest (amplitudes, sample rate,
 seeds) are this replication's choices and live in ``params.yaml``.
 
@@ -25,9 +28,6 @@ from qcar.sim.controller import DiscreteController
 
 from qcar.science import thesis
 from qcar.sim.experiment import Experiment, Limits
-
-EXPERIMENTS = ("sine_test", "step", "sine_sum", "road_test")
-
 
 def _sine_test_design() -> tuple[list[float], int, float]:
     freqs = [float(w) for w in thesis.value("sine_test.table_4_1")["frequency_rad_s"]]
@@ -144,12 +144,116 @@ def road_profiles(*, duration_s: float, sample_rate_Hz: float, seeds: tuple[int,
     return [signals.road_profile(t, seed=s, n_sines=n, band_rad_s=band_rad_s, peak_m=peak_m) for s in seeds]
 
 
-def sine_sum_from(settings: Mapping[str, Any], seed: int, limits: Limits | None = None) -> Experiment:
-    """:func:`sine_sum` from a settings mapping (a ``params.yaml`` section: duration_s, sample_rate_Hz,
-    n_sines, band_rad_s, road_peak_m, force_peak_N) and a seed."""
-    return sine_sum(duration_s=settings["duration_s"], sample_rate_Hz=settings["sample_rate_Hz"], seed=int(seed),
+def sine_sum_from(settings: Mapping[str, Any], seed: int | None = None, limits: Limits | None = None) -> Experiment:
+    """:func:`sine_sum` from a settings mapping (a ``params.yaml`` section).
+
+    Parameters
+    ----------
+    settings : mapping
+        ``duration_s``, ``sample_rate_Hz``, ``n_sines``, ``band_rad_s``,
+        ``road_peak_m``, ``force_peak_N`` and, unless ``seed`` is given, ``seed``
+        (the ``sine_sum`` section, or a stage's section of the same fields).
+    seed : int, optional
+        Seed of the draws (``settings["seed"]`` if omitted).
+    limits : Limits, optional
+        Safety limits of the experiment.
+
+    Returns
+    -------
+    Experiment
+        The sine-sum experiment.
+    """
+    return sine_sum(duration_s=settings["duration_s"], sample_rate_Hz=settings["sample_rate_Hz"],
+                    seed=int(settings["seed"] if seed is None else seed),
                     n_sines=settings["n_sines"], band_rad_s=tuple(settings["band_rad_s"]),
                     road_peak_m=settings["road_peak_m"], force_peak_N=settings["force_peak_N"], limits=limits)
+
+
+def sine_test_from(section: Mapping[str, Any]) -> list[Experiment]:
+    """:func:`sine_test` from the ``sine_test`` section of ``params.yaml``.
+
+    Parameters
+    ----------
+    section : mapping
+        ``amplitude_m``, ``sample_rate_Hz``, ``seed`` and optionally ``frequencies_rad_s``
+        (the Table 4.1 frequencies if absent).
+
+    Returns
+    -------
+    list of Experiment
+        The runs, frequency by frequency, repeats together.
+    """
+    return sine_test(amplitude_m=section["amplitude_m"], sample_rate_Hz=section["sample_rate_Hz"],
+                     seed=section["seed"], frequencies_rad_s=section.get("frequencies_rad_s"))
+
+
+def step_test_from(section: Mapping[str, Any]) -> Experiment:
+    """:func:`step` from the ``step_test`` section of ``params.yaml``.
+
+    Parameters
+    ----------
+    section : mapping
+        ``amplitude_m``, ``start_s``, ``duration_s``, ``sample_rate_Hz``, ``seed``
+        and optionally ``hold_s`` (none) and ``rise_s`` (0, an ideal step).
+
+    Returns
+    -------
+    Experiment
+        The step experiment.
+    """
+    return step(amplitude_m=section["amplitude_m"], start_s=section["start_s"], duration_s=section["duration_s"],
+                sample_rate_Hz=section["sample_rate_Hz"], hold_s=section.get("hold_s"), seed=section["seed"],
+                rise_s=section.get("rise_s", 0.0))
+
+
+def road_profiles_from(section: Mapping[str, Any]) -> list[tuple[np.ndarray, dict[str, Any]]]:
+    """The two road profiles of the ``road_test`` section of ``params.yaml`` (:func:`road_profiles`).
+
+    Parameters
+    ----------
+    section : mapping
+        ``duration_s``, ``sample_rate_Hz``, ``seeds``, ``band_rad_s``, ``peak_m``.
+
+    Returns
+    -------
+    list of (array, dict)
+        Each profile [m] and how it was drawn.
+    """
+    return road_profiles(duration_s=section["duration_s"], sample_rate_Hz=section["sample_rate_Hz"],
+                         seeds=tuple(section["seeds"]), band_rad_s=tuple(section["band_rad_s"]), peak_m=section["peak_m"])
+
+
+def road_test_from(section: Mapping[str, Any], *, profile: int = 1, controller: DiscreteController | None = None,
+                   controller_name: str = "none") -> Experiment:
+    """:func:`road_test` on one of the road profiles of the ``road_test`` section of ``params.yaml``.
+
+    Parameters
+    ----------
+    section : mapping
+        The road profiles' settings (see :func:`road_profiles_from`).
+    profile : int
+        Which profile, 1 or 2.
+    controller : DiscreteController, optional
+        Closes the loop (open loop if omitted).
+    controller_name : str
+        Name of the controller, in the experiment's name and metadata.
+
+    Returns
+    -------
+    Experiment
+        The road test.
+
+    Raises
+    ------
+    ExperimentError
+        If ``profile`` is not 1 or 2.
+    """
+    if profile not in (1, 2):
+        raise experiment.ExperimentError(f"road_test: 'profile' must be 1 or 2, got {profile!r}")
+    road, info = road_profiles_from(section)[profile - 1]
+    return road_test(road, sample_rate_Hz=section["sample_rate_Hz"], controller=controller,
+                     name=f"road_test_profile{profile}_{controller_name}",
+                     meta={"road": info, "controller": controller_name})
 
 
 def road_test(road_m: np.ndarray, *, sample_rate_Hz: float, controller: DiscreteController | None,

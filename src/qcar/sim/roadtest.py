@@ -42,10 +42,8 @@ def xtb38_limits() -> dict[str, float]:
 
 
 def roads(section: dict[str, Any]) -> list[tuple[np.ndarray, dict[str, Any]]]:
-    """The two §5.2 road profiles from the ``fig_5_3_road_profiles`` settings."""
-    return catalog.road_profiles(duration_s=section["duration_s"], sample_rate_Hz=section["sample_rate_Hz"],
-                                 seeds=tuple(section["seeds"]), band_rad_s=tuple(section["band_rad_s"]),
-                                 peak_m=section["peak_m"])
+    """The two §5.2 road profiles from the ``road_test`` settings (:func:`qcar.sim.catalog.road_profiles_from`)."""
+    return catalog.road_profiles_from(section)
 
 
 def run(backend: backends.LinearBackend | backends.MujocoBackend, road: np.ndarray, fs: float,
@@ -326,7 +324,7 @@ def stage(name: str, key: str, figures: str) -> dict[str, Any]:
     """The body of each Figs. 5.x figure-group stage: runs, figure, results file."""
     from qcar.repro import paths, results
 
-    road_section = results.params("fig_5_3_road_profiles")
+    road_section = results.params("road_test")
     limit = xtb38_limits()["continuous_force_N"]
     values, panels, t = design_runs(key, synthesised_controller(key), road_section, results.params("rig"), limit)
     pub = [r["published_unsaturated"] for r in values["roads"]]
