@@ -114,7 +114,7 @@ class Emulator:
         self._order = 0
         self._held: bytes | None = None                  # a packet held back by the reorder fault
         # A transport without a fixed peer locks onto each session's host and is released after it.
-        self._relock = getattr(self.transport, "peer", "fixed") is None
+        self._relock = isinstance(self.transport, UdpTransport) and self.transport.peer is None
         self.backend = backends.MujocoBackend(cfg, sensors=self.sensors)
 
     # ------------------------------------------------------------------ lifecycle
@@ -336,7 +336,7 @@ class Emulator:
         d.time = src.time
         mujoco.mj_forward(r.model, d)
         a = float(d.sensordata[r.sensor_slices[rig.SENSOR_ACCELEROMETER]][2] - r.cfg.gravity_m_s2)
-        noise = getattr(self.backend, "_noise", {})
+        noise = self.backend.sensor_noise()
         if self.backend.sensors.active and k < len(next(iter(noise.values()), [])):
             a = float(self.backend.sensors.measure(models.ACCELERATION, a, noise, k))
         return a
