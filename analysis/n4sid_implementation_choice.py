@@ -1,7 +1,7 @@
 """Which N4SID to use: the `nfoursid` package against the project's own, on a system with known truth.
 
 The truth is the rig's own linear model (parameters fitted to Table 4.1),
-simulated exactly (zero-order hold, qcar.sim.experiment.LinearBackend) under the
+simulated exactly (zero-order hold, qcar.sim.backends.LinearBackend) under the
 §4.4 two-input sine-sum experiment, noise-free and with the rig's sensor
 noise and quantisation, decimated as the model-comparison stage does.  Both
 implementations get the same records, horizon and order; nfoursid is run on

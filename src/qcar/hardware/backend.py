@@ -12,9 +12,9 @@ Timing and equality with the direct MuJoCo run
 command k).  ``step()`` sends command k and returns sample k as the target
 took it right after command k took effect (MEASUREMENT k+1's ``prev`` group;
 ``prev2`` of k+2 if k+1 was lost).  That is the convention of
-:mod:`qcar.sim.experiment` (positions at t_k, the accelerometer's direct term of
+:mod:`qcar.sim.backends` (positions at t_k, the accelerometer's direct term of
 command k), so against the emulator without faults every recorded sample is
-bit-identical to :class:`qcar.sim.experiment.MujocoBackend` given the same
+bit-identical to :class:`qcar.sim.backends.MujocoBackend` given the same
 commands (float64 travels unchanged).
 
 Robustness

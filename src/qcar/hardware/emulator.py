@@ -1,7 +1,7 @@
 """The target side of the rig protocol on loopback, with the MuJoCo rig behind it.
 
 The emulator is what a lab's real-time target does (PROTOCOL.md), with
-:class:`qcar.sim.experiment.MujocoBackend` as the rig: it answers HELLO, then
+:class:`qcar.sim.backends.MujocoBackend` as the rig: it answers HELLO, then
 ticks at the sample rate (real time × ``speed``; ``speed=0`` is lockstep,
 each tick waiting for its command), sends a MEASUREMENT at every tick, applies
 each COMMAND over its sample, and keeps its own watchdog (no valid command

@@ -11,7 +11,7 @@
   a measured stroke or stroke velocity exceeds its effective limit.  The same
   wrapper runs the dry run on the linear model, so the prediction includes
   the ramp and the clamp.
-* :func:`dry_run`: the experiment on :class:`qcar.sim.experiment.LinearBackend`
+* :func:`dry_run`: the experiment on :class:`qcar.sim.backends.LinearBackend`
   first; :class:`DryRunRefused` if the predicted force, stroke or velocity
   exceeds a limit with margin.
 * :class:`EmergencyStop`: Ctrl-C (SIGINT) and, on a tty, the keys ``q``,

@@ -29,6 +29,10 @@ from qcar.sim.controller import DiscreteController
 from qcar.science import thesis
 from qcar.sim.experiment import Experiment, Limits
 
+__all__ = ["sine_test", "sine_test_from", "ratio_2norm", "sine_test_table", "steady_state_table", "step",
+           "step_test_from", "sine_sum", "sine_sum_from", "road_profiles", "road_profiles_from", "road_test",
+           "road_test_from"]
+
 def _sine_test_design() -> tuple[list[float], int, float]:
     freqs = [float(w) for w in thesis.value("sine_test.table_4_1")["frequency_rad_s"]]
     return freqs, int(thesis.value("sine_test.repeats")), float(thesis.value("sine_test.duration_s"))
@@ -40,6 +44,24 @@ def sine_test(*, amplitude_m: float, sample_rate_Hz: float, seed: int,
 
     Run r of frequency i has seed ``seed + 1000 i + r`` (sensor noise differs
     between repeats, as on the rig).
+
+    Parameters
+    ----------
+    amplitude_m : float
+        Road sine amplitude [m].
+    sample_rate_Hz : float
+        Sample rate.
+    seed : int
+        Base seed of the runs.
+    frequencies_rad_s : list of float, optional
+        Frequencies [rad/s] (the 48 of Table 4.1 if omitted).
+    limits : Limits, optional
+        Safety limits of every run.
+
+    Returns
+    -------
+    list of Experiment
+        The runs, frequency by frequency, repeats together.
     """
     freqs, repeats, duration = _sine_test_design()
     if frequencies_rad_s is not None:
@@ -58,7 +80,25 @@ def sine_test(*, amplitude_m: float, sample_rate_Hz: float, seed: int,
 
 
 def ratio_2norm(x_s: np.ndarray, x_r: np.ndarray) -> float:
-    """The thesis's sine-test ratio ||x_s||_2 / ||x_r||_2 over the whole run (§4.3.2)."""
+    """The thesis's sine-test ratio ||x_s||_2 / ||x_r||_2 over the whole run (§4.3.2).
+
+    Parameters
+    ----------
+    x_s : array
+        Body displacement [m].
+    x_r : array
+        Road displacement [m].
+
+    Returns
+    -------
+    float
+        The ratio of the 2-norms.
+
+    Raises
+    ------
+    ExperimentError
+        If the road signal is all zero.
+    """
     den = float(np.linalg.norm(x_r))
     if den == 0:
         raise experiment.ExperimentError("ratio_2norm: the road signal is all zero")
@@ -67,7 +107,22 @@ def ratio_2norm(x_s: np.ndarray, x_r: np.ndarray) -> float:
 
 def sine_test_table(recordings: list[Any], signal: str = "body_displacement_m",
                     road: str = "road_displacement_m") -> dict[str, list[float]]:
-    """Mean, standard deviation and repeats of the ratio at each frequency, in run order."""
+    """Mean, standard deviation and repeats of the ratio at each frequency, in run order.
+
+    Parameters
+    ----------
+    recordings : list of Recording
+        Sine-test recordings (their metadata name the frequency).
+    signal : str
+        The output signal of the ratio.
+    road : str
+        The road signal of the ratio.
+
+    Returns
+    -------
+    dict of str to list
+        ``frequency_rad_s``, ``ratio_mean``, ``ratio_std`` (over repeats), ``ratio_repeats``.
+    """
     by_w: dict[float, list[float]] = {}
     for rec in recordings:
         w = rec.meta["experiment"]["inputs"]["frequency_rad_s"]
@@ -82,7 +137,24 @@ def steady_state_table(recordings: list[Any], settle_fraction: float = 0.5, sign
                        road: str = "road_displacement_m") -> dict[str, list[float]]:
     """What a careful experimenter adds to §4.3.2: the steady-state gain and phase at the excitation
     frequency, from a least-squares phasor fit over whole periods after ``settle_fraction`` of each
-    run (transient removed), with the spread over repeats."""
+    run (transient removed), with the spread over repeats.
+
+    Parameters
+    ----------
+    recordings : list of Recording
+        Sine-test recordings (their metadata name the frequency).
+    settle_fraction : float
+        Fraction of each run discarded as transient.
+    signal : str
+        The output signal.
+    road : str
+        The road signal.
+
+    Returns
+    -------
+    dict of str to list
+        ``frequency_rad_s``, ``gain_mean``, ``gain_std`` and ``phase_deg_mean`` per frequency.
+    """
     from qcar.sim.sweep import fit_phasor
 
     by_w: dict[float, list[complex]] = {}
@@ -106,7 +178,32 @@ def steady_state_table(recordings: list[Any], settle_fraction: float = 0.5, sign
 def step(*, amplitude_m: float, start_s: float, duration_s: float, sample_rate_Hz: float,
          hold_s: float | None = None, seed: int = 0, limits: Limits | None = None,
          rise_s: float = 0.0) -> Experiment:
-    """§4.3.1: the passive rig (no upper-motor force) under a road step (``rise_s``: see signals.step)."""
+    """§4.3.1: the passive rig (no upper-motor force) under a road step.
+
+    Parameters
+    ----------
+    amplitude_m : float
+        Step height [m].
+    start_s : float
+        Step time [s].
+    duration_s : float
+        Run length [s].
+    sample_rate_Hz : float
+        Sample rate.
+    hold_s : float, optional
+        How long the step is held before the road returns (held to the end if omitted).
+    seed : int
+        Seed of the run.
+    limits : Limits, optional
+        Safety limits.
+    rise_s : float
+        Rise time of a rate-limited step (0: ideal step; see :func:`qcar.sim.signals.step`).
+
+    Returns
+    -------
+    Experiment
+        The step experiment.
+    """
     t = signals.time_vector(duration_s, sample_rate_Hz)
     meta = {"kind": "step", "amplitude_m": float(amplitude_m), "start_s": float(start_s),
             "hold_s": hold_s, "source": "§4.3.1, Fig. 4.5"}
@@ -124,6 +221,30 @@ def sine_sum(*, duration_s: float, sample_rate_Hz: float, seed: int, n_sines: in
     """§4.4: random-frequency, random-phase sums of sines on both motors (Fig. 4.11).
 
     The road and the force get independent draws (seeds ``seed`` and ``seed + 1``).
+
+    Parameters
+    ----------
+    duration_s : float
+        Run length [s].
+    sample_rate_Hz : float
+        Sample rate.
+    seed : int
+        Seed of the road draw (the force's is ``seed + 1``).
+    n_sines : int
+        Sines per motor.
+    band_rad_s : (float, float)
+        Frequency band [rad/s].
+    road_peak_m : float
+        Road peak [m].
+    force_peak_N : float
+        Force peak [N].
+    limits : Limits, optional
+        Safety limits.
+
+    Returns
+    -------
+    Experiment
+        The sine-sum experiment.
     """
     t = signals.time_vector(duration_s, sample_rate_Hz)
     road, road_info = signals.road_profile(t, seed=seed, n_sines=n_sines, band_rad_s=band_rad_s, peak_m=road_peak_m)
@@ -138,7 +259,26 @@ def sine_sum(*, duration_s: float, sample_rate_Hz: float, seed: int, n_sines: in
 
 def road_profiles(*, duration_s: float, sample_rate_Hz: float, seeds: tuple[int, int],
                   band_rad_s: tuple[float, float], peak_m: float) -> list[tuple[np.ndarray, dict[str, Any]]]:
-    """§5.2, Fig. 5.3: the two road profiles, random sums of twenty sines scaled to ``peak_m``."""
+    """§5.2, Fig. 5.3: the two road profiles, random sums of twenty sines scaled to ``peak_m``.
+
+    Parameters
+    ----------
+    duration_s : float
+        Length [s].
+    sample_rate_Hz : float
+        Sample rate.
+    seeds : (int, int)
+        Seeds of the two profiles.
+    band_rad_s : (float, float)
+        Frequency band [rad/s].
+    peak_m : float
+        Peak of each profile [m].
+
+    Returns
+    -------
+    list of (array, dict)
+        Each profile [m] and how it was drawn.
+    """
     n = int(thesis.value("road_profiles.n_sines"))
     t = signals.time_vector(duration_s, sample_rate_Hz)
     return [signals.road_profile(t, seed=s, n_sines=n, band_rad_s=band_rad_s, peak_m=peak_m) for s in seeds]
@@ -258,7 +398,30 @@ def road_test_from(section: Mapping[str, Any], *, profile: int = 1, controller: 
 
 def road_test(road_m: np.ndarray, *, sample_rate_Hz: float, controller: DiscreteController | None,
               name: str, seed: int = 0, limits: Limits | None = None, meta: Mapping[str, Any] | None = None) -> Experiment:
-    """§5.2/§5.3: a road profile with the H∞ controller in the loop (or open loop if None)."""
+    """§5.2/§5.3: a road profile with the H∞ controller in the loop (or open loop if None).
+
+    Parameters
+    ----------
+    road_m : array
+        Road profile [m].
+    sample_rate_Hz : float
+        Sample rate.
+    controller : DiscreteController or None
+        Closes the loop.
+    name : str
+        Name of the experiment.
+    seed : int
+        Seed of the run.
+    limits : Limits, optional
+        Safety limits.
+    meta : mapping, optional
+        More metadata (how the road was made).
+
+    Returns
+    -------
+    Experiment
+        The road test.
+    """
     return Experiment(name=name, sample_rate_Hz=float(sample_rate_Hz), road_m=road_m, controller=controller,
                       seed=int(seed), limits=limits,
                       meta=dict(meta or {}, kind="road_test", closed_loop=controller is not None, source="§5.2-5.3"))

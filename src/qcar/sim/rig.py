@@ -61,6 +61,9 @@ import numpy as np
 
 from qcar.science import models, thesis
 
+__all__ = ["RigConfigError", "ServoRoad", "RigConfig", "force_limit", "mjcf", "scene", "model", "RigIndex", "Rig",
+           "signals_from_sensordata", "linearize", "relative_mismatch", "write_files"]
+
 STANDARD_GRAVITY_M_S2 = 9.80665  # CGPM 1901 standard gravity (the thesis does not state g)
 
 # Names in the MJCF; code reads the model through these only.
