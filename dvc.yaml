@@ -103,7 +103,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_4_6_sine_test_rig
+      - sine_test
     outs:
       - figures/fig_4_6_sine_test_rig.png: {cache: false}
       - results/fig_4_6_sine_test_rig.json: {cache: false}
@@ -117,7 +117,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_4_5_transient_response
+      - step_test
     outs:
       - figures/fig_4_5_transient_response.png: {cache: false}
       - results/fig_4_5_transient_response.json: {cache: false}
@@ -129,7 +129,7 @@ stages:
       - analysis/fig_5_3_road_profiles.py
       - src/qcar
     params:
-      - fig_5_3_road_profiles
+      - road_test
     outs:
       - figures/fig_5_3_road_profiles.png: {cache: false}
       - results/fig_5_3_road_profiles.json: {cache: false}
@@ -154,7 +154,7 @@ stages:
       - results/tab_5_synthesis.json
     params:
       - rig
-      - fig_5_3_road_profiles
+      - road_test
     outs:
       - figures/fig_5_4_to_5_9_mathematical.png: {cache: false}
       - results/fig_5_4_to_5_9_mathematical.json: {cache: false}
@@ -179,7 +179,7 @@ stages:
       - results/tab_5_synthesis.json
     params:
       - rig
-      - fig_5_3_road_profiles
+      - road_test
     outs:
       - figures/fig_5_10_to_5_15_tuned.png: {cache: false}
       - results/fig_5_10_to_5_15_tuned.json: {cache: false}
@@ -204,7 +204,7 @@ stages:
       - results/tab_5_synthesis.json
     params:
       - rig
-      - fig_5_3_road_profiles
+      - road_test
     outs:
       - figures/fig_5_16_to_5_21_n4s4.png: {cache: false}
       - results/fig_5_16_to_5_21_n4s4.json: {cache: false}
@@ -231,7 +231,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_5_3_road_profiles
+      - road_test
       - fig_5_22_to_5_27_real_system
     outs:
       - figures/fig_5_22_to_5_27_real_system.png: {cache: false}
@@ -299,7 +299,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_5_3_road_profiles
+      - road_test
       - fig_5_22_to_5_27_real_system
       - tab_6_2_controller_comparison
     outs:
@@ -406,8 +406,8 @@ stages:
       - sine_sum
       - mjcf_quarter_car
       - fig_4_7_bode_tuned
-      - fig_4_5_transient_response
-      - fig_4_6_sine_test_rig
+      - step_test
+      - sine_test
       - tab_5_synthesis
       - eq_2_13_to_4_40_formulas
     outs:
@@ -500,7 +500,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_4_6_sine_test_rig
+      - sine_test
       - fig_4_3_to_4_15_model_comparison
       - eq_4_24_vs_4_28_dissipation
     outs:
@@ -634,7 +634,7 @@ stages:
       - figures/fig_5_22_to_5_27_rig_recordings.png
     params:
       - rig
-      - fig_5_3_road_profiles
+      - road_test
       - tab_5_synthesis
     outs:
       - paper/replication.html: {cache: false}

@@ -28,13 +28,14 @@ from typing import Any
 
 import numpy as np
 
-from qcar.sim import catalog, experiment
+from qcar.sim import backends, catalog, runner
 
 from qcar.science import models, thesis, transient
 
 from qcar.repro import paths, plotting, results, series, standin
 
 NAME = "fig_4_5_transient_response"
+SECTION = "step_test"
 
 
 def slow_mode_zeta(params: models.QuarterCarParams) -> float:
@@ -105,12 +106,11 @@ def fitted_zeta_sensitivity(fitted: dict[str, Any], p: dict[str, Any]) -> dict[s
 
 
 def main() -> None:
-    p = results.params(NAME)
+    p = results.params(SECTION)
     sensors = standin.sensors()
     cases = {"tuned": ("§4.3.2 tuned parameters", models.QuarterCarParams.tuned()),
              "fitted": ("fitted to Table 4.1", standin.fitted_params())}
-    exp = catalog.step(amplitude_m=p["amplitude_m"], start_s=p["start_s"], duration_s=p["duration_s"],
-                       sample_rate_Hz=p["sample_rate_Hz"], seed=p["seed"], rise_s=p["rise_s"])
+    exp = catalog.step_test_from(p)
     fig, ax = plotting.figure(figsize=(8, 4.2))
     ax.plot(exp.time_s, exp.road_m * 100, color="0.5", lw=1, ls="--", label="road step x_r")
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}
@@ -119,7 +119,7 @@ def main() -> None:
     step_curves = {"time_s": exp.time_s[::5], "road_m": exp.road_m[::5]}
     for key, (label, params) in cases.items():
         cfg = standin.rig_config(params)
-        rec = experiment.run(exp, experiment.MujocoBackend(cfg, sensors=sensors))
+        rec = runner.run(exp, backends.MujocoBackend(cfg, sensors=sensors))
         xs = rec.signals[models.BODY_DISPLACEMENT]
         step_curves[f"body_{key}_m"] = xs[::5]
         m = transient.step_metrics(rec.time_s, xs, start_s=p["start_s"], final=p["amplitude_m"])

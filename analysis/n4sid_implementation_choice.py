@@ -1,7 +1,7 @@
 """Which N4SID to use: the `nfoursid` package against the project's own, on a system with known truth.
 
 The truth is the rig's own linear model (parameters fitted to Table 4.1),
-simulated exactly (zero-order hold, qcar.sim.experiment.LinearBackend) under the
+simulated exactly (zero-order hold, qcar.sim.backends.LinearBackend) under the
 §4.4 two-input sine-sum experiment, noise-free and with the rig's sensor
 noise and quantisation, decimated as the model-comparison stage does.  Both
 implementations get the same records, horizon and order; nfoursid is run on
@@ -28,7 +28,8 @@ import warnings
 import control as ct
 import numpy as np
 
-from qcar.sim import catalog, experiment
+from qcar.sim import backends, catalog, runner
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import ident, models, norms
 
@@ -39,10 +40,10 @@ INPUTS = [models.ROAD, models.FORCE]
 OUTPUTS = [models.ACCELERATION, models.DEFLECTION]
 
 
-def record(p: dict, truth: models.QuarterCarParams, sensors: experiment.SensorModel | None, seed: int):
+def record(p: dict, truth: models.QuarterCarParams, sensors: SensorModel | None, seed: int):
     exp = catalog.sine_sum_from(p, seed)
-    backend = experiment.LinearBackend.from_params(truth, force_limit_N=np.inf, sensors=sensors)
-    rec = experiment.run_many([exp], backend)[0]
+    backend = backends.LinearBackend.from_params(truth, force_limit_N=np.inf, sensors=sensors)
+    rec = runner.run_many([exp], backend)[0]
     u = np.column_stack([rec.signals[s] for s in INPUTS])
     y = np.column_stack([rec.signals[s] for s in OUTPUTS])
     return ident.decimate(u, p["decimate"]), ident.decimate(y, p["decimate"])

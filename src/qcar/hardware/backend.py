@@ -12,9 +12,9 @@ Timing and equality with the direct MuJoCo run
 command k).  ``step()`` sends command k and returns sample k as the target
 took it right after command k took effect (MEASUREMENT k+1's ``prev`` group;
 ``prev2`` of k+2 if k+1 was lost).  That is the convention of
-:mod:`qcar.sim.experiment` (positions at t_k, the accelerometer's direct term of
+:mod:`qcar.sim.backends` (positions at t_k, the accelerometer's direct term of
 command k), so against the emulator without faults every recorded sample is
-bit-identical to :class:`qcar.sim.experiment.MujocoBackend` given the same
+bit-identical to :class:`qcar.sim.backends.MujocoBackend` given the same
 commands (float64 travels unchanged).
 
 Robustness
@@ -41,7 +41,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from qcar.sim import experiment, recording
+from qcar.sim import backends, experiment, recording, runner
 
 from qcar.science import models
 from qcar.hardware import controllers, protocol as P
@@ -80,8 +80,8 @@ def _now_ns() -> int:
     return time.monotonic_ns()
 
 
-class HardwareBackend:
-    """The Backend protocol over a :class:`~qcar.hardware.transport.Transport`; see the module docstring.
+class HardwareBackend(backends.Backend):
+    """The Backend interface (:class:`qcar.sim.backends.Backend`) over a :class:`~qcar.hardware.transport.Transport`; see the module docstring.
 
     Parameters
     ----------
@@ -531,15 +531,22 @@ class _HardwareWriter(recording.Writer):
         recording._dump_meta(self._meta_path, self.meta)
 
 
-def preflight(exp: experiment.Experiment, cfg: RigAdapterConfig) -> dict[str, Any]:
+def preflight(exp: experiment.Experiment, cfg: RigAdapterConfig,
+              fitted: models.QuarterCarParams | None = None) -> dict[str, Any]:
     """Every check that needs no rig: sample rate, controller (dimensions, closed-loop stability), dry run.
+
+    Raises (:class:`HandshakeError`, :class:`~qcar.hardware.controllers.ControllerFileError`,
+    :class:`~qcar.hardware.safety.DryRunRefused`) before anything is sent.
 
     Parameters
     ----------
-    exp : Experiment
+    exp : qcar.sim.experiment.Experiment
         The experiment to check.
     cfg : RigAdapterConfig
-        The rig configuration (sample rate, safety, dry-run parameters).
+        The rig configuration.
+    fitted : QuarterCarParams, optional
+        The fitted parameters, when the configuration's dry run uses them
+        (see :meth:`RigAdapterConfig.nominal_params`).
 
     Returns
     -------
@@ -559,7 +566,7 @@ def preflight(exp: experiment.Experiment, cfg: RigAdapterConfig) -> dict[str, An
     if not math.isclose(exp.sample_rate_Hz, cfg.sample_rate_Hz, rel_tol=1e-12):
         raise HandshakeError(f"experiment {exp.name!r}: sample_rate_Hz {exp.sample_rate_Hz} differs from the rig "
                              f"config's sample_rate_Hz {cfg.sample_rate_Hz}")
-    params = cfg.nominal_params()
+    params = cfg.nominal_params(fitted)
     out: dict[str, Any] = {}
     if exp.controller is not None:
         out["controller_check"] = controllers.validate(exp.controller, params, where=f"experiment {exp.name!r} controller")
@@ -571,7 +578,7 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
                    transport: Transport | None = None,
                    progress: Callable[[int, dict[str, int]], None] | None = None,
                    estop: EmergencyStop | None = None, extra_meta: dict[str, Any] | None = None,
-                   block: int = 100) -> recording.Recording:
+                   block: int = 100, fitted: models.QuarterCarParams | None = None) -> recording.Recording:
     """Preflight, then the run on the rig streamed to a new recording ``folder``, then ramp-out and STOP.
 
     Whatever ends the run (completion, a safety stop, Ctrl-C, the watchdog,
@@ -582,29 +589,29 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
 
     Parameters
     ----------
-    exp : Experiment
+    exp : qcar.sim.experiment.Experiment
         The experiment.
     cfg : RigAdapterConfig
-        The rig configuration (addresses, sample rate, safety).
+        The rig configuration (address, rate, safety).
     folder : Path
-        The new recording's folder; it must not exist.
+        The new recording's folder (must not exist).
     transport : Transport, optional
-        The link to the target; default a :class:`~qcar.hardware.transport.UdpTransport`
-        from ``cfg`` (closed at the end; a given transport is left open).
+        The link to the target (a UDP link from ``cfg`` is opened and closed here if omitted).
     progress : callable, optional
-        ``progress(n, counts)``: samples done and the backend's counters.
+        ``progress(n, counts)``, called every ``block`` samples.
     estop : EmergencyStop, optional
-        Checked every sample; when triggered the run ends with the
-        ``estop_ramp_s`` ramp and STOP (reason EMERGENCY_STOP).
+        The operator's emergency stop, checked every sample.
     extra_meta : dict, optional
-        Added to the recording's meta.json.
+        More fields for the recording's meta.json.
     block : int
-        Samples per block written to the recording (and between ``progress`` calls).
+        Samples per progress call and writer block.
+    fitted : QuarterCarParams, optional
+        The fitted parameters, when the configuration's dry run uses them (see :func:`preflight`).
 
     Returns
     -------
-    Recording
-        The completed recording (meta with the checks and the backend's account).
+    qcar.sim.recording.Recording
+        The run, with the checks and the backend's account in its metadata.
 
     Raises
     ------
@@ -615,7 +622,7 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
         :class:`~qcar.hardware.safety.EmergencyStopped`, ...) are re-raised
         after the ramp-out and the recording are finished.
     """
-    checks = preflight(exp, cfg)
+    checks = preflight(exp, cfg, fitted)
     if Path(folder).exists():
         raise recording.RecordingError(f"{folder}: a recording (or file) already exists there; "
                                        "recordings are never overwritten")
@@ -639,14 +646,14 @@ def run_experiment(exp: experiment.Experiment, cfg: RigAdapterConfig, folder: Pa
     settings = loop_settings()
     settings.__enter__()   # GC paused, GIL hand-off 0.5 ms (see qcar.hardware.realtime) until the STOP is sent
     try:
-        rec = experiment.run(exp, guard, writer=writer, block=block,
+        rec = runner.run(exp, guard, writer=writer, block=block,
                              progress=None if progress is None else (lambda n: progress(n, hw.counts)))
     except BaseException as exc:
         if isinstance(exc, EmergencyStopped):
             ramp, reason, text = cfg.safety.estop_ramp_s, P.StopReason.EMERGENCY_STOP, "emergency stop"
         else:
             ramp, reason, text = cfg.safety.estop_ramp_s, P.StopReason.HOST_ABORT, "host abort"
-        if not writer.ended:   # experiment.run() resets the backend (the handshake) before it guards the writer
+        if not writer.ended:   # runner.run() resets the backend (the handshake) before it guards the writer
             writer.close("aborted", f"{type(exc).__name__}: {exc}")
         raise
     finally:

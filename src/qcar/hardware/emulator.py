@@ -1,7 +1,7 @@
 """The target side of the rig protocol on loopback, with the MuJoCo rig behind it.
 
 The emulator is what a lab's real-time target does (PROTOCOL.md), with
-:class:`qcar.sim.experiment.MujocoBackend` as the rig: it answers HELLO, then
+:class:`qcar.sim.backends.MujocoBackend` as the rig: it answers HELLO, then
 ticks at the sample rate (real time × ``speed``; ``speed=0`` is lockstep,
 each tick waiting for its command), sends a MEASUREMENT at every tick, applies
 each COMMAND over its sample, and keeps its own watchdog (no valid command
@@ -30,7 +30,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from qcar.sim import experiment, rig
+from qcar.sim import backends, experiment, rig
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import models
 from qcar.hardware import protocol as P
@@ -142,13 +143,13 @@ class Emulator:
         ``speed`` is negative or not finite.
     """
 
-    def __init__(self, cfg: rig.RigConfig, sensors: experiment.SensorModel | None = None,
+    def __init__(self, cfg: rig.RigConfig, sensors: SensorModel | None = None,
                  transport: Transport | None = None, bind: tuple[str, int] = ("127.0.0.1", 0),
                  speed: float = 1.0, faults: FaultConfig | None = None, target_watchdog_s: float = 0.05,
                  lockstep_timeout_s: float = 0.05, name: str = TARGET_NAME, post_command_sample: bool = True) -> None:
         if not math.isfinite(speed) or speed < 0:
             raise ValueError(f"Emulator.speed: expected a finite number >= 0, got {speed!r}")
-        self.cfg, self.sensors = cfg, sensors or experiment.SensorModel()
+        self.cfg, self.sensors = cfg, sensors or SensorModel()
         self.transport = transport if transport is not None else UdpTransport(bind, peer=None)
         self.speed, self.faults = float(speed), faults or FaultConfig()
         self.target_watchdog_s, self.lockstep_timeout_s = float(target_watchdog_s), float(lockstep_timeout_s)
@@ -163,8 +164,8 @@ class Emulator:
         self._order = 0
         self._held: bytes | None = None                  # a packet held back by the reorder fault
         # A transport without a fixed peer locks onto each session's host and is released after it.
-        self._relock = getattr(self.transport, "peer", "fixed") is None
-        self.backend = experiment.MujocoBackend(cfg, sensors=self.sensors)
+        self._relock = isinstance(self.transport, UdpTransport) and self.transport.peer is None
+        self.backend = backends.MujocoBackend(cfg, sensors=self.sensors)
 
     # ------------------------------------------------------------------ lifecycle
     @property
@@ -310,7 +311,7 @@ class Emulator:
             if dead and k == faults.dead_after_samples:
                 log.events.append(f"link dead from tick {k}")
             if k == n:
-                b.sensors = experiment.SensorModel()  # the ramp-out tail beyond the experiment is noise-free
+                b.sensors = SensorModel()  # the ramp-out tail beyond the experiment is noise-free
             tf = plan.at(k)
             # --- tick k: sample the position sensors (before command k)
             t_tick = _now_ns()
@@ -409,7 +410,7 @@ class Emulator:
         d.time = src.time
         mujoco.mj_forward(r.model, d)
         a = float(d.sensordata[r.sensor_slices[rig.SENSOR_ACCELEROMETER]][2] - r.cfg.gravity_m_s2)
-        noise = getattr(self.backend, "_noise", {})
+        noise = self.backend.sensor_noise()
         if self.backend.sensors.active and k < len(next(iter(noise.values()), [])):
             a = float(self.backend.sensors.measure(models.ACCELERATION, a, noise, k))
         return a

@@ -122,7 +122,7 @@ def stage(name: str, key: str, figures: str) -> dict[str, Any]:
     dict
         The values written to ``results/<name>.json``.
     """
-    road_section = results.params("fig_5_3_road_profiles")
+    road_section = results.params("road_test")
     limit = roadtest.xtb38_limits()["continuous_force_N"]
     values, panels, t = roadtest.design_runs(key, synthesised_controller(key), road_section, results.params("rig"),
                                              limit)

@@ -21,7 +21,8 @@ from typing import Any
 import control as ct
 import numpy as np
 
-from qcar.sim import catalog, experiment, rig
+from qcar.sim import backends, catalog, rig, runner
+from qcar.sim.controller import DiscreteController
 
 from qcar.science import models, printed, thesis
 
@@ -49,24 +50,22 @@ def xtb38_limits() -> dict[str, float]:
 
 
 def roads(section: dict[str, Any]) -> list[tuple[np.ndarray, dict[str, Any]]]:
-    """The two §5.2 road profiles from the ``fig_5_3_road_profiles`` settings.
+    """The two §5.2 road profiles from the ``road_test`` settings (:func:`qcar.sim.catalog.road_profiles_from`).
 
     Parameters
     ----------
     section : dict
-        The ``fig_5_3_road_profiles`` section of params.yaml.
+        The ``road_test`` section of params.yaml.
 
     Returns
     -------
     list of (numpy.ndarray, dict)
         Each profile's road displacement [m] and its description.
     """
-    return catalog.road_profiles(duration_s=section["duration_s"], sample_rate_Hz=section["sample_rate_Hz"],
-                                 seeds=tuple(section["seeds"]), band_rad_s=tuple(section["band_rad_s"]),
-                                 peak_m=section["peak_m"])
+    return catalog.road_profiles_from(section)
 
 
-def run(backend: experiment.LinearBackend | experiment.MujocoBackend, road: np.ndarray, fs: float,
+def run(backend: backends.LinearBackend | backends.MujocoBackend, road: np.ndarray, fs: float,
         K: ct.StateSpace | None, name: str) -> dict[str, np.ndarray]:
     """One road test: ``road`` into ``backend``, open loop or with ``K`` discretised at ``fs``.
 
@@ -89,12 +88,12 @@ def run(backend: experiment.LinearBackend | experiment.MujocoBackend, road: np.n
         The recorded signals; a diverged run's keep their samples up to the
         stop and add ``aborted`` (why) and ``aborted_at_s``.
     """
-    ctrl = None if K is None else experiment.DiscreteController.from_continuous(K, 1.0 / fs)
+    ctrl = None if K is None else DiscreteController.from_continuous(K, 1.0 / fs)
     exp = catalog.road_test(road, sample_rate_Hz=fs, controller=ctrl, name=name)
     # A published loop can diverge; the runner stops it at the first non-finite command, so
     # the overflow on the way there is expected, not an error.
     with np.errstate(over="ignore", invalid="ignore"):
-        rec = experiment.run(exp, backend, keep_partial=True)
+        rec = runner.run(exp, backend, keep_partial=True)
     out = dict(rec.signals)
     if "aborted" in rec.meta:
         out["aborted"] = rec.meta["aborted"]
@@ -173,7 +172,7 @@ def rig_params_of(model: ct.StateSpace) -> models.QuarterCarParams:
     return models.QuarterCarParams(m_s=m_s, m_u=m_u, k_s=k_s, k_t=B[3, 0] * m_u, c=-A[2, 2] * m_s)
 
 
-def mujoco_backend(params: models.QuarterCarParams, rig_section: dict[str, Any]) -> experiment.MujocoBackend:
+def mujoco_backend(params: models.QuarterCarParams, rig_section: dict[str, Any]) -> backends.MujocoBackend:
     """The MuJoCo rig with physical parameters ``params``.
 
     Parameters
@@ -188,10 +187,10 @@ def mujoco_backend(params: models.QuarterCarParams, rig_section: dict[str, Any])
     MujocoBackend
         A fresh rig.
     """
-    return experiment.MujocoBackend(rig.RigConfig.from_params(rig_section, params=params))
+    return backends.MujocoBackend(rig.RigConfig.from_params(rig_section, params=params))
 
 
-def linear_backend(model: ct.StateSpace, force_limit_N: float = math.inf) -> experiment.LinearBackend:
+def linear_backend(model: ct.StateSpace, force_limit_N: float = math.inf) -> backends.LinearBackend:
     """The linear ``model`` as a backend, its force saturated at ``force_limit_N``.
 
     Parameters
@@ -206,7 +205,7 @@ def linear_backend(model: ct.StateSpace, force_limit_N: float = math.inf) -> exp
     LinearBackend
         A fresh backend.
     """
-    return experiment.LinearBackend(model, force_limit_N=force_limit_N)
+    return backends.LinearBackend(model, force_limit_N=force_limit_N)
 
 
 def design_runs(key: str, K_ours: ct.StateSpace | None, road_section: dict[str, Any],
@@ -224,7 +223,7 @@ def design_runs(key: str, K_ours: ct.StateSpace | None, road_section: dict[str, 
     K_ours : control.StateSpace or None
         The re-synthesised controller (None: published only).
     road_section : dict
-        The ``fig_5_3_road_profiles`` section of params.yaml.
+        The ``road_test`` section of params.yaml.
     rig_section : dict
         The ``rig`` section of params.yaml.
     force_limit_N : float
@@ -366,7 +365,7 @@ def rounding_set_forces(key: str, road_section: dict[str, Any], limit_N: float, 
     key : str
         Design key of :data:`qcar.science.models.DESIGNS`.
     road_section : dict
-        The ``fig_5_3_road_profiles`` section of params.yaml.
+        The ``road_test`` section of params.yaml.
     limit_N : float
         The force limit to compare with.
     n_stable : int
