@@ -25,6 +25,7 @@ class _Page(HTMLParser):
         self.tables: dict[str, list[tuple[str, str, list[str]]]] = {}
         self.imgs: list[str] = []
         self.figures: list[str] = []
+        self.panels: list[tuple[str, str]] = []
         self.external: list[str] = []
         self._table: str | None = None
         self._row: dict | None = None
@@ -43,6 +44,8 @@ class _Page(HTMLParser):
             self.imgs.append(a.get("src", ""))
         elif tag == "figure":
             self.figures.append(a.get("data-figure", ""))
+        elif tag == "a" and "data-panel" in a:
+            self.panels.append((a["data-panel"], a.get("href", "")))
         if tag in ("script", "link", "iframe") or (tag in ("img", "source") and not a.get("src", "").startswith("data:")):
             self.external.append(f"<{tag} {a}>")
 
@@ -152,8 +155,13 @@ def test_figures_are_embedded_and_every_figure_is_in_the_report(page):
     assert not re.search(r"""(src|href)=["']https?://""", page)
     ids = re.findall(r' id="([^"]+)"', page)
     assert len(ids) == len(set(ids)), "HTML ids must be unique"
-    assert sorted(parsed.figures) == sorted(p.stem for p in paths.FIGURES.glob("*.png")), \
+    # One-figure panels of an overview are linked beside it (relative to paper/), the rest embedded.
+    for stem, href in parsed.panels:
+        assert (paths.PAPER / href).resolve() == paths.figure(stem).resolve() and paths.figure(stem).exists(), href
+    shown = parsed.figures + [stem for stem, _ in parsed.panels]
+    assert sorted(set(shown)) == sorted(p.stem for p in paths.FIGURES.glob("*.png")), \
         "every figure in figures/ must appear in paper/replication.md (add a {{ figure:... }} block)"
+    assert not set(parsed.figures) & {stem for stem, _ in parsed.panels}, "a figure is embedded and linked as a panel"
 
 
 def test_build_is_deterministic(tmp_path):

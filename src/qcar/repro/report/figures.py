@@ -17,11 +17,12 @@ from __future__ import annotations
 import base64
 import io
 import re
+from pathlib import Path
 
 from qcar.repro.report.markup import escape as _e
 from qcar.repro.report.sources import Sources, caption
 
-__all__ = ["compact_png", "expand_figure_numbers", "figure_block", "figure_numbers_from_name"]
+__all__ = ["compact_png", "expand_figure_numbers", "figure_block", "figure_numbers_from_name", "panel_files"]
 
 
 def expand_figure_numbers(spec: str) -> list[str]:
@@ -131,6 +132,43 @@ def figure_block(name: str, numbers: list[str], src: Sources) -> str:
     data = base64.b64encode(compact_png(path.read_bytes())).decode("ascii")
     caps = [f"<li>Thesis Fig. {_e(n)}: “{_e(caption(n))}”</li>" for n in numbers]
     thesis_part = (f"<ul>{''.join(caps)}</ul>" if caps else " (no figure of the thesis corresponds)")
+    alone = panel_files(name, numbers, src.figures_dir)
+    # Linked, not embedded: the overview already shows every panel, and embedding each again would double the page.
+    links = ("<p>Each figure on its own: " + " · ".join(
+        f'<a class="panel" data-panel="{_e(stem)}" href="../figures/{_e(stem)}.png">Fig. {_e(n)}</a>'
+        for n, stem in alone) + "</p>") if alone else ""
     return (f'<figure id="{_e(name)}" data-figure="{_e(name)}">'
             f'<img alt="figures/{_e(name)}.png" src="data:image/png;base64,{data}">'
-            f"<figcaption><code>figures/{_e(name)}.png</code>{thesis_part}</figcaption></figure>")
+            f"<figcaption><code>figures/{_e(name)}.png</code>{thesis_part}{links}</figcaption></figure>")
+
+
+def panel_files(name: str, numbers: list[str], figures_dir: Path) -> list[tuple[str, str]]:
+    """The one-figure files of an overview that regenerates several thesis figures.
+
+    An overview ``fig_5_4_to_5_9_mathematical`` has panels
+    ``fig_5_4_mathematical_*.png`` ... ``fig_5_9_mathematical_*.png``: the
+    number of one thesis figure, then the overview's subject.
+
+    Parameters
+    ----------
+    name : str
+        The overview's file stem.
+    numbers : list of str
+        The thesis figures it regenerates.
+    figures_dir : Path
+        Where the figure files are.
+
+    Returns
+    -------
+    list of (str, str)
+        ``(thesis figure number, file stem)`` for each panel file found, in
+        the order of ``numbers``; empty for a figure of one thesis figure.
+    """
+    m = re.fullmatch(r"fig_\d+_\d+_to_\d+_\d+_(?P<subject>.+)", name)
+    if len(numbers) < 2 or m is None:
+        return []
+    found = []
+    for n in numbers:
+        prefix = "fig_" + n.replace(".", "_") + "_" + m.group("subject") + "_"
+        found += [(n, p.stem) for p in sorted(figures_dir.glob(prefix + "*.png"))]
+    return found
