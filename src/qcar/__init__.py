@@ -51,17 +51,18 @@ science.realisability     whether a controller can be realised on a sampled rig 
 ``qcar.sim``:
 
 sim.rig          the MuJoCo model of the rig, generated from parameters; named accessors, linearization
-sim.experiment   experiment definition, linear and MuJoCo backends, the runner
+sim.experiment   the experiment definition, run unchanged on every backend
+sim.controller   the discrete LTI controller closing an experiment's loop
+sim.sensors      the simulated backends' sensor models (seeded noise, quantisation)
+sim.backends     the backends an experiment runs on (linear model, MuJoCo rig), capabilities by type
+sim.runner       running experiments on a backend, sample by sample or in blocks
+sim.registry     the registries of experiments, controllers and backends
 sim.catalog      the thesis's experiments (sine test, step, sine sum, road test)
 sim.signals      sines, steps, random sine sums, road profiles, ISO 8608 roads
 sim.recording    the on-disk recording format (CSV + JSON metadata, crash-safe)
 sim.sweep        stepped-sine measurement of a (closed-loop) frequency response and norm
 sim.fit          grey-box least-squares fit of the sine test (Table 4.1)
 sim.roadtest     the closed-loop road tests of §5.2-5.3 and the actuator figures
-sim.controller   (planned) controllers in the loop of a simulated experiment
-sim.sensors      (planned) the simulated rig's sensor models
-sim.backends     (planned) the backends an experiment runs on
-sim.runner       (planned) running experiments on a backend
 
 ``qcar.hardware``:
 
@@ -83,6 +84,8 @@ repro.claims       the claims ledger (``paper/claims.yaml`` -> ``results/claims.
 repro.standin      the simulated stand-ins for the lab rig that the stages share
 repro.datasource   where a stage's "real system" data come from: a lab's recordings, else the MuJoCo rig
 repro.plotting     figure conventions: the ``agg`` backend and byte-stable PNGs
+repro.series       curves as deterministic CSV, the data behind the figures
+repro.metrics      the pipeline's DVC metrics (``results/metrics.json``): verdict counts, headline values
 repro.notebooks    executing and rendering the jupytext notebooks, reproducibly
 repro.report       the replication report, ``paper/replication.md`` -> ``paper/replication.html``:
 repro.report.sources       what the placeholders read (results, ledger, params, captions, versions)
@@ -93,9 +96,9 @@ repro.report.figures       figures palette-compressed and embedded, with the the
 repro.report.blocks        the block placeholders (tables and figures)
 repro.report.document      template -> self-contained HTML page, and the file written
 repro.report.pdf           the optional PDF
-repro.mjcfdoc      (planned) the documentation of the MuJoCo rig's files (``mjcf/README.md``)
+repro.mjcfdoc      the documentation of the MuJoCo rig's files (``mjcf/README.md``)
+repro.roadtests    the road-test stages (Figs. 5.4-5.27): runs to results and figures
 repro.pipeline     (planned) the pipeline's stages
-repro.roadtests    (planned) the road-test stages
 
 The application:
 

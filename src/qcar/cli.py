@@ -485,8 +485,5 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
-__all__ = ["CliError", "build_experiments", "make_backend", "run", "run_hardware", "emulate", "main"]
-
-
 if __name__ == "__main__":
     sys.exit(main())

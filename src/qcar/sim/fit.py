@@ -37,13 +37,36 @@ from qcar.sim import backends, catalog, experiment, signals
 
 from qcar.science import models
 
+__all__ = ["FREE", "BOUND_FACTORS", "sine_test_ratios", "transmissibility", "FitResult", "fit_sine_test",
+           "fit_sine_test_grid", "identifiability"]
+
 FREE = ("m_u", "k_s", "k_t", "c")
 BOUND_FACTORS = (1e-4, 1e6)   # search box for each free parameter, relative to the start
 
 
 def sine_test_ratios(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray, *, duration_s: float,
                      sample_rate_Hz: float) -> np.ndarray:
-    """The model's ||x_s|| / ||x_r|| for a sine run from rest at each frequency (noise-free)."""
+    """The model's ||x_s|| / ||x_r|| for a sine run from rest at each frequency (noise-free).
+
+    Each run is a unit-amplitude road sine on the exact discretisation of the
+    linear model (:class:`~qcar.sim.backends.LinearBackend`, no force limit).
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Model parameters: masses [kg], stiffnesses [N/m], damping [N s/m].
+    frequencies_rad_s : numpy.ndarray
+        Sine frequencies [rad/s].
+    duration_s : float
+        Length of each run [s].
+    sample_rate_Hz : float
+        Sample rate [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        Ratio of 2-norms ||x_s|| / ||x_r|| (dimensionless), one per frequency.
+    """
     t = signals.time_vector(duration_s, sample_rate_Hz)
     exps = [experiment.Experiment(f"w{w:g}", sample_rate_Hz, road_m=signals.sine(t, 1.0, float(w)),
                                   record=(models.ROAD, models.BODY_DISPLACEMENT))
@@ -54,7 +77,20 @@ def sine_test_ratios(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray, 
 
 
 def transmissibility(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray) -> np.ndarray:
-    """Steady-state |x_s / x_r|(jω) of the passive §4.2 model (eq. 4.17), in closed form."""
+    """Steady-state |x_s / x_r|(jω) of the passive §4.2 model (eq. 4.17), in closed form.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Model parameters: masses [kg], stiffnesses [N/m], damping [N s/m].
+    frequencies_rad_s : numpy.ndarray
+        Frequencies ω [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        The gain |x_s / x_r| (dimensionless) at each frequency.
+    """
     s = 1j * np.asarray(frequencies_rad_s, dtype=float)
     num = p.k_t * (p.c * s + p.k_s)
     den = (p.m_s * s**2 + p.c * s + p.k_s) * (p.m_u * s**2 + p.c * s + p.k_s + p.k_t) - (p.c * s + p.k_s) ** 2
@@ -63,7 +99,36 @@ def transmissibility(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray) 
 
 @dataclass
 class FitResult:
-    """Fitted parameters, their uncertainty and what the data could identify."""
+    """Fitted parameters, their uncertainty and what the data could identify.
+
+    Attributes
+    ----------
+    params : QuarterCarParams
+        The fitted parameters (the fixed ones as in the start).
+    free : tuple of str
+        Names of the fitted parameters.
+    rel_std : dict of str to float
+        1-σ relative standard deviation of each free parameter (the σ of its
+        logarithm; dimensionless).
+    correlation : numpy.ndarray
+        Correlation matrix of the log-parameters, in the order of ``free``.
+    singular_values : numpy.ndarray
+        Singular values of the Jacobian of the log-residuals with respect to
+        the log-parameters.
+    rms_log_residual : float
+        RMS log-residual of the sine-test objective (transient included).
+    rms_log_residual_steady_state : float
+        RMS log-residual of the steady-state transmissibility at the optimum.
+    predicted : numpy.ndarray
+        Sine-test ratios of the fitted model (dimensionless), one per frequency.
+    n_starts : int
+        Number of starts (:func:`fit_sine_test`: starts that ended finite;
+        :func:`fit_sine_test_grid`: grid points).
+    distinct_optima : int
+        Local optima found: of the steady-state objective from the start grid
+        (:func:`fit_sine_test`), or grid points below all their grid neighbours
+        (:func:`fit_sine_test_grid`).
+    """
 
     params: models.QuarterCarParams
     free: tuple[str, ...]
@@ -77,6 +142,15 @@ class FitResult:
     distinct_optima: int             # local optima (of the steady-state objective) found from the start grid
 
     def describe(self) -> dict[str, Any]:
+        """The result for a JSON record (without ``predicted``).
+
+        Returns
+        -------
+        dict of str to Any
+            ``params`` (as a dictionary), ``free``, ``rel_std``, ``correlation``,
+            ``jacobian_singular_values``, both RMS log-residuals, ``n_starts``
+            and ``distinct_optima``.
+        """
         return {
             "params": vars(self.params), "free": list(self.free), "rel_std": self.rel_std,
             "correlation": self.correlation, "jacobian_singular_values": self.singular_values,
@@ -96,6 +170,34 @@ def fit_sine_test(frequencies_rad_s: Sequence[float], ratio: Sequence[float], *,
     then (2) the best optimum polished on the sine-test objective itself (the
     ratio of 2-norms over a run from rest).  Uncertainties come from the
     Jacobian at the optimum, σ² (JᵀJ)⁻¹ with σ² = RSS / (n - p).
+
+    Parameters
+    ----------
+    frequencies_rad_s : sequence of float
+        Sine test frequencies [rad/s].
+    ratio : sequence of float
+        Measured ||x_s|| / ||x_r|| at each frequency (dimensionless, > 0).
+    start : QuarterCarParams
+        Start point; the parameters not in ``free`` keep its values.
+    duration_s : float
+        Length of each sine run [s].
+    sample_rate_Hz : float
+        Sample rate of the runs [Hz].
+    free : sequence of str
+        Parameters to fit, from ``m_s``, ``m_u``, ``k_s``, ``k_t``, ``c``.
+    grid : sequence of float
+        Factors on the start value of each free parameter; every combination
+        is a start of step (1).
+
+    Returns
+    -------
+    FitResult
+        The polished optimum and its uncertainties.
+
+    Raises
+    ------
+    ValueError
+        If ``free`` names an unknown parameter, or a free parameter's start value is not > 0.
     """
     w = np.asarray(frequencies_rad_s, dtype=float)
     y = np.log(np.asarray(ratio, dtype=float))
@@ -173,6 +275,34 @@ def fit_sine_test_grid(frequencies_rad_s: Sequence[float], ratio: Sequence[float
     m_s (k_s + k_t) + m_u k_s, so two stiffness pairs give the same curve: here
     (2000, 6000) and (4000, 3000) N/m, both on the grid.
 
+    Parameters
+    ----------
+    frequencies_rad_s : sequence of float
+        Sine test frequencies [rad/s].
+    ratio : sequence of float
+        Measured ||x_s|| / ||x_r|| at each frequency (dimensionless, > 0).
+    start : QuarterCarParams
+        The parameters not in ``free`` keep its values.
+    free : sequence of str
+        Parameters to fit, from ``m_s``, ``m_u``, ``k_s``, ``k_t``, ``c``.
+    values : sequence of sequence of float
+        Trial values of each free parameter, in its SI unit (kg, N/m, N s/m), all > 0.
+    duration_s : float
+        Length of each sine run [s].
+    sample_rate_Hz : float
+        Sample rate of the runs [Hz].
+
+    Returns
+    -------
+    FitResult
+        The polished optimum and its uncertainties.
+
+    Raises
+    ------
+    ValueError
+        If ``values`` does not have one sequence per free parameter, ``free``
+        names an unknown parameter, or a sequence of values is empty or not all > 0.
+
     Examples
     --------
     >>> import numpy as np
@@ -236,6 +366,22 @@ def identifiability(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray, s
     value is an unidentifiable direction: the common scaling of all five
     parameters is one, exactly; small ones are combinations the data barely
     constrain.
+
+    Parameters
+    ----------
+    p : QuarterCarParams
+        Point of linearization: masses [kg], stiffnesses [N/m], damping [N s/m] (all > 0).
+    frequencies_rad_s : numpy.ndarray
+        Frequencies of the transmissibility curve [rad/s].
+    step : float
+        Central-difference step in each log-parameter (dimensionless).
+
+    Returns
+    -------
+    dict of str to Any
+        ``parameters`` (the five names, in column order), ``singular_values``,
+        ``directions`` (right singular vectors, one per row) and
+        ``relative_singular_values`` (divided by the largest).
     """
     names = ("m_s", "m_u", "k_s", "k_t", "c")
     base = np.log([getattr(p, n) for n in names])

@@ -40,6 +40,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+__all__ = ["FORMAT", "TIME", "PACKAGES", "RecordingError", "software_versions", "Recording", "Writer", "read"]
+
 FORMAT = "qcar-recording/1"
 TIME = "time_s"
 PACKAGES = ("numpy", "scipy", "control", "mujoco", "qcar")
@@ -50,7 +52,13 @@ class RecordingError(ValueError):
 
 
 def software_versions() -> dict[str, str]:
-    """Versions of Python and the packages that shape a recording."""
+    """Versions of Python and the packages that shape a recording.
+
+    Returns
+    -------
+    dict of str to str
+        ``python`` and each package of :data:`PACKAGES`, by name (``"not installed"`` when absent).
+    """
     out = {"python": platform.python_version()}
     for pkg in PACKAGES:
         try:
@@ -62,7 +70,19 @@ def software_versions() -> dict[str, str]:
 
 @dataclass
 class Recording:
-    """Samples by signal name (SI units in the names), their times and the metadata."""
+    """Samples by signal name (SI units in the names), their times and the metadata.
+
+    ``len(recording)`` is the number of samples.
+
+    Attributes
+    ----------
+    time_s : numpy.ndarray
+        Sample times [s], shape (n,).
+    signals : dict of str to numpy.ndarray
+        Each signal's samples, shape (n,), by column name (the unit is in the name).
+    meta : dict of str to Any
+        The contents of ``meta.json``.
+    """
 
     time_s: np.ndarray
     signals: dict[str, np.ndarray]
@@ -101,6 +121,25 @@ class Writer:
         Anything JSON-serialisable that describes the run.
     flush_every : int
         Rows between flushes to disk (and fsync).
+
+    Attributes
+    ----------
+    folder : pathlib.Path
+        The recording folder.
+    columns : list of str
+        Signal names, in column order (without time).
+    meta : dict of str to Any
+        The metadata as last written (``format``, ``status``, ``columns``,
+        ``software``, ``n_samples`` added to the given ``meta``).
+    n_samples : int
+        Rows appended so far.
+    closed : bool
+        Whether :meth:`close` has run.
+
+    Raises
+    ------
+    RecordingError
+        If ``folder`` exists, or ``columns`` has duplicates or contains ``time_s``.
     """
 
     def __init__(self, folder: Path, columns: Sequence[str], meta: Mapping[str, Any], flush_every: int = 1000) -> None:
@@ -126,7 +165,20 @@ class Writer:
         self.closed = False
 
     def append(self, time_s: np.ndarray, signals: Mapping[str, np.ndarray]) -> None:
-        """Append a block of samples (1-D arrays of equal length)."""
+        """Append a block of samples (1-D arrays of equal length).
+
+        Parameters
+        ----------
+        time_s : numpy.ndarray
+            Sample times [s] (a scalar is one sample).
+        signals : mapping of str to numpy.ndarray
+            Samples of every column, each the shape of ``time_s``; extra keys are ignored.
+
+        Raises
+        ------
+        RecordingError
+            If the writer is closed, a column is missing, or a signal's length differs from ``time_s``'s.
+        """
         if self.closed:
             raise RecordingError(f"{self.folder}: recording is closed")
         t = np.atleast_1d(np.asarray(time_s, dtype=float))
@@ -146,6 +198,7 @@ class Writer:
             self.flush()
 
     def flush(self) -> None:
+        """Write buffered rows to disk (with fsync) and rewrite ``meta.json`` with the sample count."""
         self._fh.flush()
         os.fsync(self._fh.fileno())
         self._since_flush = 0
@@ -153,7 +206,24 @@ class Writer:
         _dump_meta(self._meta_path, self.meta)
 
     def close(self, status: str = "complete", reason: str | None = None, **extra: Any) -> None:
-        """Flush and finish; ``status`` is "complete" or "aborted" (with a reason)."""
+        """Flush and finish; ``status`` is "complete" or "aborted" (with a reason).
+
+        A second call does nothing.
+
+        Parameters
+        ----------
+        status : str
+            ``"complete"`` or ``"aborted"``.
+        reason : str or None
+            Why the run was aborted (stored as ``meta.json``'s ``reason``).
+        **extra : Any
+            More metadata fields to store (JSON-serialisable).
+
+        Raises
+        ------
+        RecordingError
+            If ``status`` is neither.
+        """
         if self.closed:
             return
         if status not in ("complete", "aborted"):
@@ -177,7 +247,24 @@ class Writer:
 
 
 def read(folder: Path) -> Recording:
-    """Read a recording folder (any status); the last incomplete line of a crashed run is dropped."""
+    """Read a recording folder (any status); the last incomplete line of a crashed run is dropped.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The recording folder (with ``meta.json`` and ``samples.csv``).
+
+    Returns
+    -------
+    Recording
+        Times, signals and metadata.
+
+    Raises
+    ------
+    RecordingError
+        If a file is missing, ``meta.json``'s ``format`` is not :data:`FORMAT`,
+        or the CSV header differs from ``meta.json``'s ``columns``.
+    """
     folder = Path(folder)
     meta_path, csv_path = folder / "meta.json", folder / "samples.csv"
     for p in (meta_path, csv_path):

@@ -101,6 +101,22 @@ class ServoRoad:
 
     The gains are this replication's choice (the thesis gives none); the default
     makes a ~450 rad/s, ζ ≈ 0.7 servo, well above the 85 rad/s test band.
+
+    Parameters
+    ----------
+    plate_mass_kg : float
+        Mass of the road plate on its slide joint [kg].
+    kp_N_m : float
+        Position gain of the servo [N/m].
+    kv_N_s_m : float
+        Velocity gain of the servo [N s/m].
+    force_limit_N : float
+        Clamp on the road motor force (``forcerange``) [N].
+
+    Raises
+    ------
+    RigConfigError
+        If a field is not a finite number > 0.
     """
 
     plate_mass_kg: float = 2.0
@@ -139,6 +155,13 @@ class RigConfig:
         ``"mocap"`` (exact prescribed x_r) or ``"servo"`` (position servo).
     servo : ServoRoad
         Servo data, used when ``road == "servo"``.
+
+    Raises
+    ------
+    RigConfigError
+        If ``params`` is not a :class:`~qcar.science.models.QuarterCarParams`
+        with k_s, k_t > 0, a length, time or force is not finite and > 0
+        (gravity and friction: >= 0), or ``integrator`` or ``road`` is unknown.
     """
 
     params: models.QuarterCarParams
@@ -175,6 +198,29 @@ class RigConfig:
 
         ``section['parameters']`` names the parameter set: ``tuned_section_4_3_2``
         (§4.3.2, from the transcription) unless ``params`` is given.
+
+        Parameters
+        ----------
+        section : dict of str to Any
+            The ``rig`` section: ``parameters``, ``force_limit`` (``"continuous"``
+            or ``"peak"``, see :func:`force_limit`), ``stroke_m`` [m],
+            ``timestep_s`` [s], ``integrator``, ``frictionloss_N`` [N],
+            ``servo_road`` (the fields of :class:`ServoRoad`) and optionally
+            ``gravity_m_s2`` [m/s²] (standard gravity if absent).
+        params : QuarterCarParams, optional
+            Parameter set to use instead of the one ``section['parameters']``
+            names (then that name is not checked).
+
+        Returns
+        -------
+        RigConfig
+            The configuration, with the mocap road.
+
+        Raises
+        ------
+        RigConfigError
+            If a field is missing, ``parameters`` names an unknown set,
+            ``servo_road`` has unknown fields, or a value is out of range.
         """
         required = ("parameters", "force_limit", "stroke_m", "timestep_s", "integrator", "frictionloss_N", "servo_road")
         for key in required:
@@ -201,11 +247,30 @@ class RigConfig:
         )
 
     def with_road(self, road: str) -> "RigConfig":
+        """The same configuration with another road variant.
+
+        Parameters
+        ----------
+        road : str
+            ``"mocap"`` or ``"servo"``.
+
+        Returns
+        -------
+        RigConfig
+            A copy with ``road`` replaced (validated again).
+        """
         values = {f.name: getattr(self, f.name) for f in fields(self)}
         values["road"] = road
         return RigConfig(**values)
 
     def describe(self) -> dict[str, Any]:
+        """The configuration as plain nested dictionaries (for JSON results).
+
+        Returns
+        -------
+        dict of str to Any
+            Every field by name; ``params`` and ``servo`` as dictionaries of their fields.
+        """
         d = asdict(self)
         d["params"] = asdict(self.params)
         return d
@@ -219,6 +284,21 @@ def force_limit(choice: str) -> float:
     tens of seconds (continuous duty, not a peak), and the smallest figure of
     the range is the one every variant can sustain.  ``"peak"`` is the lower end
     of the peak-force range (744 N), for short transients.
+
+    Parameters
+    ----------
+    choice : str
+        ``"continuous"`` or ``"peak"``.
+
+    Returns
+    -------
+    float
+        The force limit [N], read from the transcription.
+
+    Raises
+    ------
+    RigConfigError
+        If ``choice`` is neither.
     """
     if choice == "continuous":
         return float(min(thesis.value("actuator_xtb38.continuous_force_N")))
@@ -246,7 +326,18 @@ ROD_ANGLES = (30.0, 150.0, 270.0)
 
 
 def mjcf(cfg: RigConfig) -> str:
-    """The rig as an MJCF document (2-space indentation, default classes)."""
+    """The rig as an MJCF document (2-space indentation, default classes).
+
+    Parameters
+    ----------
+    cfg : RigConfig
+        What the model is generated from.
+
+    Returns
+    -------
+    str
+        The MJCF text, ending in a newline.
+    """
     p, g = cfg.params, cfg.gravity_m_s2
     servo = cfg.road == "servo"
     springs = _ring(SPRING_RADIUS, SPRING_ANGLES)
@@ -378,7 +469,19 @@ def mjcf(cfg: RigConfig) -> str:
 
 
 def scene(model_file: str) -> str:
-    """A ``scene.xml`` that includes the rig with floor, light and camera (menagerie layout)."""
+    """A ``scene.xml`` that includes the rig with floor, light and camera (menagerie layout).
+
+    Parameters
+    ----------
+    model_file : str
+        File name of the rig MJCF, as written into ``<include file=...>``
+        (relative to the scene file).
+
+    Returns
+    -------
+    str
+        The scene MJCF text, ending in a newline.
+    """
     return "\n".join([
         '<mujoco model="quarter_car_scene">',
         "  <!-- Generated by qcar.sim.rig.scene (stage mjcf_quarter_car); do not edit. -->",
@@ -405,7 +508,18 @@ def scene(model_file: str) -> str:
 
 
 def model(cfg: RigConfig) -> mujoco.MjModel:
-    """Compile the rig (without scene) from a configuration."""
+    """Compile the rig (without scene) from a configuration.
+
+    Parameters
+    ----------
+    cfg : RigConfig
+        What the model is generated from.
+
+    Returns
+    -------
+    mujoco.MjModel
+        The compiled :func:`mjcf` text.
+    """
     return mujoco.MjModel.from_xml_string(mjcf(cfg))
 
 
@@ -520,61 +634,163 @@ class Rig:
 
     # inputs
     def set_road(self, x_r_m: float) -> None:
-        """Prescribe the road displacement x_r [m] (mocap) or command it (servo)."""
+        """Prescribe the road displacement x_r [m] (mocap) or command it (servo).
+
+        Parameters
+        ----------
+        x_r_m : float
+            Road displacement from equilibrium [m]: the plate position (mocap)
+            or the servo's position command (servo).
+        """
         if self.servo:
             self.data.ctrl[self.index.actuator_road] = x_r_m
         else:
             self.data.mocap_pos[self.index.mocap_road, 2] = Z_ROAD + x_r_m
 
     def set_force(self, force_N: float) -> None:
-        """Command the upper motor force [N] (clamped to the force limit by MuJoCo)."""
+        """Command the upper motor force [N] (clamped to the force limit by MuJoCo).
+
+        Parameters
+        ----------
+        force_N : float
+            Force command [N]; positive pushes the body up and the unsprung mass down.
+        """
         self.data.ctrl[self.index.actuator_upper] = force_N
 
     # state
     def road_displacement(self) -> float:
+        """The road plate's displacement x_r [m] (the servo plate's joint position, or the mocap position).
+
+        Returns
+        -------
+        float
+            x_r [m], deviation from the rest height.
+        """
         if self.servo:
             return float(self.data.qpos[self.index.qpos_road])
         return float(self.data.mocap_pos[self.index.mocap_road, 2] - Z_ROAD)
 
     def body_displacement(self) -> float:
+        """The sprung mass displacement x_s [m] from the current state.
+
+        Returns
+        -------
+        float
+            x_s [m], deviation from static equilibrium.
+        """
         return float(self.data.qpos[self._qs])
 
     def unsprung_displacement(self) -> float:
+        """The unsprung mass displacement x_u [m] from the current state.
+
+        Returns
+        -------
+        float
+            x_u [m], deviation from static equilibrium.
+        """
         return float(self.data.qpos[self._qu])
 
     def deflection(self) -> float:
-        """x_s - x_u from the current state (no forward pass needed)."""
+        """x_s - x_u from the current state (no forward pass needed).
+
+        Returns
+        -------
+        float
+            Suspension deflection [m].
+        """
         return float(self.data.qpos[self._qs] - self.data.qpos[self._qu])
 
     def state(self) -> np.ndarray:
-        """[x_s, x_u, v_s, v_u] in the order of :data:`qcar.science.models.STATES`."""
+        """[x_s, x_u, v_s, v_u] in the order of :data:`qcar.science.models.STATES`.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (4,): positions [m] and velocities [m/s] (a copy).
+        """
         d = self.data
         return np.array([d.qpos[self._qs], d.qpos[self._qu], d.qvel[self._vs], d.qvel[self._vu]])
 
     def set_state(self, x: np.ndarray) -> None:
+        """Set the state [x_s, x_u, v_s, v_u] (sensors are stale until :meth:`forward`).
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            Four values: x_s, x_u [m], v_s, v_u [m/s], as returned by :meth:`state`.
+        """
         d = self.data
         d.qpos[self._qs], d.qpos[self._qu], d.qvel[self._vs], d.qvel[self._vu] = (float(v) for v in x)
 
     def forward(self) -> None:
+        """Run ``mujoco.mj_forward``: accelerations and sensors for the current state and inputs."""
         mujoco.mj_forward(self.model, self.data)
 
     # sensors (valid after forward or step)
     def sensor(self, name: str) -> np.ndarray:
+        """The reading of one sensor (valid after :meth:`forward` or a step).
+
+        Parameters
+        ----------
+        name : str
+            A sensor name, one of :data:`SENSORS`.
+
+        Returns
+        -------
+        numpy.ndarray
+            A view of its ``sensordata`` slice (SI units of the sensor: m, m/s², N).
+        """
         return self.data.sensordata[self.sensor_slices[name]]
 
     def body_acceleration(self) -> float:
-        """Accelerometer z minus g: the body acceleration of eq. 4.38 [m/s²]."""
+        """Accelerometer z minus g: the body acceleration of eq. 4.38 [m/s²].
+
+        Returns
+        -------
+        float
+            Body acceleration [m/s²] (valid after :meth:`forward` or a step).
+        """
         return float(self.sensor(SENSOR_ACCELEROMETER)[2] - self.cfg.gravity_m_s2)
 
     def unsprung_acceleration(self) -> float:
+        """The unsprung mass acceleration from ``qacc`` (valid after :meth:`forward` or a step).
+
+        Returns
+        -------
+        float
+            Unsprung mass acceleration [m/s²].
+        """
         return float(self.data.qacc[self._vu])
 
     def applied_force(self) -> float:
+        """The upper motor force actually applied, after the force clamp (valid after :meth:`forward` or a step).
+
+        Returns
+        -------
+        float
+            Actuator force [N].
+        """
         return float(self.sensor(SENSOR_FORCE)[0])
 
 
 def signals_from_sensordata(r: Rig, sensordata: np.ndarray) -> dict[str, np.ndarray]:
-    """Named signals from an array of sensor rows (..., nsensordata), gravity removed."""
+    """Named signals from an array of sensor rows (..., nsensordata), gravity removed.
+
+    Parameters
+    ----------
+    r : Rig
+        The rig the rows come from (for the sensor slices and g).
+    sensordata : numpy.ndarray
+        Sensor rows, shape (..., nsensordata), e.g. from ``mujoco.rollout``.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray or float
+        Road displacement [m], deflection [m], body acceleration [m/s²],
+        force [N], body and unsprung displacement [m], keyed by the signal
+        names of :mod:`qcar.science.models`; shape (...) each, or floats when
+        ``sensordata`` is a single row of shape (1, nsensordata).
+    """
     s = r.sensor_slices
     out = {
         # The road site sits at Z_ROAD at rest on either road variant.
@@ -602,6 +818,24 @@ def linearize(cfg: RigConfig, step: float = 1.0e-5) -> ct.StateSpace:
     encoder: the same layout as :func:`qcar.science.models.physical_model`.  The model
     is linear about equilibrium, so central differences are exact up to
     round-off (≈ 1e-16 · |f| / step).
+
+    Parameters
+    ----------
+    cfg : RigConfig
+        A configuration with the mocap road.
+    step : float
+        Central-difference step, in the units of each state [m, m/s] and input [m, N].
+
+    Returns
+    -------
+    control.StateSpace
+        The linearized model, named ``mjcf_linearized``, with the signal names
+        of :func:`qcar.science.models.physical_model`.
+
+    Raises
+    ------
+    RigConfigError
+        If ``cfg.road`` is not ``"mocap"``.
     """
     if cfg.road != "mocap":
         raise RigConfigError("linearize: needs road='mocap' (a servo road adds states of its own)")
@@ -639,14 +873,41 @@ def linearize(cfg: RigConfig, step: float = 1.0e-5) -> ct.StateSpace:
 
 
 def relative_mismatch(a: np.ndarray, b: np.ndarray) -> float:
-    """max |a - b| / max |b| (0 when both are zero)."""
+    """max |a - b| / max |b| (max |a - b| itself when b is all zero; 0 when b is empty).
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        Values to compare (same shape as ``b``, or broadcastable to it).
+    b : numpy.ndarray
+        Reference values.
+
+    Returns
+    -------
+    float
+        The relative mismatch (dimensionless), or the absolute one when ``b`` is zero.
+    """
     scale = float(np.max(np.abs(b))) if b.size else 0.0
     diff = float(np.max(np.abs(a - b))) if b.size else 0.0
     return diff / scale if scale > 0 else diff
 
 
 def write_files(cfg: RigConfig, folder: Path) -> dict[str, Path]:
-    """Write the mocap and servo models and their scenes into ``folder``."""
+    """Write the mocap and servo models and their scenes into ``folder``.
+
+    Parameters
+    ----------
+    cfg : RigConfig
+        What the models are generated from (its ``road`` is replaced by each variant).
+    folder : pathlib.Path
+        Output folder, created if missing.
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        Path of each written file (``quarter_car.xml``,
+        ``quarter_car_servo_road.xml``, ``scene.xml``, ``scene_servo_road.xml``), by file name.
+    """
     folder.mkdir(parents=True, exist_ok=True)
     files = {
         "quarter_car.xml": mjcf(cfg.with_road("mocap")),

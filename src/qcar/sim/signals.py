@@ -25,6 +25,9 @@ from typing import Any
 
 import numpy as np
 
+__all__ = ["SignalError", "time_vector", "sine", "step", "sine_sum", "scale_to_peak", "road_profile",
+           "ISO_8608_GD_N0_M3", "ISO_8608_N0_CYCLES_M", "ISO_8608_BAND_CYCLES_M", "iso_8608"]
+
 
 class SignalError(ValueError):
     """A signal parameter is out of range (the message names it)."""
@@ -47,7 +50,25 @@ def _band(name: str, band: tuple[float, float]) -> tuple[float, float]:
 
 
 def time_vector(duration_s: float, sample_rate_Hz: float) -> np.ndarray:
-    """Sample times k / fs for k = 0 .. round(duration * fs) - 1 [s]."""
+    """Sample times k / fs for k = 0 .. round(duration * fs) - 1 [s].
+
+    Parameters
+    ----------
+    duration_s : float
+        Length of the record [s], > 0.
+    sample_rate_Hz : float
+        Sample rate fs [Hz], > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        Sample times [s].
+
+    Raises
+    ------
+    SignalError
+        If the product gives no sample (a non-positive value raises from the check of that field).
+    """
     n = int(round(_positive("duration_s", duration_s) * _positive("sample_rate_Hz", sample_rate_Hz)))
     if n < 1:
         raise SignalError(f"duration_s * sample_rate_Hz must give at least one sample, got {n}")
@@ -55,7 +76,24 @@ def time_vector(duration_s: float, sample_rate_Hz: float) -> np.ndarray:
 
 
 def sine(t: np.ndarray, amplitude_m: float, frequency_rad_s: float, phase_rad: float = 0.0) -> np.ndarray:
-    """A sin(ω t + φ): the road of the sine test (§4.3.2)."""
+    """A sin(ω t + φ): the road of the sine test (§4.3.2).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    amplitude_m : float
+        Amplitude A [m].
+    frequency_rad_s : float
+        Frequency ω [rad/s], > 0 (else :class:`SignalError`).
+    phase_rad : float
+        Phase φ [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        Road displacement [m] at each time of ``t``.
+    """
     return float(amplitude_m) * np.sin(_positive("frequency_rad_s", frequency_rad_s) * t + float(phase_rad))
 
 
@@ -69,6 +107,29 @@ def step(t: np.ndarray, amplitude_m: float, start_s: float, hold_s: float | None
     jump by a raised-cosine transition of that duration, whose peak speed
     π·amplitude/(2·rise_s) a real road motor can follow (the ideal step asks
     amplitude × sample rate for one sample).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    amplitude_m : float
+        Step height [m].
+    start_s : float
+        Time of the step up [s] (start of the transition when ``rise_s`` > 0).
+    hold_s : float or None
+        Time from the step up to the step back down [s], > 0; ``None`` keeps the step.
+    rise_s : float
+        Duration of each raised-cosine transition [s]; 0 gives ideal jumps.
+
+    Returns
+    -------
+    numpy.ndarray
+        Road displacement [m] at each time of ``t``.
+
+    Raises
+    ------
+    ValueError
+        If ``rise_s`` is negative or not finite.
 
     Examples
     --------
@@ -105,6 +166,31 @@ def sine_sum(t: np.ndarray, *, seed: int, n_sines: int, band_rad_s: tuple[float,
     sum is returned unscaled (each amplitude in (0, 1]); scale it with
     :func:`scale_to_peak`.  A K-tone sum excites 2K directions only, which
     bounds the order an identification method can recover from it.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+    n_sines : int
+        Number of sines, >= 1.
+    band_rad_s : tuple of float
+        (low, high) frequency band [rad/s], 0 < low < high.
+    random_amplitudes : bool
+        Amplitudes uniform in [0.2, 1) if true, all 1 if false.
+
+    Returns
+    -------
+    x : numpy.ndarray
+        The sum at each time of ``t`` (unscaled, in units of the amplitudes).
+    info : dict of str to Any
+        ``seed``, ``frequency_rad_s`` (sorted), ``phase_rad`` and ``amplitude`` of the sines.
+
+    Raises
+    ------
+    SignalError
+        If ``n_sines`` is not a positive integer or ``band_rad_s`` is not a valid band.
     """
     if not isinstance(n_sines, int) or n_sines < 1:
         raise SignalError(f"n_sines must be a positive integer, got {n_sines!r}")
@@ -118,7 +204,27 @@ def sine_sum(t: np.ndarray, *, seed: int, n_sines: int, band_rad_s: tuple[float,
 
 
 def scale_to_peak(x: np.ndarray, peak: float) -> tuple[np.ndarray, float]:
-    """x scaled so that max |x| = peak; returns the signal and the factor."""
+    """x scaled so that max |x| = peak; returns the signal and the factor.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Signal, not all zero.
+    peak : float
+        Wanted max |x|, > 0, in the unit of the result (e.g. m).
+
+    Returns
+    -------
+    scaled : numpy.ndarray
+        ``x * factor``.
+    factor : float
+        ``peak / max |x|``.
+
+    Raises
+    ------
+    SignalError
+        If ``x`` is all zero (or ``peak`` is not a finite number > 0).
+    """
     m = float(np.max(np.abs(x)))
     if m == 0:
         raise SignalError("cannot scale an all-zero signal")
@@ -128,7 +234,28 @@ def scale_to_peak(x: np.ndarray, peak: float) -> tuple[np.ndarray, float]:
 
 def road_profile(t: np.ndarray, *, seed: int, n_sines: int, band_rad_s: tuple[float, float],
                  peak_m: float) -> tuple[np.ndarray, dict[str, Any]]:
-    """A road of §5.2: a random ``n_sines``-sine sum scaled to a peak displacement [m]."""
+    """A road of §5.2: a random ``n_sines``-sine sum scaled to a peak displacement [m].
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+    n_sines : int
+        Number of sines, >= 1.
+    band_rad_s : tuple of float
+        (low, high) frequency band [rad/s], 0 < low < high.
+    peak_m : float
+        Peak road displacement max |x_r| [m], > 0.
+
+    Returns
+    -------
+    x_r : numpy.ndarray
+        Road displacement [m] at each time of ``t``.
+    info : dict of str to Any
+        That of :func:`sine_sum`, plus ``amplitude_m`` (scaled amplitudes [m]) and ``peak_m``.
+    """
     x, info = sine_sum(t, seed=seed, n_sines=n_sines, band_rad_s=band_rad_s)
     x, k = scale_to_peak(x, peak_m)
     info = dict(info, amplitude_m=(np.array(info["amplitude"]) * k).tolist(), peak_m=float(peak_m))
@@ -152,6 +279,33 @@ def iso_8608(t: np.ndarray, *, road_class: str, speed_m_s: float, seed: int,
     x_r(t) = Σ sqrt(2 G_d(n_i) Δn) cos(2π n_i v t + φ_i) with n_i evenly spaced
     over the ISO band and φ_i uniform; its variance equals the integral of the
     PSD over the band (to the discretisation of Δn).  Beyond the thesis.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    road_class : str
+        ISO 8608 class, ``"A"`` to ``"H"``.
+    speed_m_s : float
+        Driving speed v [m/s], > 0.
+    seed : int
+        Seed of the random phases (``numpy.random.default_rng``).
+    n_waves : int
+        Number of spatial frequencies n_i, >= 2.
+
+    Returns
+    -------
+    x_r : numpy.ndarray
+        Road displacement [m] at each time of ``t``.
+    info : dict of str to Any
+        ``road_class``, ``speed_m_s``, ``seed``, ``n_waves``, ``variance_m2``
+        (Σ G_d(n_i) Δn [m²]) and ``band_cycles_m``.
+
+    Raises
+    ------
+    SignalError
+        If ``road_class`` is unknown or ``n_waves`` is not an integer >= 2
+        (or ``speed_m_s`` is not a finite number > 0).
     """
     if road_class not in ISO_8608_GD_N0_M3:
         raise SignalError(f"road_class must be one of {sorted(ISO_8608_GD_N0_M3)}, got {road_class!r}")

@@ -37,9 +37,25 @@ from qcar.science import models
 from qcar.sim.controller import DiscreteController
 from qcar.sim.experiment import Experiment
 
+__all__ = ["fit_phasor", "stepped_sine", "refined_peak"]
 
 def fit_phasor(t: np.ndarray, y: np.ndarray, w: float) -> complex:
-    """Complex amplitude a of y ≈ Re(a e^{jωt}) + c, by least squares."""
+    """Complex amplitude a of y ≈ Re(a e^{jωt}) + c, by least squares.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    y : numpy.ndarray
+        Samples at ``t`` (any unit).
+    w : float
+        Frequency ω [rad/s].
+
+    Returns
+    -------
+    complex
+        The phasor a, in the unit of ``y``.
+    """
     M = np.column_stack([np.cos(w * t), -np.sin(w * t), np.ones_like(t)])
     coef, *_ = np.linalg.lstsq(M, y, rcond=None)
     return complex(coef[0], coef[1])
@@ -48,7 +64,39 @@ def fit_phasor(t: np.ndarray, y: np.ndarray, w: float) -> complex:
 def stepped_sine(backend: Any, frequencies_rad_s: Sequence[float], *, amplitude_m: float, sample_rate_Hz: float,
                  controller: DiscreteController | None = None, output: str = models.ACCELERATION,
                  settle_s: float = 6.0, cycles: int = 10, seed: int = 0) -> dict[str, Any]:
-    """Frequency response road -> ``output`` at each frequency, open or closed loop."""
+    """Frequency response road -> ``output`` at each frequency, open or closed loop.
+
+    Each frequency is one run from rest of ``settle_s`` plus ``cycles`` periods;
+    the phasors are fitted over the whole periods after the settling time.
+
+    Parameters
+    ----------
+    backend : Any
+        A backend :func:`qcar.sim.runner.run` accepts (e.g.
+        :class:`~qcar.sim.backends.LinearBackend`, :class:`~qcar.sim.backends.MujocoBackend`).
+    frequencies_rad_s : sequence of float
+        Sine frequencies [rad/s].
+    amplitude_m : float
+        Road sine amplitude [m].
+    sample_rate_Hz : float
+        Sample rate of the runs [Hz].
+    controller : DiscreteController or None
+        Closes the loop if given; open loop if ``None``.
+    output : str
+        Recorded signal to measure (a name of :mod:`qcar.science.models`).
+    settle_s : float
+        Settling time before the measurement [s].
+    cycles : int
+        Periods run after the settling time.
+    seed : int
+        Seed of the first run (the i-th frequency uses ``seed + i``).
+
+    Returns
+    -------
+    dict of str to Any
+        ``frequency_rad_s``, ``gain`` (complex G(jω) in the unit of ``output``
+        per metre of road), ``peak_gain`` (largest |G|) and ``peak_frequency_rad_s``.
+    """
     gains = []
     for i, w in enumerate(frequencies_rad_s):
         w = float(w)
@@ -74,7 +122,36 @@ def stepped_sine(backend: Any, frequencies_rad_s: Sequence[float], *, amplitude_
 def refined_peak(backend: Any, coarse: Sequence[float], *, amplitude_m: float, sample_rate_Hz: float,
                  controller: DiscreteController | None = None, output: str = models.ACCELERATION,
                  n_fine: int = 9, **kw: Any) -> dict[str, Any]:
-    """A coarse sweep, then a fine one around its peak; the measured norm is the largest gain seen."""
+    """A coarse sweep, then a fine one around its peak; the measured norm is the largest gain seen.
+
+    The fine sweep has ``n_fine`` geometrically spaced frequencies between the
+    coarse peak's neighbours.
+
+    Parameters
+    ----------
+    backend : Any
+        A backend :func:`qcar.sim.runner.run` accepts.
+    coarse : sequence of float
+        Coarse frequencies [rad/s], ascending.
+    amplitude_m : float
+        Road sine amplitude [m].
+    sample_rate_Hz : float
+        Sample rate of the runs [Hz].
+    controller : DiscreteController or None
+        Closes the loop if given; open loop if ``None``.
+    output : str
+        Recorded signal to measure (a name of :mod:`qcar.science.models`).
+    n_fine : int
+        Number of fine frequencies.
+    **kw : Any
+        Passed to :func:`stepped_sine` (``settle_s``, ``cycles``, ``seed``).
+
+    Returns
+    -------
+    dict of str to Any
+        ``frequency_rad_s`` and ``gain`` of both sweeps sorted by frequency,
+        ``measured_norm`` (largest |G|) and ``peak_frequency_rad_s``.
+    """
     c = stepped_sine(backend, coarse, amplitude_m=amplitude_m, sample_rate_Hz=sample_rate_Hz,
                      controller=controller, output=output, **kw)
     w = np.asarray(coarse, dtype=float)
