@@ -67,7 +67,8 @@ def time_vector(duration_s: float, sample_rate_Hz: float) -> np.ndarray:
     Raises
     ------
     SignalError
-        If the product gives no sample (a non-positive value raises from the check of that field).
+        If ``duration_s`` or ``sample_rate_Hz`` is not a finite number > 0, or
+        their product rounds to no sample.
     """
     n = int(round(_positive("duration_s", duration_s) * _positive("sample_rate_Hz", sample_rate_Hz)))
     if n < 1:
@@ -85,7 +86,7 @@ def sine(t: np.ndarray, amplitude_m: float, frequency_rad_s: float, phase_rad: f
     amplitude_m : float
         Amplitude A [m].
     frequency_rad_s : float
-        Frequency ω [rad/s], > 0 (else :class:`SignalError`).
+        Frequency ω [rad/s], > 0.
     phase_rad : float
         Phase φ [rad].
 
@@ -93,6 +94,11 @@ def sine(t: np.ndarray, amplitude_m: float, frequency_rad_s: float, phase_rad: f
     -------
     numpy.ndarray
         Road displacement [m] at each time of ``t``.
+
+    Raises
+    ------
+    SignalError
+        If ``frequency_rad_s`` is not a finite number > 0.
     """
     return float(amplitude_m) * np.sin(_positive("frequency_rad_s", frequency_rad_s) * t + float(phase_rad))
 
@@ -129,7 +135,8 @@ def step(t: np.ndarray, amplitude_m: float, start_s: float, hold_s: float | None
     Raises
     ------
     ValueError
-        If ``rise_s`` is negative or not finite.
+        If ``rise_s`` is negative or not finite (a :class:`SignalError`, itself
+        a ValueError, if ``hold_s`` is given and not a finite number > 0).
 
     Examples
     --------
