@@ -152,8 +152,8 @@ print("\nAppendix A parameters used (only ratios matter):", nf_a["params_from_ra
 #   PE = \tfrac12 k_s (x_s - x_u)^2 + \tfrac12 k_t (x_u - x_r)^2,\quad
 #   DE = \tfrac12 c(\dot x_s - \dot x_u)^2,$$
 #
-# and eq. 4.1, $\frac{d}{dt}\frac{\partial KE}{\partial\dot q_i} - \frac{\partial KE}{\partial q_i}
-# + \frac{\partial PE}{\partial q_i} + \frac{\partial DE}{\partial \dot q_i} = 0$, gives
+# and eq. 4.1, $\frac{d}{dt}\frac{\partial KE}{\partial\dot q_i} - \frac{\partial KE}{\partial q_i} +
+# \frac{\partial PE}{\partial q_i} + \frac{\partial DE}{\partial \dot q_i} = 0$, gives
 # $M\ddot q + C\dot q + Kq = E_r x_r + E_F F$ with $M = \partial^2 KE/\partial\dot q^2$,
 # $C = \partial^2 DE/\partial\dot q^2$, $K = \partial^2 PE/\partial q^2$.  Without sympy we take these
 # Hessians by central differences of the scalar energy functions; for a quadratic form a second

@@ -97,7 +97,7 @@ for key, d in models.DESIGNS.items():
     rows.append([d.label, thesis.value(f"hinf_norms.{key}.closed_loop"), peak,
                  "yes" if stable else "no", float(np.max(norms.poles(CL).real))])
 display(Markdown(results.markdown_table(
-    ["design", "thesis: closed loop", "recomputed peak |T_zw|", "stable", "max Re λ"], rows)))
+    ["design", "thesis: closed loop", r"recomputed peak \|T_zw\|", "stable", "max Re λ"], rows)))
 
 # %% [markdown]
 # ## What the printed digits stand for

@@ -1,9 +1,11 @@
-"""The notebooks: each one runs (fast variant), none defines a model of its own, and the stage is complete."""
+"""The notebooks: each one runs (fast variant), none defines a model of its own, the stage is complete,
+and the rendered pages show their formulas offline (MathML, no script, nothing from the network)."""
 
 from __future__ import annotations
 
 import ast
 import json
+import re
 
 import nbformat
 import pytest
@@ -99,7 +101,108 @@ def test_notebook_runs(src):
     assert any("image/png" in o.get("data", {}) for c in codes for o in c.outputs), "no figure shown inline"
     assert not any(o.get("output_type") == "error" for c in codes for o in c.outputs)
     html = notebooks.to_html(nb, title=src.stem)
-    assert html.count("<img class=\"output\"") >= 1 and "\\(" in html
+    assert html.count("<img class=\"output\"") >= 1
+    assert offline_page_defects(html) == []
+
+
+# What a page may not load from elsewhere: scripts, style sheets, fonts, images (any src/href/url() off the page).
+_REMOTE = re.compile(r"""(?:\b(?:src|href)\s*=\s*["']?|url\(\s*["']?|@import\s+["']?)(?:https?:)?//[^\s"')>]*""", re.I)
+# Where text is not prose: code, outputs, formulas.
+_NOT_PROSE = re.compile(r"<pre\b.*?</pre>|<code\b.*?</code>|<math\b.*?</math>|<style\b.*?</style>", re.S)
+
+
+def offline_page_defects(page: str) -> list[str]:
+    """What in a rendered notebook page would not show offline, or shows LaTeX or Markdown source: one line each."""
+    found = []
+    if "<math" not in page:
+        found.append("no <math> element")
+    if "<script" in page:
+        found.append("a <script> element")
+    found += [f"loads from the network: {m.group(0)!r}" for m in _REMOTE.finditer(page)]
+    if '<meta name="viewport" content="width=device-width, initial-scale=1">' not in page:
+        found.append("no viewport meta tag")
+    prose = _NOT_PROSE.sub("", page)
+    for pattern, what in ((r"\\\(|\\\)|\\\[|\\\]", "a LaTeX delimiter"), (r"\$", "a dollar sign"),
+                          (r"^\|.*\|$", "a Markdown table row"), (r"\\[A-Za-z]+", "a LaTeX command")):
+        found += [f"{what} left in the prose: {m.group(0)[:80]!r}" for m in re.finditer(pattern, prose, re.M)]
+    return found
+
+
+def test_the_page_check_finds_what_an_offline_reader_would_see():
+    good = notebooks.to_html(nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("$x^2$")]), title="t")
+    assert offline_page_defects(good) == []
+    bad = good.replace("</head>", '<script src="https://cdn.example/tex.js"></script>'
+                                  '<link rel="stylesheet" href="//fonts.example/f.css"></head>')
+    bad = bad.replace('<meta name="viewport"', '<meta name="x"').replace("</body>", "<p>\\(a\\) $$b$$ \\alpha</p>\n"
+                                                                                      "| a | b |\n</body>")
+    found = "\n".join(offline_page_defects(bad.replace("<math", "<mth")))
+    for what in ("no <math>", "<script>", "https://cdn.example", "//fonts.example", "viewport", "LaTeX delimiter",
+                 "dollar sign", "table row", "LaTeX command"):
+        assert what in found, (what, found)
+
+
+@pytest.mark.parametrize("src", SOURCES, ids=NAMES)
+def test_committed_page_shows_its_formulas_offline(src):
+    page = (paths.NOTEBOOKS_EXECUTED / f"{src.stem}.html").read_text(encoding="utf-8")
+    assert offline_page_defects(page) == []
+    md_sources = [c.source for c in notebooks.read(src).cells if c.cell_type == "markdown"]
+    # every $...$ and $$...$$ of the Markdown cells became one <math> element (none split, none lost)
+    formulas = sum(len(re.findall(r"\$\$.*?\$\$|\$[^$]+\$", s, re.S)) for s in md_sources)
+    assert formulas > 0 and page.count("<math") >= formulas
+    assert page.count('<math xmlns="http://www.w3.org/1998/Math/MathML" display="block">') == \
+        sum(s.count("$$") // 2 for s in md_sources)
+
+
+def test_a_table_header_with_pipes_and_a_formula_line_starting_with_plus_render_whole():
+    h = (paths.NOTEBOOKS_EXECUTED / "03_hinf_control.html").read_text(encoding="utf-8")
+    assert "<th>recomputed peak |T_zw|</th>" in h
+    h = (paths.NOTEBOOKS_EXECUTED / "01_modelling.html").read_text(encoding="utf-8")
+    eq_4_1 = re.search(r"and eq\. 4\.1, (<math\b.*?</math>), gives", h, re.S)
+    assert eq_4_1 and eq_4_1.group(1).count("<math") == 1 and eq_4_1.group(1).count("&#x02202;") == 8
+    assert "<ul>" not in h
+
+
+def test_latex_to_mathml_converts_or_refuses():
+    out = notebooks.latex_to_mathml(r"\hat\theta = \arg\min_\theta \tfrac12 \lVert y \rVert^2", display=True)
+    assert out.startswith('<math xmlns="http://www.w3.org/1998/Math/MathML" display="block">') and "arg" in out
+    assert "\\" not in out
+    for tex, why in ((r"\foo x", r"not converted: \\foo"), (r"\frac{a}{", "latex2mathml failed"),
+                     (r"\text{a < b}", "not well-formed")):
+        with pytest.raises(notebooks.NotebookMathError, match=why):
+            notebooks.latex_to_mathml(tex, display=False)
+
+
+def test_a_formula_that_does_not_convert_stops_the_rendering_naming_notebook_cell_and_formula(tmp_path):
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# t\n\n$x$"),
+                                         nbformat.v4.new_code_cell("display(Markdown(...))"),
+                                         nbformat.v4.new_markdown_cell("ok $y$ and $\\nosuch{z}$")])
+    with pytest.raises(notebooks.NotebookMathError, match=r"^demo, cell 3: formula '\\\\nosuch\{z\}'"):
+        notebooks.to_html(nb, title="t", name="demo")
+    nb.cells[2].source = "ok"
+    nb.cells[1].outputs = [nbformat.v4.new_output("display_data", {"text/markdown": "$$a^{$$"})]
+    with pytest.raises(notebooks.NotebookMathError, match=r"^t, cell 2 \(output\): formula 'a\^\{'"):
+        notebooks.to_html(nb, title="t")
+    ipynb, page = tmp_path / "demo.ipynb", tmp_path / "demo.html"
+    with pytest.raises(notebooks.NotebookMathError, match="^demo, cell 2"):
+        notebooks.write(nb, ipynb, page, title="t")
+    assert not ipynb.exists() and not page.exists()
+
+
+def test_the_stage_refuses_an_unknown_notebook_name(load_stage, capsys):
+    stage = load_stage("notebooks")
+    assert stage.main(["01_modelling", "nosuch"]) == 2
+    err = capsys.readouterr().err
+    assert "'nosuch'" in err and all(n in err for n in NAMES), err
+    assert stage.select(SOURCES, []) == SOURCES
+    assert [s.stem for s in stage.select(SOURCES, ["03_hinf_control", "01_modelling"])] == \
+        ["01_modelling", "03_hinf_control"]
+
+
+def test_converted_notebooks_are_ignored_but_not_the_executed_ones():
+    import subprocess
+    probe = ["notebooks/01_modelling.ipynb", "notebooks/executed/01_modelling.ipynb", "notebooks/executed/x.html"]
+    proc = subprocess.run(["git", "check-ignore", "--no-index", *probe], cwd=paths.ROOT, capture_output=True, text=True)
+    assert proc.stdout.split() == probe[:1], proc
 
 
 def test_normalise_strips_what_changes_between_runs():

@@ -5,8 +5,9 @@ runs one in a fresh IPython kernel (nbclient) with the working directory set
 to the repository root; :func:`normalise` removes everything that changes
 between two runs (timings, random cell ids, kernel versions) and refuses
 outputs that would (memory addresses in a repr); :func:`to_html` renders the
-executed notebook with markdown-it-py and Pygments (no nbconvert), with the
-LaTeX left for MathJax.  Inside a notebook, :func:`setup` applies the project's
+executed notebook with markdown-it-py and Pygments (no nbconvert), with every
+formula converted to MathML at build time (:func:`latex_to_mathml`), so the page
+needs no script and no network.  Inside a notebook, :func:`setup` applies the project's
 figure style and returns whether the fast variant was asked for
 (``QCAR_NOTEBOOK_FAST=1``, used by the tests).
 
@@ -21,6 +22,8 @@ Examples
 ('demo-1', {})
 >>> "<pre" in to_html(clean, title="demo")
 True
+>>> latex_to_mathml("x^2", display=False)
+'<math xmlns="http://www.w3.org/1998/Math/MathML" display="inline"><mrow><msup><mi>x</mi><mn>2</mn></msup></mrow></math>'
 """
 
 from __future__ import annotations
@@ -38,19 +41,24 @@ from qcar.repro import paths
 if TYPE_CHECKING:   # the repro extra, imported where used (qcar.repro's rule)
     import nbformat
 
-__all__ = ["CSS", "FAST_ENV", "KERNEL", "MATHJAX", "NotebookOutputError", "claims_table", "execute", "fast",
-           "normalise", "read", "setup", "sources", "title", "to_html", "val", "write"]
+__all__ = ["CSS", "FAST_ENV", "KERNEL", "NotebookMathError", "NotebookOutputError", "claims_table", "execute", "fast",
+           "latex_to_mathml", "normalise", "read", "setup", "sources", "title", "to_html", "val", "write"]
 
 FAST_ENV = "QCAR_NOTEBOOK_FAST"
 KERNEL = "python3"
-MATHJAX = "https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-chtml.js"
 # A repr with a memory address differs between runs: refuse it rather than strip it.
 _ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
+# Operator names latex2mathml does not know; it would pass them through as ``<mi>\arg</mi>``.
+_OPERATOR_NAMES = re.compile(r"\\(arg)(?![A-Za-z])")
 
 
 class NotebookOutputError(ValueError):
     """An output that would make the executed notebook differ between runs."""
+
+
+class NotebookMathError(ValueError):
+    """A formula of a notebook that does not convert to MathML."""
 
 
 def sources() -> list[Path]:
@@ -216,14 +224,70 @@ def normalise(nb: nbformat.NotebookNode, *, name: str) -> nbformat.NotebookNode:
     return nb
 
 
+def latex_to_mathml(tex: str, *, display: bool) -> str:
+    """One LaTeX formula as a MathML ``<math>`` element (latex2mathml), checked to be complete.
+
+    latex2mathml does not raise on everything it cannot do: an unknown command
+    comes out as text (``<mi>\\foo</mi>``) and a ``<`` or ``&`` it does not
+    escape makes the markup invalid.  Both are refused here, so that a formula
+    either renders or stops the build.
+
+    Parameters
+    ----------
+    tex : str
+        The formula, without its ``$`` delimiters.
+    display : bool
+        A display formula (``display="block"``) rather than one in the text.
+
+    Returns
+    -------
+    str
+        The ``<math>`` element.
+
+    Raises
+    ------
+    NotebookMathError
+        If latex2mathml fails, or its output is not well-formed XML or still
+        holds a LaTeX command.
+    """
+    import xml.etree.ElementTree as ET
+
+    from latex2mathml.converter import convert
+
+    try:
+        out = convert(_OPERATOR_NAMES.sub(r"\\operatorname{\1}", tex), display="block" if display else "inline")
+    except Exception as exc:   # latex2mathml has no common base class for its errors
+        raise NotebookMathError(f"latex2mathml failed: {type(exc).__name__}: {exc}") from exc
+    try:
+        root = ET.fromstring(out)
+    except ET.ParseError as exc:
+        raise NotebookMathError(f"the MathML is not well-formed ({exc})") from exc
+    left = sorted({m for t in root.itertext() for m in re.findall(r"\\[A-Za-z]+", t)})
+    if left:
+        raise NotebookMathError(f"not converted: {', '.join(left)}")
+    return out
+
+
+def _math_rule(display: bool):
+    """A markdown-it render rule writing a formula as MathML; ``env["where"]`` names the cell in an error."""
+    def rule(self, tokens, idx, options, env) -> str:
+        tex = tokens[idx].content
+        try:
+            mathml = latex_to_mathml(tex, display=display)
+        except NotebookMathError as exc:
+            raise NotebookMathError(f"{env.get('where', 'markdown')}: formula {tex.strip()!r}: {exc}") from exc
+        return f"<div class=\"math\">{mathml}</div>\n" if display else mathml
+    return rule
+
+
 def _markdown():
     from markdown_it import MarkdownIt
     from mdit_py_plugins.dollarmath import dollarmath_plugin
 
     md = MarkdownIt("commonmark", {"html": True}).use(dollarmath_plugin).enable("table")
-    md.add_render_rule("math_inline", lambda self, t, i, o, e: f"\\({html.escape(t[i].content)}\\)")
-    md.add_render_rule("math_block", lambda self, t, i, o, e: f"<div class=\"math\">\\[{html.escape(t[i].content)}\\]</div>\n")
-    md.add_render_rule("math_block_label", lambda self, t, i, o, e: f"<div class=\"math\">\\[{html.escape(t[i].content)}\\]</div>\n")
+    md.add_render_rule("math_inline", _math_rule(display=False))
+    md.add_render_rule("math_block", _math_rule(display=True))
+    md.add_render_rule("math_block_label", _math_rule(display=True))
     return md
 
 
@@ -231,7 +295,7 @@ def _join(x: Any) -> str:
     return "".join(x) if isinstance(x, list) else str(x)
 
 
-def _output_html(out: dict[str, Any], md) -> str:
+def _output_html(out: dict[str, Any], md, where: str) -> str:
     kind = out.get("output_type")
     if kind == "stream":
         cls = "stderr" if out.get("name") == "stderr" else "stdout"
@@ -247,7 +311,7 @@ def _output_html(out: dict[str, Any], md) -> str:
     if "text/html" in data:
         return f"<div class=\"output html\">{_join(data['text/html'])}</div>\n"
     if "text/markdown" in data:
-        return f"<div class=\"output markdown\">{md.render(_join(data['text/markdown']))}</div>\n"
+        return f"<div class=\"output markdown\">{md.render(_join(data['text/markdown']), {'where': where})}</div>\n"
     if "text/plain" in data:
         return f"<pre class=\"output\">{html.escape(_join(data['text/plain']))}</pre>\n"
     return ""
@@ -266,11 +330,16 @@ img.output { max-width: 100%; }
 table { border-collapse: collapse; margin: 0.5rem 0; }
 th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; text-align: left; }
 .prompt { color: #888; font-size: 0.75rem; font-family: Menlo, Consolas, monospace; }
+math { font-family: "STIX Two Math", "Latin Modern Math", "Cambria Math", math; }
+div.math { overflow-x: auto; overflow-y: hidden; }
+div.output.markdown { overflow-x: auto; }
 """
 
 
-def to_html(nb: nbformat.NotebookNode, *, title: str) -> str:
-    """A self-contained HTML page of an executed notebook (figures inline, MathJax for the LaTeX).
+def to_html(nb: nbformat.NotebookNode, *, title: str, name: str | None = None) -> str:
+    """A self-contained HTML page of an executed notebook: figures inline, formulas as MathML.
+
+    The page loads nothing: no script, style sheet or font from elsewhere.
 
     Parameters
     ----------
@@ -278,11 +347,20 @@ def to_html(nb: nbformat.NotebookNode, *, title: str) -> str:
         The executed notebook.
     title : str
         The page title.
+    name : str, optional
+        The notebook's name, for error messages (default: the title).
 
     Returns
     -------
     str
         The HTML page.
+
+    Raises
+    ------
+    NotebookMathError
+        If a formula of a Markdown cell or of a Markdown output does not convert
+        (:func:`latex_to_mathml`); the message names the notebook, the cell
+        (counted from 1, as the cell ids of :func:`normalise`) and the formula.
     """
     from pygments import highlight
     from pygments.formatters import HtmlFormatter
@@ -291,28 +369,33 @@ def to_html(nb: nbformat.NotebookNode, *, title: str) -> str:
     md = _markdown()
     fmt = HtmlFormatter(cssclass="highlight")
     parts = []
-    for cell in nb.cells:
+    for i, cell in enumerate(nb.cells, start=1):
+        where = f"{name or title}, cell {i}"
         src = _join(cell.source)
         if cell.cell_type == "markdown":
-            parts.append(f"<div class=\"cell markdown\">\n{md.render(src)}</div>\n")
+            parts.append(f"<div class=\"cell markdown\">\n{md.render(src, {'where': where})}</div>\n")
         elif cell.cell_type == "code":
             count = cell.get("execution_count")
             prompt = f"<div class=\"prompt\">In [{count if count is not None else ' '}]:</div>\n"
-            body = "".join(_output_html(o, md) for o in cell.get("outputs", []))
+            body = "".join(_output_html(o, md, f"{where} (output)") for o in cell.get("outputs", []))
             parts.append(f"<div class=\"cell code\">\n{prompt}<div class=\"input\">{highlight(src, PythonLexer(), fmt)}</div>\n"
                          f"{body}</div>\n")
         else:
             parts.append(f"<pre class=\"raw\">{html.escape(src)}</pre>\n")
     return (
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
         f"<title>{html.escape(title)}</title>\n<style>{CSS}{fmt.get_style_defs('.highlight')}\n</style>\n"
-        f"<script id=\"MathJax-script\" async src=\"{MATHJAX}\"></script>\n</head>\n<body>\n"
+        "</head>\n<body>\n"
         + "".join(parts) + "</body>\n</html>\n"
     )
 
 
 def write(nb: nbformat.NotebookNode, ipynb: Path, html_path: Path, *, title: str) -> None:
     """Write the executed notebook (sorted-key JSON) and its HTML rendering.
+
+    The page is rendered first, so a formula that does not convert leaves
+    both files as they were.
 
     Parameters
     ----------
@@ -324,12 +407,19 @@ def write(nb: nbformat.NotebookNode, ipynb: Path, html_path: Path, *, title: str
         The HTML file to write.
     title : str
         The page title.
+
+    Raises
+    ------
+    NotebookMathError
+        If a formula does not convert (raised by :func:`to_html`, named after
+        ``ipynb``'s stem).
     """
     import nbformat
 
+    page = to_html(nb, title=title, name=ipynb.stem)
     ipynb.parent.mkdir(parents=True, exist_ok=True)
     ipynb.write_text(nbformat.writes(nb) + "\n", encoding="utf-8")
-    html_path.write_text(to_html(nb, title=title), encoding="utf-8")
+    html_path.write_text(page, encoding="utf-8")
 
 
 def claims_table(ids_or_prefixes: list[str]) -> str:
