@@ -166,6 +166,10 @@ def test_latex_to_mathml_converts_or_refuses():
     out = notebooks.latex_to_mathml(r"\hat\theta = \arg\min_\theta \tfrac12 \lVert y \rVert^2", display=True)
     assert out.startswith('<math xmlns="http://www.w3.org/1998/Math/MathML" display="block">') and "arg" in out
     assert "\\" not in out
+    # a thin space after a function name before its argument, as TeX sets it; none before "(" or in a script base
+    thin = '<mspace width="0.167em" />'
+    assert f"<mi>ln</mi>{thin}<mi>O</mi>" in notebooks.latex_to_mathml(r"\ln OS", display=False)
+    assert thin not in notebooks.latex_to_mathml(r"\sin(x) + \sin^2 x", display=False)
     for tex, why in ((r"\foo x", r"not converted: \\foo"), (r"\frac{a}{", "latex2mathml failed"),
                      (r"\text{a < b}", "not well-formed")):
         with pytest.raises(notebooks.NotebookMathError, match=why):

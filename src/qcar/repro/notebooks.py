@@ -51,6 +51,12 @@ _ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 # Operator names latex2mathml does not know; it would pass them through as ``<mi>\arg</mi>``.
 _OPERATOR_NAMES = re.compile(r"\\(arg)(?![A-Za-z])")
+# Function names latex2mathml writes as <mi>, which a browser sets flush against the argument
+# ("lnOS"); TeX puts a thin space there (not before a parenthesis, and not inside the base of a
+# script, where a third child would break the <msup>).
+_FUNCTION_NAME = re.compile(r"(?<!<msup>)(?<!<msub>)(?<!<msubsup>)"
+                            r"(<mi>(?:sin|cos|tan|cot|sec|csc|sinh|cosh|tanh|ln|log|exp|dim|ker|deg|hom)</mi>)"
+                            r"(?=<m(?:i|n|row|frac|sqrt|sub|sup|subsup)\b)")
 
 
 class NotebookOutputError(ValueError):
@@ -265,7 +271,7 @@ def latex_to_mathml(tex: str, *, display: bool) -> str:
     left = sorted({m for t in root.itertext() for m in re.findall(r"\\[A-Za-z]+", t)})
     if left:
         raise NotebookMathError(f"not converted: {', '.join(left)}")
-    return out
+    return _FUNCTION_NAME.sub(r'\1<mspace width="0.167em" />', out)
 
 
 def _math_rule(display: bool):
