@@ -162,7 +162,7 @@ def markdown_table(header: list[str], rows: list[list[Any]]) -> str:
     Parameters
     ----------
     header : list of str
-        Column titles.
+        Column titles (``|`` escaped).
     rows : list of list
         Cells; floats are written with 6 significant digits (∞ for infinities),
         anything else with ``str`` and ``|`` escaped.
@@ -176,6 +176,6 @@ def markdown_table(header: list[str], rows: list[list[Any]]) -> str:
         if isinstance(v, float):
             return "∞" if math.isinf(v) else f"{v:.6g}"
         return str(v).replace("|", "\\|")
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines = ["| " + " | ".join(fmt(h) for h in header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
     return "\n".join(lines)
