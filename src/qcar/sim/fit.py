@@ -26,6 +26,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import dataclass
 from typing import Any, Sequence
@@ -33,7 +34,7 @@ from typing import Any, Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
-from qcar.sim import catalog, experiment, signals
+from qcar.sim import catalog, experiment, parallel, signals
 
 from qcar.science import models
 
@@ -44,13 +45,27 @@ BOUND_FACTORS = (1e-4, 1e6)   # search box for each free parameter, relative to 
 def sine_test_ratios(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray, *, duration_s: float,
                      sample_rate_Hz: float) -> np.ndarray:
     """The model's ||x_s|| / ||x_r|| for a sine run from rest at each frequency (noise-free)."""
-    t = signals.time_vector(duration_s, sample_rate_Hz)
-    exps = [experiment.Experiment(f"w{w:g}", sample_rate_Hz, road_m=signals.sine(t, 1.0, float(w)),
-                                  record=(models.ROAD, models.BODY_DISPLACEMENT))
-            for w in np.asarray(frequencies_rad_s, dtype=float)]
+    exps = _sine_experiments(float(duration_s), float(sample_rate_Hz),
+                             tuple(float(w) for w in np.asarray(frequencies_rad_s, dtype=float)))
     lin = experiment.LinearBackend.from_params(p, force_limit_N=np.inf)
     runs = lin.run_batch(exps)
     return np.array([catalog.ratio_2norm(r[models.BODY_DISPLACEMENT], r[models.ROAD]) for r in runs])
+
+
+@functools.lru_cache(maxsize=8)
+def _sine_experiments(duration_s: float, sample_rate_Hz: float,
+                      frequencies_rad_s: tuple[float, ...]) -> tuple[experiment.Experiment, ...]:
+    # A fit evaluates the same unit sine runs hundreds of times with other parameters; the roads are read-only
+    # so that no caller can alter the cached runs.
+    t = signals.time_vector(duration_s, sample_rate_Hz)
+    exps = []
+    for w in frequencies_rad_s:
+        e = experiment.Experiment(f"w{w:g}", sample_rate_Hz, road_m=signals.sine(t, 1.0, w),
+                                  record=(models.ROAD, models.BODY_DISPLACEMENT))
+        for a in (e.road_m, e.force_N):
+            a.setflags(write=False)
+        exps.append(e)
+    return tuple(exps)
 
 
 def transmissibility(p: models.QuarterCarParams, frequencies_rad_s: np.ndarray) -> np.ndarray:
@@ -209,8 +224,10 @@ def fit_sine_test_grid(frequencies_rad_s: Sequence[float], ratio: Sequence[float
 
     shape = tuple(a.size for a in axes)
     cost = np.empty(shape)
-    for idx in itertools.product(*(range(n) for n in shape)):
-        r = resid(np.array([a[i] for a, i in zip(axes, idx)]))
+    grid = list(itertools.product(*(range(n) for n in shape)))
+    # the grid points are independent runs: shared among the cores, collected in grid order
+    rs = parallel.ordered_map(lambda idx: resid(np.array([a[i] for a, i in zip(axes, idx)])), grid)
+    for idx, r in zip(grid, rs):
         cost[idx] = float(np.sum(r ** 2)) if np.all(np.isfinite(r)) else np.inf
     local = np.ones(shape, dtype=bool)
     for ax in range(len(shape)):

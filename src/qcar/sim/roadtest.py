@@ -21,7 +21,7 @@ from typing import Any
 import control as ct
 import numpy as np
 
-from qcar.sim import catalog, experiment, rig
+from qcar.sim import catalog, experiment, parallel, rig
 
 from qcar.science import models, printed, thesis
 
@@ -267,7 +267,9 @@ def rounding_set_forces(key: str, road_section: dict[str, Any], limit_N: float, 
     kept, draws = stable_members(key, n_stable, seed=seed)
     fs = float(road_section["sample_rate_Hz"])
     profiles = roads(road_section)
-    peaks = np.array([linear_peak_force(M.evaluation_plant, M.controller, profiles, fs) for _, M in kept])
+    # independent closed-loop runs, one member each: shared among the cores (same runs, same order)
+    peaks = np.array(parallel.ordered_map(lambda M: linear_peak_force(M.evaluation_plant, M.controller, profiles, fs),
+                                          [M for _, M in kept]))
     stable_exceed = peaks > limit_N
     n_unstable = draws - n_stable
     # Share of uniform members exceeding: every unstable draw, and the stable ones in the proportion sampled.
