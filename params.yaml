@@ -106,7 +106,7 @@ tab_5_synthesis:
   eps: [0.1, 0.01, 0.001]           # regularisation weights on u (in z) and sensor noise (in y)
   slicot_eps: 0.01                  # where SB10AD's reported γ is checked
   lmi_bounds: [100.0, 1000.0]       # bounds on the LMI's new variables for the singular problem (scaled units)
-  timeout_s: 10.0                   # SB10AD is killed after this (it loops on the filtered N4S4 plant)
+  cpu_limit_s: 10.0                 # SB10AD is stopped after this much CPU time (it loops on the filtered N4S4 plant)
   # γ* over the printed plant's rounding set: each member is one LMI synthesis (~0.3 s), so a
   # central-difference gradient (its first-order vertices) plus a small seeded sample.
   range_samples: 16                 # uniform members of the entry-wise box

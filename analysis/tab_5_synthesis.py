@@ -280,7 +280,7 @@ def main() -> None:
         entry: dict = {"label": label}
         a = synthesis.check_assumptions(P, 1, 1)
         entry["assumptions"] = a
-        entry["slicot_as_printed"] = {k: v for k, v in synthesis.slicot_hinfsyn(P, 1, 1, timeout_s=p["timeout_s"]).items()
+        entry["slicot_as_printed"] = {k: v for k, v in synthesis.slicot_hinfsyn(P, 1, 1, cpu_limit_s=p["cpu_limit_s"]).items()
                                       if k != "K"}
         sweep = []
         for eps in p["eps"]:
@@ -294,7 +294,7 @@ def main() -> None:
                    "performance_channel_norm": synthesis.verify_controller(
                        P, ric.K, math.inf, what=f"{key} eps={eps} w->z")[1]}
             if math.isclose(eps, p["slicot_eps"]):
-                s = synthesis.slicot_hinfsyn(Pe, 1, 1, timeout_s=p["timeout_s"])
+                s = synthesis.slicot_hinfsyn(Pe, 1, 1, cpu_limit_s=p["cpu_limit_s"])
                 row["slicot"] = {k: v for k, v in s.items() if k != "K"}
             sweep.append(row)
         entry["regularised"] = sweep

@@ -31,7 +31,7 @@ def main() -> None:
         ric, t_r = _timed(lambda: synthesis.hinf_riccati(p.P, p.nmeas, p.ncon))
         lm, t_l = _timed(lambda: lmi.hinf_lmi(p.P, p.nmeas, p.ncon))
         Pc = plant.bilinear_to_continuous(p.P) if p.P.dt else p.P
-        sl, t_s = _timed(lambda: synthesis.slicot_hinfsyn(Pc, p.nmeas, p.ncon, timeout_s=30.0))
+        sl, t_s = _timed(lambda: synthesis.slicot_hinfsyn(Pc, p.nmeas, p.ncon, cpu_limit_s=30.0))
         f_r = f"{ric.gamma:10.5f}" if not isinstance(ric, Exception) else f"{'error':>10s}"
         f_l = f"{lm.info['gamma_lmi']:10.5f}" if not isinstance(lm, Exception) else f"{'error':>10s}"
         f_s = (f"{sl['reported_gamma']:10.5f}" if isinstance(sl, dict) and sl.get("status") == "ok"

@@ -41,7 +41,7 @@ def test_skogestad_postlethwaite_mixed_sensitivity(make, design):
     _checked(p.P, ric.K, ric.gamma)
     lo, hi = ric.info["gamma_lower"], ric.gamma
     assert hi - lo <= 1e-4 * hi
-    sl = synthesis.slicot_hinfsyn(p.P, p.nmeas, p.ncon, timeout_s=30.0)
+    sl = synthesis.slicot_hinfsyn(p.P, p.nmeas, p.ncon, cpu_limit_s=30.0)
     assert sl["status"] == "ok" and sl["closed_loop_stable"]
     # SB10AD's γ (its own bisection) brackets with ours to its tolerance
     assert sl["reported_gamma"] == pytest.approx(ric.gamma, rel=2e-3)
@@ -101,7 +101,7 @@ def test_slicot_sb10fd_central_controller_reproduces_the_printed_closed_loop_pol
     ric = synthesis.hinf_riccati(p.P, p.nmeas, p.ncon)
     assert ric.gamma < p.fixed_gamma
     _checked(p.P, ric.K, ric.gamma)
-    sl = synthesis.slicot_hinfsyn(p.P, p.nmeas, p.ncon, timeout_s=30.0)
+    sl = synthesis.slicot_hinfsyn(p.P, p.nmeas, p.ncon, cpu_limit_s=30.0)
     assert sl["status"] == "ok" and sl["reported_gamma"] == pytest.approx(ric.gamma, rel=2e-3)
     lm = lmi.hinf_lmi(p.P, p.nmeas, p.ncon)
     assert lm.info["gamma_lmi"] == pytest.approx(ric.gamma, rel=0.01)

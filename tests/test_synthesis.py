@@ -53,14 +53,22 @@ def test_guarded_sb10ad_returns_within_its_time_limit():
     # SB10AD loops on the filtered N4S4 plant; the guard kills it and says so.
     P = plant.generalized_plant(models.appendix_c_n4s4_filtered(), performance=[models.FILTERED_ACCELERATION])
     t0 = time.perf_counter()
-    out = synthesis.slicot_hinfsyn(P, 1, 1, timeout_s=2.0)
-    assert time.perf_counter() - t0 < 10.0
-    assert out["status"] in ("timeout", "error")
+    out = synthesis.slicot_hinfsyn(P, 1, 1, cpu_limit_s=2.0)
+    assert time.perf_counter() - t0 < 40.0           # the wall-clock backstop (20 × the CPU limit)
+    assert out["status"] == "timeout" and "CPU time" in out["message"], out
+
+
+def test_guarded_sb10ad_wall_clock_backstop_and_bad_limits():
+    P = plant.generalized_plant(models.appendix_c_n4s4_filtered(), performance=[models.FILTERED_ACCELERATION])
+    out = synthesis.slicot_hinfsyn(P, 1, 1, cpu_limit_s=30.0, wall_limit_s=0.5)
+    assert out["status"] == "timeout" and "wall-clock" in out["message"], out
+    with pytest.raises(ValueError, match="cpu_limit_s"):
+        synthesis.slicot_hinfsyn(P, 1, 1, cpu_limit_s=0.0)
 
 
 def test_sb10ad_reported_gamma_is_not_a_bound_but_ours_is():
     P = synthesis.regularize(plant.generalized_plant(models.appendix_b()), 1, 1, 1e-2, 1e-2)
-    s = synthesis.slicot_hinfsyn(P, 1, 1, timeout_s=20.0)
+    s = synthesis.slicot_hinfsyn(P, 1, 1, cpu_limit_s=20.0)
     assert s["status"] == "ok" and s["closed_loop_stable"]
     assert s["achieved_norm"] > 10 * s["reported_gamma"]          # seen: 2.42 reported, 451.7 achieved
     ours = synthesis.hinf_riccati(P, 1, 1)
@@ -75,7 +83,7 @@ def test_riccati_and_lmi_agree_and_match_slicot_on_well_posed_plants(seed):
     ric = synthesis.hinf_riccati(P, 1, 1)
     lm = lmi.hinf_lmi(P, 1, 1)
     assert lm.info["gamma_lmi"] == pytest.approx(ric.gamma, rel=0.01)
-    s = synthesis.slicot_hinfsyn(P, 1, 1, timeout_s=20.0)
+    s = synthesis.slicot_hinfsyn(P, 1, 1, cpu_limit_s=20.0)
     if s["status"] == "ok" and s["reported_gamma_is_bound"]:
         # a third, independent implementation (where its γ is honest)
         assert s["achieved_norm"] == pytest.approx(ric.achieved_norm, rel=0.02)

@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import math
 import multiprocessing as mp
+import resource
+import signal
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -1173,8 +1175,11 @@ def hinf_riccati(P: ct.StateSpace, nmeas: int, ncon: int, *, rtol: float = 1e-4,
 # SLICOT through python-control, in a child process with a time limit
 
 
-def _hinfsyn_child(args: tuple, queue: "mp.Queue") -> None:
+def _hinfsyn_child(args: tuple, queue: "mp.Queue", cpu_limit_s: float) -> None:
     A, B, C, D, nmeas, ncon = args
+    # A CPU-time limit, not a wall-clock one: whether SB10AD "finishes" must not depend on the machine's load.
+    limit = max(1, math.ceil(cpu_limit_s))
+    resource.setrlimit(resource.RLIMIT_CPU, (limit, limit + 1))
     try:
         P = ct.ss(A, B, C, D)
         K, CL, gam, rcond = ct.hinfsyn(P, nmeas, ncon)
@@ -1183,13 +1188,18 @@ def _hinfsyn_child(args: tuple, queue: "mp.Queue") -> None:
         queue.put(("error", f"{type(exc).__name__}: {exc}", None))
 
 
-def slicot_hinfsyn(P: ct.StateSpace, nmeas: int, ncon: int, *, timeout_s: float = 30.0) -> dict[str, Any]:
-    """python-control's ``hinfsyn`` (SLICOT SB10AD) in a child process, killed after ``timeout_s``.
+def slicot_hinfsyn(P: ct.StateSpace, nmeas: int, ncon: int, *, cpu_limit_s: float = 30.0,
+                   wall_limit_s: float | None = None) -> dict[str, Any]:
+    """python-control's ``hinfsyn`` (SLICOT SB10AD) in a child process with a CPU-time limit.
 
     The reported γ is not trusted (SB10AD only checks closed-loop stability
     during its search): the closed loop is formed and its norm computed here.
     Nothing here hangs the caller.  The child is forked, so this needs a
-    platform with ``fork``.
+    platform with ``fork`` (and ``resource``, POSIX).
+
+    The limit is on the child's CPU time (``RLIMIT_CPU``), so the outcome does
+    not depend on how busy the machine is; a wall-clock limit, by default
+    twenty times the CPU limit, only backs it up.
 
     Parameters
     ----------
@@ -1199,8 +1209,10 @@ def slicot_hinfsyn(P: ct.StateSpace, nmeas: int, ncon: int, *, timeout_s: float 
         Number of measurements y (the last outputs).
     ncon : int
         Number of controls u (the last inputs).
-    timeout_s : float
-        Time limit for the child [s].
+    cpu_limit_s : float
+        CPU time the child may use [s] (rounded up to whole seconds).
+    wall_limit_s : float, optional
+        Wall-clock backstop [s]; default ``20 * cpu_limit_s``.
 
     Returns
     -------
@@ -1211,17 +1223,28 @@ def slicot_hinfsyn(P: ct.StateSpace, nmeas: int, ncon: int, *, timeout_s: float 
         ``"achieved_norm"`` (the H∞ norm of the closed loop, ``math.inf`` if
         unstable) and ``"reported_gamma_is_bound"`` (whether the achieved norm
         is within ``ACCEPT_RTOL`` of the reported γ or below).
+
+    Raises
+    ------
+    ValueError
+        If ``cpu_limit_s`` or ``wall_limit_s`` is not positive.
     """
+    wall = 20.0 * cpu_limit_s if wall_limit_s is None else wall_limit_s
+    if not (cpu_limit_s > 0 and wall > 0):
+        raise ValueError(f"cpu_limit_s and wall_limit_s must be > 0 s, got {cpu_limit_s!r} and {wall_limit_s!r}")
     ctx = mp.get_context("fork")
     q: mp.Queue = ctx.Queue()
     args = (np.asarray(P.A), np.asarray(P.B), np.asarray(P.C), np.asarray(P.D), nmeas, ncon)
-    proc = ctx.Process(target=_hinfsyn_child, args=(args, q), daemon=True)
+    proc = ctx.Process(target=_hinfsyn_child, args=(args, q, cpu_limit_s), daemon=True)
     proc.start()
-    proc.join(timeout_s)
+    proc.join(wall)
     if proc.is_alive():
         proc.kill()
         proc.join()
-        return {"status": "timeout", "message": f"SB10AD did not return within {timeout_s:g} s (killed)"}
+        return {"status": "timeout", "message": f"SB10AD did not return within {wall:g} s of wall-clock time (killed)"}
+    if proc.exitcode in (-signal.SIGXCPU, -signal.SIGKILL):
+        return {"status": "timeout",
+                "message": f"SB10AD used more than {math.ceil(cpu_limit_s):d} s of CPU time (stopped)"}
     try:
         status, payload, gam = q.get(timeout=5.0)
     except Exception:
