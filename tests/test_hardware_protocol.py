@@ -14,14 +14,15 @@ from qcar.hardware import protocol as P
 PROTOCOL_MD = Path(P.__file__).with_name("PROTOCOL.md")
 
 
-def _vectors_in_doc() -> dict[str, bytes]:
+def _vectors_in_doc(kind: str = "test-vector") -> dict[str, bytes]:
     text = PROTOCOL_MD.read_text(encoding="utf-8")
-    blocks = re.findall(r"<!-- test-vector: (\w+) -->\s*```text\n(.*?)```", text, flags=re.S)
+    blocks = re.findall(rf"<!-- {kind}: (\w+) -->\s*```text\n(.*?)```", text, flags=re.S)
     return {name: bytes.fromhex("".join(body.split())) for name, body in blocks}
 
 
 def test_the_document_lists_every_test_vector_and_each_equals_the_encoder():
     doc = _vectors_in_doc()
+    assert len(doc) == len(re.findall("<!-- test-vector:", PROTOCOL_MD.read_text(encoding="utf-8")))
     assert sorted(doc) == sorted(P.TEST_VECTORS)
     for name, (msg, head) in P.TEST_VECTORS.items():
         assert P.encode(msg, **head) == doc[name], name
@@ -90,3 +91,48 @@ def test_bad_text_and_non_finite_values_are_refused_when_encoding_and_decoding()
 def test_fault_status_bits_are_the_documented_four():
     assert P.Status.faults() == P.Status.DRIVE_FAULT | P.Status.LIMIT_SWITCH | P.Status.ESTOP | P.Status.WATCHDOG_TRIPPED
     assert not P.Status.faults() & (P.Status.COMMAND_LATE | P.Status.FORCE_CLAMPED)
+
+
+def test_the_documents_bad_datagrams_are_refused_naming_the_documented_field():
+    doc = _vectors_in_doc("bad-vector")
+    assert sorted(doc) == sorted(P.BAD_TEST_VECTORS)
+    text = PROTOCOL_MD.read_text(encoding="utf-8")
+    for name, (data, field) in P.BAD_TEST_VECTORS.items():
+        assert doc[name] == data, name
+        assert f"<!-- bad-vector: {name} -->" in text and f"`{field}`" in text
+        with pytest.raises(P.ProtocolError) as info:
+            P.decode(data)
+        assert info.value.field == field
+    # The bad CRC vector is the command vector with one payload bit flipped and its CRC kept.
+    good = P.encode(*P.TEST_VECTORS["command"][:1], **P.TEST_VECTORS["command"][1])
+    bad = P.BAD_TEST_VECTORS["command_bad_crc"][0]
+    assert len(bad) == len(good) and sum(bin(a ^ b).count("1") for a, b in zip(good, bad)) == 1
+    assert bad[-4:] == good[-4:]
+
+
+def test_the_documented_crc_check_value():
+    data, check = P.CRC_CHECK
+    assert (data, check) == (b"123456789", 0xCBF43926) and zlib.crc32(data) == check
+    assert "0xCBF43926" in PROTOCOL_MD.read_text(encoding="utf-8")
+
+
+def test_the_documented_vectors_tell_a_consistent_story():
+    """The examples obey the document's own rules (a held command repeats its force; ESTOP carries zero force)."""
+    m, head = P.TEST_VECTORS["measurement"]
+    assert not m.status & P.Status.COMMAND_LATE and m.valid & P.Valid.PREV and not m.valid & P.Valid.PREV2
+    late, head = P.TEST_VECTORS["measurement_late"]
+    assert late.status & P.Status.COMMAND_LATE and late.valid & P.Valid.PREV2
+    assert late.prev_applied_force_N == late.prev2_applied_force_N   # command 4 never took effect: 3's was held
+    estop, head = P.TEST_VECTORS["command_estop"]
+    assert estop.flags == P.CommandFlag.ESTOP and estop.upper_force_N == 0.0
+    refused, _ = P.TEST_VECTORS["hello_ack_refused"]
+    assert refused.status == P.StopReason.REFUSED
+    assert P.TEST_VECTORS["stop_refused"][0].reason == P.StopReason.REFUSED
+    assert P.TEST_VECTORS["stop_watchdog"][0].reason == P.StopReason.WATCHDOG
+
+
+def test_session_bound():
+    assert P.max_session_ticks(9000, 1000.0) == 9000 + 5000
+    assert P.max_session_ticks(0, 200.0) == 1000
+    with pytest.raises(ValueError, match="^sample_rate_Hz"):
+        P.max_session_ticks(10, 0.0)

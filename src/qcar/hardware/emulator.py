@@ -79,7 +79,8 @@ class SessionLog:
         Stalls, a dead link, the target watchdog, in order.
     counts : dict of str to int
         ``malformed``, ``stale_commands``, ``late_commands``,
-        ``dropped_commands`` and ``foreign_session`` packets.
+        ``dropped_commands`` and ``foreign_session`` packets, and
+        ``repeated_hello`` (HELLOs of this session answered again).
     end_reason : str
         How the session ended (empty while it runs).
     watchdog_tick : int or None
@@ -98,7 +99,8 @@ class SessionLog:
     spikes: list[int] = field(default_factory=list)
     events: list[str] = field(default_factory=list)
     counts: dict[str, int] = field(default_factory=lambda: {"malformed": 0, "stale_commands": 0, "late_commands": 0,
-                                                           "dropped_commands": 0, "foreign_session": 0})
+                                                           "dropped_commands": 0, "foreign_session": 0,
+                                                           "repeated_hello": 0})
     end_reason: str = ""
     watchdog_tick: int | None = None
     done: threading.Event = field(default_factory=threading.Event)
@@ -156,12 +158,15 @@ class Emulator:
         self.post_command_sample = bool(post_command_sample)
         self._scratch: mujoco.MjData | None = None
         self.sessions: list[SessionLog] = []
-        self.counts = {"malformed": 0, "ignored_idle": 0}
+        self.counts = {"malformed": 0, "ignored_idle": 0, "stop_repeated": 0}
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._outq: list[tuple[int, int, bytes]] = []   # (due_ns, order, datagram)
         self._order = 0
         self._held: bytes | None = None                  # a packet held back by the reorder fault
+        self._ack: bytes = b""                           # the HELLO_ACK of the running session, resent to a repeated HELLO
+        # The state "ended" of PROTOCOL.md: the last session, its host and the STOP that ended it (resent to a repeat).
+        self._ended: tuple[int, Any, bytes] | None = None
         # A transport without a fixed peer locks onto each session's host and is released after it.
         self._relock = getattr(self.transport, "peer", "fixed") is None
         self.backend = experiment.MujocoBackend(cfg, sensors=self.sensors)
@@ -207,7 +212,9 @@ class Emulator:
         """Answer HELLOs and run sessions until :meth:`stop` (or ``max_sessions``).
 
         Packets other than HELLO between sessions are counted
-        (``counts["ignored_idle"]``, or ``counts["malformed"]``) and dropped.
+        (``counts["ignored_idle"]``, or ``counts["malformed"]``) and dropped,
+        except a repeated STOP of the session that has just ended, which is
+        answered with the STOP that ended it (``counts["stop_repeated"]``).
 
         Parameters
         ----------
@@ -223,16 +230,48 @@ class Emulator:
             except P.ProtocolError:
                 self.counts["malformed"] += 1
                 continue
+            if head.type == P.PacketType.STOP and self._answer_repeated_stop(head.session):
+                continue
             if head.type != P.PacketType.HELLO:
                 self.counts["ignored_idle"] += 1   # commands or STOPs of a finished session
                 continue
+            if (self._ended is not None and head.session == self._ended[0]
+                    and P.decode(self._ended[2])[1].reason != P.StopReason.REFUSED):  # type: ignore[union-attr]
+                self.counts["ignored_idle"] += 1   # a late resend of the HELLO of a session that has run and ended
+                continue
             if self._relock:
                 self.transport.lock_peer(self.transport.last_sender)  # type: ignore[attr-defined]
+            host = getattr(self.transport, "peer", None)
             try:
                 self._session(head, msg)  # type: ignore[arg-type]
             finally:
+                if self._ended is not None and self._ended[0] == head.session:
+                    self._ended = (head.session, host, self._ended[2])
                 if self._relock:
                     self.transport.lock_peer(None)  # type: ignore[attr-defined]
+
+    def _answer_repeated_stop(self, session: int) -> bool:
+        """Resend the STOP that ended ``session`` (its host lost the first one); False if it is not the last session."""
+        ended = self._ended
+        if ended is None or ended[0] != session:
+            return False
+        if self._relock:
+            if self.transport.last_sender != ended[1]:  # type: ignore[attr-defined]
+                return False
+            self.transport.lock_peer(ended[1])  # type: ignore[attr-defined]
+        try:
+            self.transport.send(ended[2])
+        finally:
+            if self._relock:
+                self.transport.lock_peer(None)  # type: ignore[attr-defined]
+        self.counts["stop_repeated"] += 1
+        return True
+
+    def _end(self, session: int, stop: P.Stop) -> None:
+        """Send the STOP that ends ``session`` and remember it for a repeated STOP."""
+        data = P.encode(stop, session=session, sequence=0, timestamp_ns=_now_ns())
+        self._ended = (session, None, data)
+        self.transport.send(data)
 
     # ------------------------------------------------------------------ sending
     def _send(self, msg: P.Message, session: int, seq: int, ts_ns: int) -> None:
@@ -253,7 +292,7 @@ class Emulator:
     # ------------------------------------------------------------------ a session
     def _refuse(self, head: P.Header, why: str) -> None:
         self._send(P.HelloAck(status=int(P.StopReason.REFUSED), target_name=self.name), head.session, 0, _now_ns())
-        self._send(P.Stop(reason=int(P.StopReason.REFUSED), text=why[:P.NAME_BYTES]), head.session, 0, _now_ns())
+        self._end(head.session, P.Stop(reason=int(P.StopReason.REFUSED), text=why[:P.NAME_BYTES]))
 
     def _session(self, head: P.Header, hello: P.Hello) -> None:
         fs = hello.sample_rate_Hz
@@ -273,11 +312,13 @@ class Emulator:
         caps = P.Capability.BODY_POSITION | P.Capability.UNSPRUNG_POSITION
         if self.post_command_sample:
             caps |= P.Capability.POST_COMMAND_SAMPLE
-        self._send(P.HelloAck(status=0, capabilities=int(caps), sample_rate_Hz=fs,
-                              upper_force_limit_N=self.cfg.force_limit_N, upper_stroke_m=self.cfg.stroke_m,
-                              # the MuJoCo road (a mocap plate, or a servo without end stops) has no travel limit
-                              road_stroke_m=0.0, target_watchdog_s=self.target_watchdog_s,
-                              target_name=self.name), head.session, 0, _now_ns())
+        self._ack = P.encode(P.HelloAck(status=0, capabilities=int(caps), sample_rate_Hz=fs,
+                                        upper_force_limit_N=self.cfg.force_limit_N, upper_stroke_m=self.cfg.stroke_m,
+                                        # the MuJoCo road (a mocap plate, or a servo without end stops) has no travel limit
+                                        road_stroke_m=0.0, target_watchdog_s=self.target_watchdog_s,
+                                        target_name=self.name), session=head.session, sequence=0, timestamp_ns=_now_ns())
+        self._ended = None
+        self.transport.send(self._ack)
         try:
             with loop_settings():
                 self._ticks(log, hello, n)
@@ -293,6 +334,8 @@ class Emulator:
         b, r = self.backend, self.backend.rig
         road_cmd = force_cmd = 0.0
         status = 0
+        estopped = False   # an ESTOP command latches zero force for the rest of the session (PROTOCOL.md)
+        n_ticks = P.max_session_ticks(n, fs)
         last_valid_cmd_ns = t0 = _now_ns()
         stall_shift_ns = 0
         k = 0
@@ -311,6 +354,13 @@ class Emulator:
                 log.events.append(f"link dead from tick {k}")
             if k == n:
                 b.sensors = experiment.SensorModel()  # the ramp-out tail beyond the experiment is noise-free
+            if k >= n_ticks:   # the host should have sent STOP long ago: end the session (the force is zeroed)
+                r.set_force(0.0)
+                log.events.append(f"session bound of {n_ticks} ticks reached")
+                log.end_reason = "session too long"
+                if not dead:
+                    self._end(session, P.Stop(reason=int(P.StopReason.FAULT), text="session too long"))
+                return
             tf = plan.at(k)
             # --- tick k: sample the position sensors (before command k)
             t_tick = _now_ns()
@@ -345,21 +395,24 @@ class Emulator:
             # catch up with the nominal schedule (their sleep is skipped while behind).
             deadline = (max(t0 + stall_shift_ns + (k + 1) * period_ns, t_tick + period_ns) if period_ns
                         else _now_ns() + int(self.lockstep_timeout_s * 1e9))
-            got, stop = self._await_command(log, k, deadline, dead, tf)
+            got, got_seq, stop = self._await_command(log, k, deadline, dead, tf)
             if stop is not None:
                 force_cmd = 0.0
                 log.applied.append((k, road_cmd, 0.0, "stop"))
                 log.end_reason = f"STOP from host: {stop.text!r} (reason {stop.reason})"
                 r.set_force(0.0)
-                self._send(P.Stop(reason=stop.reason, text="ack"), session, 0, _now_ns())
+                self._end(session, P.Stop(reason=stop.reason, text="ack"))
                 return
             how = "ok"
             now = _now_ns()
             if got is not None:
-                last_valid_cmd_ns = now
-                enabled = bool(got.flags & P.CommandFlag.ENABLE) and not got.flags & P.CommandFlag.ESTOP
-                road_cmd = got.road_position_m
-                force_cmd = got.upper_force_N if enabled else 0.0
+                estopped = estopped or bool(got.flags & P.CommandFlag.ESTOP)
+                if got_seq == k and not got.flags & P.CommandFlag.ESTOP:
+                    last_valid_cmd_ns = now   # only a command that takes effect for its own tick feeds the watchdog
+                enabled = bool(got.flags & P.CommandFlag.ENABLE) and not estopped
+                if enabled:
+                    road_cmd = got.road_position_m
+                force_cmd = got.upper_force_N if enabled else 0.0   # disabled: zero force, the road held where it is
                 if not enabled:
                     how = "disabled"
             else:
@@ -393,7 +446,7 @@ class Emulator:
                 log.events.append(f"target watchdog tripped at tick {k - 1}: force set to zero")
                 log.end_reason = "target watchdog"
                 if not dead:
-                    self._send(P.Stop(reason=int(P.StopReason.WATCHDOG), text="target watchdog"), session, 0, _now_ns())
+                    self._end(session, P.Stop(reason=int(P.StopReason.WATCHDOG), text="target watchdog"))
                 return
 
     def _accelerometer_now(self, k: int) -> float:
@@ -442,12 +495,12 @@ class Emulator:
         self._flush()
 
     def _await_command(self, log: SessionLog, k: int, deadline_ns: int, dead: bool, tf: Any
-                       ) -> tuple[P.Command | None, P.Stop | None]:
+                       ) -> tuple[P.Command | None, int, P.Stop | None]:
         while True:
             self._flush()
             now = _now_ns()
             if now >= deadline_ns or self._stop.is_set():
-                return None, None
+                return None, -1, None
             wait = deadline_ns - now
             due = self._next_due_ns()
             if due is not None:
@@ -465,7 +518,12 @@ class Emulator:
                 log.counts["foreign_session"] += 1
                 continue
             if head.type == P.PacketType.STOP:
-                return None, msg  # type: ignore[return-value]
+                return None, -1, msg  # type: ignore[return-value]
+            if head.type == P.PacketType.HELLO:
+                # Its HELLO_ACK was lost: the same answer again (the session goes on, ticks do not restart).
+                log.counts["repeated_hello"] += 1
+                self.transport.send(self._ack)
+                continue
             if head.type != P.PacketType.COMMAND:
                 log.counts["stale_commands"] += 1
                 continue
@@ -476,7 +534,7 @@ class Emulator:
             # An ESTOP command (zero force) is obeyed whatever its sequence number: the host sends it
             # when it has lost track of the target's tick (watchdog), see PROTOCOL.md.
             if head.sequence == k or msg.flags & P.CommandFlag.ESTOP:  # type: ignore[union-attr]
-                return msg, None  # type: ignore[return-value]
+                return msg, head.sequence, None  # type: ignore[return-value]
             log.counts["stale_commands"] += 1   # for a tick already past: too late to apply
 
 

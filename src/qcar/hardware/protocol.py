@@ -1,4 +1,4 @@
-"""The rig wire protocol, version 1: one little-endian datagram per message.
+"""The rig wire protocol, version 1 (document 1.1): one little-endian datagram per message.
 
 The normative description, with byte tables and test vectors, is
 ``PROTOCOL.md`` next to this file; this module is its reference
@@ -39,7 +39,7 @@ from dataclasses import dataclass, fields
 from typing import ClassVar, Union
 
 __all__ = ["MAGIC", "VERSION", "HEADER", "CRC", "NAME_BYTES", "MAX_DATAGRAM", "SAMPLE_FIELDS", "MESSAGES",
-           "TEST_VECTORS", "Message", "ProtocolError", "PacketType", "CommandFlag", "Status", "Valid", "Capability",
+           "TEST_VECTORS", "BAD_TEST_VECTORS", "CRC_CHECK", "TAIL_LIMIT_S", "max_session_ticks", "Message", "ProtocolError", "PacketType", "CommandFlag", "Status", "Valid", "Capability",
            "StopReason", "Hello", "HelloAck", "Command", "Measurement", "Stop", "Header", "packet_size", "encode",
            "decode"]
 
@@ -49,6 +49,38 @@ HEADER = struct.Struct("<4sBBHIIQ")
 CRC = struct.Struct("<I")
 NAME_BYTES = 32          # fixed-size UTF-8 text fields, NUL padded
 MAX_DATAGRAM = 512       # every version-1 packet is smaller; receivers may reject larger
+CRC_CHECK = (b"123456789", 0xCBF43926)   # the CRC-32 check value: a target's CRC routine must give this
+TAIL_LIMIT_S = 5.0       # ticks after sample n-1 (ramp-out and STOP) are bounded by this much time
+
+
+def max_session_ticks(n_samples: int, sample_rate_Hz: float) -> int:
+    """The last tick a target runs in a session, plus one: ``n_samples + ceil(TAIL_LIMIT_S * fs)``.
+
+    A target ends a session that reaches this tick (zero force, STOP with
+    reason FAULT); the host's ramp-out and STOP fit well within it.
+
+    Parameters
+    ----------
+    n_samples : int
+        HELLO.n_samples (samples of the experiment proper).
+    sample_rate_Hz : float
+        HELLO.sample_rate_Hz [Hz].
+
+    Returns
+    -------
+    int
+        The number of ticks 0 .. N-1 the session may run.
+
+    Raises
+    ------
+    ValueError
+        ``sample_rate_Hz`` is not a finite number > 0 or ``n_samples`` is negative.
+    """
+    if not (isinstance(sample_rate_Hz, (int, float)) and math.isfinite(sample_rate_Hz) and sample_rate_Hz > 0):
+        raise ValueError(f"sample_rate_Hz: expected a finite number > 0, got {sample_rate_Hz!r}")
+    if n_samples < 0:
+        raise ValueError(f"n_samples: expected an integer >= 0, got {n_samples!r}")
+    return int(n_samples) + int(math.ceil(TAIL_LIMIT_S * sample_rate_Hz))
 
 
 class ProtocolError(ValueError):
@@ -571,8 +603,43 @@ TEST_VECTORS: dict[str, tuple[Message, dict[str, int]]] = {
                                 prev_road_position_m=0.001, prev_deflection_m=-0.25e-3,
                                 prev_body_acceleration_m_s2=0.125, prev_applied_force_N=-2.5,
                                 prev_body_position_m=0.5e-3, prev_unsprung_position_m=0.75e-3,
-                                status=int(Status.COMMAND_LATE),
+                                status=0,
                                 valid=int(Valid.BODY_POSITION | Valid.UNSPRUNG_POSITION | Valid.PREV)),
                     {"session": 0x2A, "sequence": 1, "timestamp_ns": 1_000_000}),
+    # Command 4 missed t_5: sample 4 holds command 3's force (-1.5 N, as sample 3) and MEASUREMENT 5 says so.
+    "measurement_late": (Measurement(tick_road_position_m=0.002, tick_deflection_m=-0.5e-3, tick_body_position_m=1.0e-3,
+                                     tick_unsprung_position_m=1.5e-3,
+                                     prev_road_position_m=0.002, prev_deflection_m=-0.5e-3,
+                                     prev_body_acceleration_m_s2=-0.25, prev_applied_force_N=-1.5,
+                                     prev_body_position_m=1.0e-3, prev_unsprung_position_m=1.5e-3,
+                                     prev2_road_position_m=0.00175, prev2_deflection_m=-0.375e-3,
+                                     prev2_body_acceleration_m_s2=0.5, prev2_applied_force_N=-1.5,
+                                     prev2_body_position_m=0.75e-3, prev2_unsprung_position_m=1.125e-3,
+                                     status=int(Status.COMMAND_LATE),
+                                     valid=int(Valid.BODY_POSITION | Valid.UNSPRUNG_POSITION | Valid.PREV | Valid.PREV2)),
+                         {"session": 0x2A, "sequence": 5, "timestamp_ns": 5_000_000}),
+    "hello_ack_refused": (HelloAck(status=int(StopReason.REFUSED), capabilities=0, sample_rate_Hz=1.0e6,
+                                   upper_force_limit_N=0.0, upper_stroke_m=0.0, road_stroke_m=0.0,
+                                   target_watchdog_s=0.05, target_name="qcar-target"),
+                          {"session": 0x2A, "sequence": 0, "timestamp_ns": 0}),
+    "stop_refused": (Stop(reason=int(StopReason.REFUSED), text="sample rate not supported"),
+                     {"session": 0x2A, "sequence": 0, "timestamp_ns": 0}),
+    # The host's watchdog: zero force with ESTOP, for the tick after the last one it saw (11).
+    "command_estop": (Command(road_position_m=0.001, road_force_N=0.0, upper_force_N=0.0, flags=int(CommandFlag.ESTOP)),
+                      {"session": 0x2A, "sequence": 12, "timestamp_ns": 12_250_000}),
+    "stop_watchdog": (Stop(reason=int(StopReason.WATCHDOG), text="target watchdog"),
+                      {"session": 0x2A, "sequence": 0, "timestamp_ns": 0}),
     "stop": (Stop(reason=int(StopReason.COMPLETE), text="done"), {"session": 0x2A, "sequence": 0, "timestamp_ns": 0}),
+}
+
+
+def _bad_crc_command() -> bytes:
+    good = bytearray(encode(TEST_VECTORS["command"][0], **TEST_VECTORS["command"][1]))
+    good[47] ^= 0x80   # the sign bit of upper_force_N flips (-2.5 N becomes 2.5 N); the CRC is left as it was
+    return bytes(good)
+
+
+# Datagrams a receiver must drop, each with the field :func:`decode` names (PROTOCOL.md lists their bytes).
+BAD_TEST_VECTORS: dict[str, tuple[bytes, str]] = {
+    "command_bad_crc": (_bad_crc_command(), "crc32"),
 }
