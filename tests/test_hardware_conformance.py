@@ -1,0 +1,129 @@
+"""The conformance suite: the emulator and the C reference target pass it; a target that breaks a rule fails it."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from qcar.science import models
+
+from qcar.repro import standin
+from qcar.hardware import conformance, emulator
+
+FS = 200.0                 # 5 ms ticks: room for a Python host on a loaded machine
+TARGET_WATCHDOG_S = 0.3
+
+
+@pytest.fixture(scope="module")
+def rig_cfg():
+    return standin.rig_config(models.QuarterCarParams.tuned())
+
+
+def _counters(emu: emulator.Emulator):
+    return lambda: {"malformed": emu.counts["malformed"] + sum(s.counts["malformed"] for s in emu.sessions)}
+
+
+def _report_text(report: conformance.ConformanceReport) -> str:
+    return "\n" + report.table()
+
+
+def test_the_emulator_passes(rig_cfg):
+    emu = emulator.Emulator(rig_cfg, speed=1.0, target_watchdog_s=TARGET_WATCHDOG_S).start()
+    try:
+        report = conformance.run_conformance(emu.address, sample_rate_Hz=FS, counters=_counters(emu))
+    finally:
+        emu.stop()
+    assert [c.name for c in report.checks] == list(conformance.CHECKS)
+    assert report.passed, _report_text(report)
+    results = {c.name: c.result for c in report.checks}
+    # Only what cannot be seen from this emulator may be skipped: it sends no MEASUREMENT with a fault bit
+    # (its watchdog sends STOP at once), and a command is late only under load.
+    assert {n for n, r in results.items() if r == "skip"} <= {"fault_latched", "late_command_held"}, _report_text(report)
+    assert results["bad_datagrams_counted"] == "pass"
+    assert report.target_name == emulator.TARGET_NAME
+
+
+def test_a_target_that_breaks_the_rules_fails_the_checks_it_breaks(rig_cfg, monkeypatch):
+    """An emulator that forgets the ESTOP latch and ignores a repeated HELLO fails exactly those checks."""
+    emu = emulator.Emulator(rig_cfg, speed=1.0, target_watchdog_s=TARGET_WATCHDOG_S)
+    original = emu._await_command
+
+    def forgetful(log, k, deadline_ns, dead, tf):
+        cmd, seq, stop = original(log, k, deadline_ns, dead, tf)
+        if cmd is not None and cmd.flags & 4:   # ESTOP: treated as a one-off zero-force command, not latched
+            cmd = type(cmd)(road_position_m=cmd.road_position_m, upper_force_N=0.0, flags=1)
+        return cmd, seq, stop
+
+    monkeypatch.setattr(emu, "_await_command", forgetful)
+    monkeypatch.setattr(emu.transport, "send", _drop_repeated_acks(emu.transport.send))
+    emu.start()
+    try:
+        report = conformance.run_conformance(emu.address, sample_rate_Hz=FS)
+    finally:
+        emu.stop()
+    failed = {c.name for c in report.failed()}
+    assert failed == {"estop_latched", "repeated_hello"}, _report_text(report)
+
+
+def _drop_repeated_acks(send):
+    seen: set[bytes] = set()
+
+    def wrapped(data: bytes) -> None:
+        if data[5] == 2:   # HELLO_ACK: only the first of a session goes out
+            if data[8:12] in seen:
+                return
+            seen.add(data[8:12])
+        send(data)
+    return wrapped
+
+
+TARGET_DIR = Path(conformance.__file__).with_name("target")
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def c_target(tmp_path_factory):
+    cc = shutil.which(os.environ.get("CC", "cc"))
+    if cc is None:
+        pytest.skip("no C compiler (cc) on PATH: the C reference target cannot be built")
+    out = tmp_path_factory.mktemp("qcar_target") / "qcar_target"
+    build = subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", str(out),
+                            str(TARGET_DIR / "qcar_target.c"), "-lm"], capture_output=True, text=True, timeout=120)
+    assert build.returncode == 0, build.stderr
+    return out
+
+
+def test_the_c_reference_target_passes(c_target):
+    port = _free_port()
+    proc = subprocess.Popen([str(c_target), "--port", str(port), "--watchdog", str(TARGET_WATCHDOG_S)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(0.1)
+        assert proc.poll() is None, proc.communicate()[1]
+        report = conformance.run_conformance(("127.0.0.1", port), sample_rate_Hz=FS)
+    finally:
+        proc.terminate()
+        try:
+            out, err = proc.communicate(timeout=5)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            out, err = proc.communicate()
+    assert report.passed, _report_text(report) + "\n" + err
+    results = {c.name: c.result for c in report.checks}
+    assert {n for n, r in results.items() if r == "skip"} <= {"late_command_held", "bad_datagrams_counted"}, \
+        _report_text(report)
+    assert results["fault_latched"] == "pass"   # this target reports WATCHDOG_TRIPPED before its STOP
+    assert report.target_name == "qcar-c-target"
+    assert proc.returncode is not None
