@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -126,4 +127,6 @@ def test_the_c_reference_target_passes(c_target):
         _report_text(report)
     assert results["fault_latched"] == "pass"   # this target reports WATCHDOG_TRIPPED before its STOP
     assert report.target_name == "qcar-c-target"
-    assert proc.returncode is not None
+    # Its counters are on stderr, one line per session: the bad-datagram session counted the four it was sent.
+    assert re.search(r"ended after \d+ ticks: STOP from the host; malformed 4,", err), err
+    assert proc.returncode == 0, err
