@@ -74,6 +74,7 @@ hardware.backend      the hardware backend: the experiments' Backend protocol ov
 hardware.realtime     interpreter settings for a soft real-time loop, held while a run lasts
 hardware.faults       deterministic fault injection for the emulator
 hardware.emulator     the target side of the protocol with the MuJoCo rig behind it
+hardware.conformance  a scripted host that checks any target against PROTOCOL.md
 
 ``qcar.repro``:
 

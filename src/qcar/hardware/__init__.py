@@ -14,6 +14,10 @@ Modules, one concept each:
 ``realtime``     interpreter settings for a soft real-time loop, held while a run lasts
 ``faults``       deterministic fault injection for the emulator
 ``emulator``     the target side of the protocol with the MuJoCo rig behind it
+``conformance``  a scripted host that checks any target against ``PROTOCOL.md``
+
+``target/qcar_target.c`` (with its header) is a reference target in portable
+C99 with a linear plant behind it, the starting point of a lab's own target.
 
 See ``README.md`` in this folder ("Running on your rig").
 """
