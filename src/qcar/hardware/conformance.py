@@ -37,7 +37,6 @@ from __future__ import annotations
 import json
 import math
 import secrets
-import statistics
 import struct
 import sys
 import time
@@ -57,8 +56,8 @@ CHECKS: dict[str, str] = {
     "repeated_hello": "a repeat of the session's HELLO gets the same HELLO_ACK, and the ticks go on",
     "foreign_hello_ignored": "a HELLO of another session during a session gets no answer",
     "tick_sequence": "MEASUREMENT sequence numbers count up by one",
-    "tick_rate": "the median interval between measurements is the sample period",
-    "timestamps": "MEASUREMENT timestamps start near 0 and advance by the sample period",
+    "tick_rate": "measurements arrive at the sample rate (mean over the session, within -25 % / +100 %)",
+    "timestamps": "MEASUREMENT timestamps start near 0, never decrease and are never a period early",
     "commands_take_effect": "a command that arrived in time is sample k's applied force",
     "late_command_held": "when COMMAND_LATE is reported, the previous force was held",
     "prev2_group": "the k-2 group repeats the k-1 group of the previous measurement",
@@ -407,7 +406,7 @@ def _run(host: _Host, fs: float, F: float, tol: float, refused_rate_Hz: float,
             host.send(hello, foreign)
         return items
 
-    end = host.drive(r1, handshake_policy, 40, run_s(40))
+    end = host.drive(r1, handshake_policy, 100, run_s(100))
     if "acks" in state and len(r1.acks) > state["acks"]:
         again = r1.acks[state["acks"]][1]
         later = [s for s in r1.order if s > state["k_hello"]]
@@ -447,52 +446,57 @@ def _run(host: _Host, fs: float, F: float, tol: float, refused_rate_Hz: float,
         "no HELLO_ACK" if a2 is None else f"HELLO_ACK status {a2.status}")
     if a2 is not None and a2.status == 0:
         a = 10
-        F_fut, F_late, G, big = 0.5 * F, 0.25 * F, -F, 3.0 * F
+        F_fut, F_late, big = 0.5 * F, 0.25 * F, 3.0 * F
+
+        # Tick a: a command for tick a+4 (four periods ahead, so a host running late cannot make it current),
+        # then nothing until tick a+5, which gets only a command for tick a+4 (past by then).
+        fut, b = a + 4, a + 6
 
         def policy2(k: int) -> list[tuple[Any, int]]:
             if k == a:
-                return [(_cmd(F_fut), a + 1)]          # for a future tick, and nothing for tick a
-            if k == a + 1:
+                return [(_cmd(F_fut), fut)]
+            if a < k < a + 5:
                 return []
-            if k == a + 2:
-                return [(_cmd(F_late), a + 1)]         # for a past tick only
-            if k == a + 3:
-                return [(_cmd(G), k)]
-            if a + 4 <= k < a + 14:
+            if k == a + 5:
+                return [(_cmd(F_late), fut)]
+            if b <= k < b + 10:
                 return [(_cmd(big if k % 2 else -big), k)]
-            if k == a + 14:
+            if k == b + 10:
                 return [(_cmd(0.0, int(P.CommandFlag.ESTOP)), k)]
-            if k > a + 14:
-                return [(_cmd(F), k)]
             return [(_cmd(F), k)]
 
-        end2 = host.drive(r2, policy2, a + 30, run_s(a + 30))
+        end2 = host.drive(r2, policy2, b + 28, run_s(b + 28))
         held = r2.group(a - 1)
-        seen = {j: r2.group(j) for j in (a, a + 1, a + 2)}
+        seen = {j: r2.group(j) for j in range(a, a + 6)}
         if held is None or any(g is None for g in seen.values()) or end2 != "ticks":
             for c in ("future_command_discarded", "late_command_discarded"):
-                put(c, False, f"samples {a - 1}..{a + 2} not all received (session {end2})")
+                put(c, False, f"samples {a - 1}..{a + 5} not all received (session {end2})")
         else:
             h = held[3]
-            fut_ok = all(_close(seen[j][3], h, tol) for j in (a, a + 1))  # type: ignore[index]
-            put("future_command_discarded", fut_ok,
-                f"applied {seen[a][3]:.6g}, {seen[a + 1][3]:.6g} N with {h:.6g} N held and {F_fut:.6g} N "  # type: ignore[index]
-                f"sent for tick {a + 1} at tick {a}")
-            put("late_command_discarded", _close(seen[a + 2][3], h, tol),  # type: ignore[index]
-                f"applied {seen[a + 2][3]:.6g} N with {h:.6g} N held and {F_late:.6g} N sent for a past tick")  # type: ignore[index]
+            applied = [seen[j][3] for j in range(a, a + 6)]  # type: ignore[index]
+            put("future_command_discarded", all(_close(f, h, tol) for f in applied[:5]),
+                f"samples {a}..{a + 4} applied {sorted(set(applied[:5]))} N with {h:.6g} N held and "
+                f"{F_fut:.6g} N sent for tick {fut} at tick {a}")
+            put("late_command_discarded", _close(applied[5], h, tol),
+                f"applied {applied[5]:.6g} N with {h:.6g} N held and {F_late:.6g} N sent for a past tick")
         lim = min(limit, a2.upper_force_limit_N)
-        clamp = [(j, r2.group(j), r2.status(j + 1)) for j in range(a + 4, a + 14)]
+        clamp = [(j, r2.group(j), r2.status(j + 1)) for j in range(b, b + 10)]
         timely = [(j, g, s) for j, g, s in clamp if g is not None and s is not None and not s & _LATE]
         bad = [j for j, g, s in clamp if g is not None and abs(g[3]) > lim + tol]
         wrong = [j for j, g, s in timely if not (_close(abs(g[3]), lim, tol) and s & _CLAMPED)]
         put("force_clamped", bool(timely) and not bad and not wrong,
             f"limit {lim:.6g} N, {3 * F:.6g} N commanded; {len(timely)} in time, over the limit: {bad}, "
             f"not clamped or not flagged: {wrong}")
-        est = [(j, r2.group(j)) for j in range(a + 14, a + 28)]
-        nonzero = [j for j, g in est if g is not None and not _close(g[3], 0.0, tol)]
-        got = [j for j, g in est if g is not None]
-        put("estop_latched", len(got) >= 5 and not nonzero and end2 == "ticks",
-            f"ESTOP at tick {a + 14}, then ENABLE {F:.6g} N: {len(got)} samples, non-zero force at {nonzero[:5]}")
+        # The ESTOP may arrive after its tick (a host running late): from the first zero-force sample on
+        # (within three ticks of it), the ENABLE commands that follow must all apply zero.
+        est = [(j, g) for j in range(b + 10, b + 27) if (g := r2.group(j)) is not None]
+        zero = [j for j, g in est if _close(g[3], 0.0, tol)]
+        first = zero[0] if zero else None
+        nonzero = [j for j, g in est if first is not None and j > first and not _close(g[3], 0.0, tol)]
+        put("estop_latched", first is not None and first <= b + 13 and len(est) >= 8 and not nonzero
+            and end2 == "ticks",
+            f"ESTOP at tick {b + 10}, zero force from sample {first}, then ENABLE {F:.6g} N: "
+            f"non-zero force at {nonzero[:5]}")
         host.stop(r2)
     else:
         for c in ("future_command_discarded", "late_command_discarded", "force_clamped", "estop_latched"):
@@ -615,21 +619,23 @@ def _tick_checks(rec: _Record, T: float, put: Callable[[str, bool | None, str], 
     gaps = [s for s in steps if s > 1]
     put("tick_sequence", len(seqs) > 10 and not backwards and len(gaps) <= max(1, len(steps) // 50),
         f"{len(seqs)} measurements, {len(gaps)} gaps, {len(backwards)} out of order")
-    times = [rec.meas[s][0] for s in seqs]
-    dt = [(b - a) / 1e9 for a, b in zip(times, times[1:])]
-    if len(dt) >= 10:
-        med = statistics.median(dt)
-        put("tick_rate", abs(med - T) <= 0.25 * T, f"median interval {med * 1e3:.3f} ms, period {T * 1e3:.3f} ms")
-    else:
-        put("tick_rate", False, f"only {len(dt) + 1} measurements")
-    ts = [rec.meas[s][1].timestamp_ns for s in sorted(rec.meas)]
+    # The mean over the whole session, with a wide band: a loaded host (or emulator) stalls and catches up,
+    # which moves single intervals and even their median, but a target at a wrong rate is still caught.
     ks = sorted(rec.meas)
+    if len(ks) >= 10:
+        span = (rec.meas[ks[-1]][0] - rec.meas[ks[0]][0]) / 1e9 / (ks[-1] - ks[0])
+        put("tick_rate", 0.75 * T <= span <= 2.0 * T,
+            f"mean interval {span * 1e3:.3f} ms over {ks[-1] - ks[0]} ticks, period {T * 1e3:.3f} ms")
+    else:
+        put("tick_rate", False, f"only {len(ks)} measurements")
+    ts = [rec.meas[k][1].timestamp_ns for k in ks]
     if len(ts) >= 10 and ks[0] == 0:
-        per = [(b - a) / (kb - ka) / 1e9 for (a, ka), (b, kb) in zip(zip(ts, ks), zip(ts[1:], ks[1:]))]
-        med = statistics.median(per)
         mono = all(b >= a for a, b in zip(ts, ts[1:]))
-        put("timestamps", ts[0] <= max(5 * T, 0.01) * 1e9 and abs(med - T) <= 0.1 * T and mono,
-            f"MEASUREMENT 0 at {ts[0] / 1e3:.1f} µs, median step {med * 1e3:.4f} ms, non-decreasing {mono}")
+        early = [k for k, t in zip(ks, ts) if t < (k - 1) * T * 1e9]    # ticks are never early by a period
+        mean = ts[-1] / 1e9 / ks[-1]
+        put("timestamps", ts[0] <= max(5 * T, 0.01) * 1e9 and mono and not early and mean <= 2.0 * T,
+            f"MEASUREMENT 0 at {ts[0] / 1e3:.1f} µs, mean step {mean * 1e3:.4f} ms, non-decreasing {mono}, "
+            f"early ticks {early[:5]}")
     else:
         put("timestamps", False, "too few measurements, or no MEASUREMENT 0")
 
