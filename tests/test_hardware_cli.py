@@ -18,7 +18,7 @@ from qcar.science import models
 from qcar.sim import recording
 
 from qcar.repro import standin
-from qcar.hardware import config, emulator
+from qcar.hardware import config, conformance, emulator
 
 
 def _rig_yaml(tmp_path, rig_port, name="rig.yaml", **emu):
@@ -148,3 +148,18 @@ def test_python_dash_m_qcar_emulate_serves_a_run(tmp_path):
     for s, run in zip(sessions, ("r1", "r2")):
         assert len(recording.read(tmp_path / run / "step")) == 500
         assert s["end_reason"].startswith("STOP from host") and s["counts"]["malformed"] == 0
+
+
+def test_conformance_command_passes_on_the_emulator_and_prints_its_table(tmp_path, capsys):
+    with emulator.Emulator(standin.rig_config(models.QuarterCarParams.tuned()), speed=1.0,
+                           target_watchdog_s=0.3) as e:
+        rig_yaml = _rig_yaml(tmp_path, e.address[1])
+        d = yaml.safe_load(rig_yaml.read_text())
+        d["sample_rate_Hz"] = 200.0          # 5 ms ticks: room for a Python host on a loaded machine
+        rig_yaml.write_text(yaml.safe_dump(d))
+        code = cli.main(["conformance", "--rig-config", str(rig_yaml), "--json", str(tmp_path / "report.json")])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "PASS: 0 failed" in out, out
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["passed"] is True and len(report["checks"]) == len(conformance.CHECKS)

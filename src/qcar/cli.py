@@ -7,6 +7,7 @@ Usage::
     python -m qcar run step --backend linear --config my_step.yaml --out recordings/step1
     python -m qcar run road_test --backend mujoco --config road.yaml   # controller: appendix_b
     python -m qcar emulate --rig-config src/qcar/hardware/rig.example.yaml          # a loopback rig
+    python -m qcar conformance --rig-config rig.yaml                                # check a rig target first
     python -m qcar run step --backend hardware --rig-config rig.yaml [--dry-run-only]
     python -m qcar run road_test --backend hardware --rig-config rig.yaml --controller-file K.yaml
 
@@ -25,7 +26,9 @@ limits): every controller is validated and every experiment is dry-run on the
 linear model first, and nothing is sent to the rig unless all pass;
 ``--dry-run-only`` stops there.  Each experiment is streamed to its
 recording as it runs; Ctrl-C (or q, space, Esc on a terminal) is an
-emergency stop.  ``emulate`` serves the rig protocol on loopback with the
+emergency stop.  ``conformance`` drives a rig target through the obligations
+of the protocol document and prints a pass/fail table
+(:mod:`qcar.hardware.conformance`).  ``emulate`` serves the rig protocol on loopback with the
 MuJoCo rig behind it (see ``src/qcar/hardware/README.md``).
 """
 
@@ -399,7 +402,7 @@ def _listing() -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m qcar``: parse the command line and run ``list``, ``run`` or ``emulate``.
+    """``python -m qcar``: parse the command line and run ``list``, ``run``, ``conformance`` or ``emulate``.
 
     Errors are printed to stderr as one line, not raised.
 
@@ -441,6 +444,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     e.add_argument("--faults", type=Path, help="YAML of qcar.hardware.faults.FaultConfig fields")
     e.add_argument("--sessions", type=int, help="exit after this many sessions")
     e.add_argument("--log", type=Path, help="write the session logs (timing, counters) to this JSON file at exit")
+    c = sub.add_parser("conformance", help="drive a rig target through the protocol's obligations (pass/fail table)")
+    c.add_argument("--rig-config", type=Path, required=True, help="the rig configuration (target address, rate)")
+    c.add_argument("--force-N", dest="force_N", type=float,
+                   help="test force [N] (default 1 N, at most a tenth of the force limit)")
+    c.add_argument("--force-tolerance-N", dest="force_tolerance_N", type=float,
+                   help="allowed difference of the echoed force [N] (default 1e-6)")
+    c.add_argument("--json", type=Path, help="also write the report to this JSON file")
     args = ap.parse_args(argv)
     if args.command == "list":
         print(_listing())
@@ -451,6 +461,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                  hw_config.RigFileError, controllers.ControllerFileError, safety.SafetyConfigError,
                  faults.FaultConfigError)
     try:
+        if args.command == "conformance":
+            from qcar.hardware import conformance
+
+            return conformance.main_conformance(args)
         if args.command == "emulate":
             return emulate(args.rig_config, args.speed, args.faults, args.port, args.sessions, args.log)
         if not registry.BACKENDS[args.backend].simulated:
