@@ -63,6 +63,7 @@ sim.recording    the on-disk recording format (CSV + JSON metadata, crash-safe)
 sim.sweep        stepped-sine measurement of a (closed-loop) frequency response and norm
 sim.fit          grey-box least-squares fit of the sine test (Table 4.1)
 sim.roadtest     the closed-loop road tests of §5.2-5.3 and the actuator figures
+sim.parallel     an ordered map over forked processes, bit-identical to the serial loop
 
 ``qcar.hardware``:
 

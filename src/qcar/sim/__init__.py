@@ -17,6 +17,7 @@ Modules
 ``sweep``        stepped-sine measurement of a (closed-loop) frequency response and norm
 ``fit``          grey-box least-squares fit of the sine test (Table 4.1)
 ``roadtest``     the closed-loop road tests of §5.2-5.3 and the actuator figures
+``parallel``     an ordered map over forked processes, bit-identical to the serial loop
 """
 
 __all__: list[str] = []
