@@ -227,7 +227,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_4_3_to_4_15_model_comparison
+      - identification
     outs:
       - figures/fig_4_3_mathematical_deflection.png: {cache: false}
       - figures/fig_4_4_mathematical_acceleration.png: {cache: false}
@@ -250,7 +250,7 @@ stages:
     params:
       - rig
       - sensors
-      - fig_4_3_to_4_15_model_comparison
+      - identification
     outs:
       - figures/fig_3_1_nonparametric_frf.png: {cache: false}
       - results/fig_3_1_nonparametric_frf.json: {cache: false}
@@ -349,7 +349,7 @@ stages:
     params:
       - sensors
       - n4sid_implementation_choice
-      - fig_4_3_to_4_15_model_comparison
+      - identification
     outs:
       - results/n4sid_implementation_choice.json: {cache: false}
       - results/n4sid_implementation_choice.md: {cache: false}
@@ -385,7 +385,7 @@ stages:
       - src/qcar
     params:
       - fig_4_11_sine_sum_inputs
-      - fig_4_3_to_4_15_model_comparison
+      - identification
     outs:
       - figures/fig_4_11_sine_sum_inputs.png: {cache: false}
       - results/fig_4_11_sine_sum_inputs.json: {cache: false}
@@ -412,7 +412,7 @@ stages:
       - rig
       - sensors
       - fig_4_6_sine_test_rig
-      - fig_4_3_to_4_15_model_comparison
+      - identification
       - eq_4_24_vs_4_28_dissipation
     outs:
       - results/eq_4_24_vs_4_28_dissipation.json: {cache: false}

@@ -135,7 +135,7 @@ tab_6_2_controller_comparison:
                                     # at least 95 % of the full-order design's reduction of the H∞ norm
   meaningful_reduction_rel: 0.05    # a design must lower the H∞ norm by >= 5 % for "sacrifice" to be measurable
 
-fig_4_3_to_4_15_model_comparison:
+identification:
   duration_s: 120.0
   sample_rate_Hz: 1000.0
   seed_identification: 41
@@ -211,7 +211,7 @@ fig_2_5_suspension_peaks:
   n_points: 6000
 
 fig_4_11_sine_sum_inputs:
-  plot_span_s: 5.0                  # time window drawn (the record is fig_4_3_to_4_15_model_comparison's)
+  plot_span_s: 5.0                  # time window drawn (the record is the identification experiment's)
 
 tab_4_1_phase:
   w_min_rad_s: 0.1

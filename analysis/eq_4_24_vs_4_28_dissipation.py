@@ -43,7 +43,7 @@ SEED = 0
 # Each member costs two 9 s sine-test simulations at 48 frequencies (about 0.5 s), hence small budgets; the
 # rms difference is smooth in the five physical parameters, and every end found is attained by a member.
 SEARCH = {"n_samples": 8, "n_vertices": 16, "n_refine": 1, "refine_evaluations": 25}
-COMPARISON = "fig_4_3_to_4_15_model_comparison"   # the §4.4 experiment's settings and the error measure
+COMPARISON = "identification"   # the §4.4 experiment's settings and the error measure
 INPUTS = [models.ROAD, models.FORCE]
 OUTPUTS = [models.ACCELERATION, models.DEFLECTION]
 

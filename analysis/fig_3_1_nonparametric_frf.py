@@ -25,7 +25,7 @@ from qcar.repro import datasource, paths, plotting, results, standin
 from qcar.science import frf, ident, models
 
 NAME = "fig_3_1_nonparametric_frf"
-DATA = "fig_4_3_to_4_15_model_comparison"
+DATA = "identification"
 
 
 def main() -> None:

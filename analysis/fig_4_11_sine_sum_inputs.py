@@ -3,8 +3,8 @@
 "The inputs are chosen as sums of sine signals and are applied by each of the
 two motors": the road displacement (lower motor) and the force (upper motor)
 of the identification record that stage fig_4_3_to_4_15_model_comparison runs
-(qcar.sim.catalog.sine_sum_from with that stage's params.yaml settings and its
-identification seed): a time window of each, and its tones (frequency and
+(qcar.sim.catalog.sine_sum_from with params.yaml's ``identification`` settings
+and their identification seed): a time window of each, and its tones (frequency and
 amplitude, from the experiment's own record of them).
 
 Writes figures/fig_4_11_sine_sum_inputs.png and results/fig_4_11_sine_sum_inputs.json.
@@ -19,7 +19,7 @@ from qcar.sim import catalog
 from qcar.repro import paths, plotting, results
 
 NAME = "fig_4_11_sine_sum_inputs"
-SOURCE = "fig_4_3_to_4_15_model_comparison"
+SOURCE = "identification"
 
 
 def main() -> None:

@@ -134,7 +134,7 @@ def thesis_table_checks() -> dict:
 
 
 def main() -> None:
-    p = results.params(NAME)
+    p = results.params("identification")
     sensors = standin.sensors()
     params = standin.fitted_params()
     cfg = standin.rig_config(params)

@@ -77,7 +77,7 @@ def test_fig_2_5_damped_peaks_are_maxima_of_the_closed_form_transmissibility():
 
 def test_fig_4_11_inputs_are_the_sum_of_their_tones_and_the_identification_record():
     v = _values("fig_4_11_sine_sum_inputs")
-    s = results.params("fig_4_3_to_4_15_model_comparison")
+    s = results.params("identification")
     exp = catalog.sine_sum_from(s, s["seed_identification"])
     t = np.arange(exp.n_samples) / exp.sample_rate_Hz
     road = exp.meta["road"]
