@@ -29,3 +29,11 @@ claims   : the claims ledger (``paper/claims.yaml`` -> ``results/claims.json``)
 """
 
 __version__ = "0.1.0"
+
+import os as _os
+
+if _os.environ.get("DVC_STAGE"):
+    # Inside a DVC stage: record what it reads, for its declared params (qcar.repro.reads).
+    from qcar.repro import reads as _reads
+
+    _reads.record_stage(_os.environ["DVC_STAGE"])

@@ -323,6 +323,7 @@ def resolve(key: str, src: Sources) -> Any:
         except thesis.ThesisKeyError as exc:
             raise KeyError(str(exc)) from None
     if kind == "params":
+        results.note_param_read(rest)
         return _walk(src.params(), rest, "params.yaml")
     if kind == "caption":
         try:

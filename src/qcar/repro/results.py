@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import yaml
@@ -19,6 +19,26 @@ import yaml
 from qcar.repro import paths
 
 SIGNIFICANT_DIGITS = 10
+
+#: Called with every ``params.yaml`` key path read (a section, or ``""`` for
+#: the whole file).  Empty except while :mod:`qcar.repro.pipeline` records a
+#: pipeline stage's reads, from which the stage's DVC ``params:`` are written.
+PARAM_HOOKS: list[Callable[[str], None]] = []
+
+
+def note_param_read(path: str) -> None:
+    """Tell the recorders in :data:`PARAM_HOOKS` that ``params.yaml``'s ``path`` was read.
+
+    For readers that take ``params.yaml`` apart themselves (the report's
+    ``params:`` placeholders) rather than through :func:`params`.
+
+    Parameters
+    ----------
+    path : str
+        Dotted key path into ``params.yaml`` (``""``: the whole file).
+    """
+    for hook in PARAM_HOOKS:
+        hook(path)
 
 
 def _clean(obj: Any, where: str = "$") -> Any:
@@ -74,6 +94,7 @@ def as_float(x: Any) -> float:
 
 def params(section: str | None = None) -> dict[str, Any]:
     """The pipeline parameters from ``params.yaml`` (one section, or all)."""
+    note_param_read(section or "")
     with open(paths.PARAMS, encoding="utf-8") as fh:
         data = yaml.safe_load(fh)
     if section is None:

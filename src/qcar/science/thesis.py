@@ -18,7 +18,7 @@ Examples
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import yaml
@@ -34,11 +34,28 @@ class ThesisKeyError(KeyError):
     """A key path that does not exist in the transcription."""
 
 
+#: Called with every key path the accessors below read (``""`` for the whole
+#: file).  Empty except while :mod:`qcar.repro.pipeline` records a pipeline
+#: stage's reads, from which the stage's DVC ``params:`` are written; so a read
+#: that bypasses these accessors would go unrecorded.
+READ_HOOKS: list[Callable[[str], None]] = []
+
+
+def _note(path: str) -> None:
+    for hook in READ_HOOKS:
+        hook(path)
+
+
 @lru_cache(maxsize=1)
-def load() -> dict[str, Any]:
-    """The whole transcription as nested dictionaries (cached, do not mutate)."""
+def _load() -> dict[str, Any]:
     with open(THESIS_DATA, encoding="utf-8") as fh:
         return yaml.safe_load(fh)
+
+
+def load() -> dict[str, Any]:
+    """The whole transcription as nested dictionaries (cached, do not mutate)."""
+    _note("")
+    return _load()
 
 
 class _TextLoader(yaml.SafeLoader):
@@ -78,7 +95,8 @@ def _walk(root: Any, path: str) -> Any:
 
 def node(path: str) -> Any:
     """The raw node at a dotted key path, e.g. ``"appendix_b.plant.A"``."""
-    return _walk(load(), path)
+    _note(path)
+    return _walk(_load(), path)
 
 
 def printed(path: str) -> Any:
@@ -87,6 +105,7 @@ def printed(path: str) -> Any:
     >>> printed("appendix_b.plant.A")[0]
     ['0', '0', '1.0000', '0']
     """
+    _note(path)
     item = _walk(load_printed(), path)
     if isinstance(item, dict) and "value" in item:
         return item["value"]
@@ -96,9 +115,13 @@ def printed(path: str) -> Any:
 def _nearest(path: str, key: str) -> Any:
     parts = path.split(".")
     for depth in range(len(parts), 0, -1):
-        item = node(".".join(parts[:depth]))
+        item = _walk(_load(), ".".join(parts[:depth]))
         if isinstance(item, dict) and key in item:
+            _note(".".join([*parts[:depth], key]))
             return item[key]
+    # Nothing found: what was read is the node itself (an absent key cannot be
+    # a DVC parameter, so a `key` added above `path` later is not noticed).
+    _note(path)
     return None
 
 
@@ -120,9 +143,11 @@ def printed_format(path: str) -> str:
 def exact_entries(path: str) -> list[list[int]]:
     """Indices of ``path``'s entries that are exact by construction (``exact_entries`` of its block)."""
     parts = path.split(".")
-    block = node(".".join(parts[:-1])) if len(parts) > 1 else None
+    block = _walk(_load(), ".".join(parts[:-1])) if len(parts) > 1 else None
     if isinstance(block, dict) and isinstance(block.get("exact_entries"), dict):
+        _note(".".join([*parts[:-1], "exact_entries"]))
         return [list(ix) for ix in block["exact_entries"].get(parts[-1], [])]
+    _note(path)
     return []
 
 
