@@ -1,8 +1,12 @@
-# Each stage depends on its script and the whole library (src/qcar, including
-# the transcription data/thesis.yaml), so no library change can leave a stale
-# result.  Every output is `cache: false`: results and figures are small and committed
-# to git, so a reader sees them without running anything, and CI checks that
-# a forced rebuild reproduces them byte for byte.
+# deps and params are written by `python -m qcar.repro.pipeline --write`
+# (tests/test_pipeline.py fails when they are out of date).  A stage depends on
+# its script, the qcar modules it imports (followed statically, transitively)
+# and the files those read, and its own data; its params are the params.yaml
+# sections and the transcription keys (src/qcar/data/thesis.yaml) it read on
+# its last run, recorded in results/reads/<stage>.json.  So an edit reruns
+# only the stages it can affect.  Every output is `cache: false`: results and
+# figures are small and committed to git, so a reader sees them without running
+# anything, and CI checks that a forced rebuild reproduces them byte for byte.
 stages:
   tab_5_hinf_norms:
     cmd: python analysis/tab_5_hinf_norms.py

@@ -1,38 +1,62 @@
-"""Pipeline speed: per-stage wall time from a clean state, and a no-op ``dvc repro``.
+"""Pipeline speed: per-stage wall time from a clean state, a no-op ``dvc repro``, and what an edit reruns.
 
 Run from the repository root with the project's environment active:
 
-    python benchmarks/pipeline.py
+    python benchmarks/pipeline.py                       # everything below
+    python benchmarks/pipeline.py --cases number,hardware,core --no-stage-table
 
-Each stage's command is run in ``dvc.yaml`` order (a topological order) with
-its outputs deleted first; then ``dvc repro --force`` is timed as a whole and
-a following no-op ``dvc repro``.  Prints a table; asserts nothing (speed goals
-are read, not tested).  Note that it leaves the outputs rebuilt.
+The stage table: each stage's command is run in ``dvc.yaml`` order (a
+topological order) with its outputs deleted first; then ``dvc repro --force``
+is timed as a whole and a following no-op ``dvc repro``.  This part runs in
+the checkout and leaves the outputs rebuilt.
+
+The edit cases run in a scratch ``git clone`` of the checkout's HEAD (the
+checkout itself is not touched), whose committed outputs are taken as up to
+date (``dvc commit --force``).  Each case makes one edit, times ``dvc repro``
+and counts the stages it ran, then resets the clone:
+
+* ``number``: one transcribed number in ``src/qcar/data/thesis.yaml`` that a
+  single stage reads (stages downstream of it rerun if its outputs change);
+* ``hardware``: a comment added to ``qcar/hardware/emulator.py``, which no stage imports;
+* ``core``: a comment added to ``qcar/science/norms.py``;
+* ``cold``: ``dvc repro --force`` of everything.
+
+Prints tables; asserts nothing (speed goals are read, not tested).
 """
 
 from __future__ import annotations
 
+import argparse
+import os
+import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
+THESIS = "src/qcar/data/thesis.yaml"
+CASES = ("number", "hardware", "core", "cold")
 
 
-def run(cmd: list[str] | str) -> float:
+def run(cmd: list[str] | str, cwd: Path = ROOT, env: dict[str, str] | None = None) -> float:
     t0 = time.perf_counter()
-    subprocess.run(cmd, cwd=ROOT, check=True, shell=isinstance(cmd, str),
+    subprocess.run(cmd, cwd=cwd, check=True, shell=isinstance(cmd, str), env=env,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return time.perf_counter() - t0
 
 
-def main() -> None:
+def dvc_exe() -> str:
+    return shutil.which("dvc") or str(Path(sys.executable).with_name("dvc"))
+
+
+def stage_table() -> None:
     stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
-    dvc = shutil.which("dvc") or str(Path(sys.executable).with_name("dvc"))
+    dvc = dvc_exe()
     rows = []
     for name, stage in stages.items():
         for out in stage.get("outs", []):
@@ -48,6 +72,126 @@ def main() -> None:
     print(f"{'sum of stages'.ljust(width)}  {total:7.2f}")
     print(f"{'dvc repro --force'.ljust(width)}  {forced:7.2f}   (DVC overhead ratio {forced / total:.2f})")
     print(f"{'dvc repro (no-op)'.ljust(width)}  {noop:7.2f}   (ratio to forced {noop / forced:.2f})")
+
+
+# ---------------------------------------------------------------------------
+# edits in a scratch clone
+
+
+_NUMBER = re.compile(r"^(-?\d+)(\.\d*)?([eE][-+]?\d+)?(\s*(#.*)?)$")
+_KEY_LINE = re.compile(r"^(\s*)([A-Za-z0-9_]+):\s*(.*)$")
+
+
+def bump_number(text: str, key: str) -> str | None:
+    """``text`` with the number at dotted ``key`` (or ``key.value``) given one more digit; None if not a plain number."""
+    stack: list[tuple[int, str]] = []
+    lines = text.split("\n")
+    for i, line in enumerate(lines):
+        m = _KEY_LINE.match(line)
+        if not m or line.lstrip().startswith("#"):
+            continue
+        indent = len(m.group(1))
+        while stack and stack[-1][0] >= indent:
+            stack.pop()
+        stack.append((indent, m.group(2)))
+        path = ".".join(k for _, k in stack)
+        if path in (key, f"{key}.value"):
+            n = _NUMBER.match(m.group(3))
+            if n is None:
+                return None
+            whole, frac, exp, rest = n.group(1), n.group(2), n.group(3) or "", n.group(4)
+            number = f"{whole}{frac}1{exp}" if frac else f"{int(whole) + 1}{exp}"
+            lines[i] = f"{line[:m.start(3)]}{number}{rest}"
+            return "\n".join(lines)
+    return None
+
+
+def _declared_keys(stage: dict) -> list[str]:
+    return [k for e in stage.get("params", []) if isinstance(e, dict) for k in (e.get(THESIS) or [])]
+
+
+def number_edit(clone: Path) -> tuple[str, str]:
+    """Bump a transcribed number read by one stage, preferring the stage with the fewest stages downstream."""
+    stages = yaml.safe_load((clone / "dvc.yaml").read_text())["stages"]
+    readers: dict[str, list[str]] = {}
+    for name, stage in stages.items():
+        for key in _declared_keys(stage):
+            readers.setdefault(key, []).append(name)
+
+    def downstream(name: str) -> int:
+        outs = {next(iter(o)) if isinstance(o, dict) else o for o in stages[name].get("outs", [])}
+        return sum(1 for s in stages.values() if outs & {d if isinstance(d, str) else next(iter(d)) for d in s["deps"]})
+
+    text = (clone / THESIS).read_text(encoding="utf-8")
+    for key, names in sorted(readers.items(), key=lambda kv: (downstream(kv[1][0]), kv[0])):
+        if len(names) == 1:
+            edited = bump_number(text, key)
+            if edited is not None:
+                (clone / THESIS).write_text(edited, encoding="utf-8")
+                return key, names[0]
+    raise RuntimeError("no transcribed number is read by exactly one stage")
+
+
+def repro(clone: Path, env: dict[str, str], *args: str) -> tuple[list[str], float]:
+    t0 = time.perf_counter()
+    out = subprocess.run([dvc_exe(), "repro", *args], cwd=clone, env=env, check=True,
+                         capture_output=True, text=True).stdout
+    return re.findall(r"Running stage '([^']+)'", out), time.perf_counter() - t0
+
+
+def edit_cases(cases: list[str]) -> None:
+    scratch = Path(tempfile.mkdtemp(prefix="qcar-pipeline-bench-"))
+    clone = scratch / "clone"
+    try:
+        subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+        env = {**os.environ, "PYTHONPATH": str(clone / "src"),
+               "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+        env.pop("DVC_STAGE", None)
+        total = len(yaml.safe_load((clone / "dvc.yaml").read_text())["stages"])
+
+        def baseline() -> None:
+            subprocess.run(["git", "checkout", "-q", "--", "."], cwd=clone, check=True)
+            subprocess.run([dvc_exe(), "commit", "--force", "-q"], cwd=clone, env=env, check=True,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+        rows = []
+        for case in cases:
+            baseline()
+            if case == "number":
+                key, reader = number_edit(clone)
+                what = f"{THESIS} {key} (read by {reader})"
+                ran, dt = repro(clone, env)
+            elif case in ("hardware", "core"):
+                rel = "src/qcar/hardware/emulator.py" if case == "hardware" else "src/qcar/science/norms.py"
+                with open(clone / rel, "a", encoding="utf-8") as fh:
+                    fh.write("\n# an edited comment\n")
+                what = f"comment in {rel}"
+                ran, dt = repro(clone, env)
+            elif case == "cold":
+                what = "dvc repro --force"
+                ran, dt = repro(clone, env, "--force")
+            else:
+                raise SystemExit(f"unknown case {case!r}; cases: {', '.join(CASES)}")
+            rows.append((case, what, ran, dt))
+        print(f"\nedits in a scratch clone ({total} stages):")
+        for case, what, ran, dt in rows:
+            print(f"{case:9s} {len(ran):3d} stages {dt:8.1f} s   {what}")
+            if ran and len(ran) < total:
+                print(f"{'':9s} ran: {', '.join(ran)}")
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
+    ap.add_argument("--no-stage-table", action="store_true", help="skip the per-stage table (run in the checkout)")
+    args = ap.parse_args()
+    if not args.no_stage_table:
+        stage_table()
+    cases = [c for c in args.cases.split(",") if c]
+    if cases:
+        edit_cases(cases)
 
 
 if __name__ == "__main__":

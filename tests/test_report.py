@@ -162,12 +162,13 @@ def test_build_is_deterministic(tmp_path):
 def test_paper_stage_depends_on_everything_the_template_reads():
     stage = yaml.safe_load(paths.DVC_YAML.read_text())["stages"]["paper"]
     deps = set(stage["deps"])
-    assert {"analysis/paper.py", "src/qcar", "paper/replication.md", "requirements.lock"} <= deps  # versions table
+    assert {"analysis/paper.py", "src/qcar/repro/report.py", "paper/replication.md", "requirements.lock"} <= deps  # versions table
     missing = report.referenced_files(TEMPLATE_TEXT) - deps
     assert not missing, f"add to the paper stage's deps in dvc.yaml: {sorted(missing)}"
-    sections = set(re.findall(r"\{\{[^}]*?params:([A-Za-z0-9_]+)", TEMPLATE_TEXT))
-    assert sections <= set(stage.get("params", [])), sections
-    assert [list(o)[0] for o in stage["outs"]] == ["paper/replication.html"]
+    keys = set(re.findall(r"params:([A-Za-z0-9_.]+?)\s*[|\]}]", TEMPLATE_TEXT))
+    declared = [p for p in stage.get("params", []) if isinstance(p, str)]
+    assert keys and all(any(k == d or k.startswith(d + ".") for d in declared) for k in keys), (keys, declared)
+    assert [list(o)[0] for o in stage["outs"]] == ["paper/replication.html", "results/reads/paper.json"]
 
 
 def test_template_types_no_numbers():
