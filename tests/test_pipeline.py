@@ -152,3 +152,51 @@ def test_a_recorded_run_reads_what_dvc_yaml_declares(stage, tmp_path):
     for out in STAGES[stage]["outs"]:
         rel = next(iter(out))
         assert (tmp_path / rel).read_bytes() == (ROOT / rel).read_bytes(), f"{rel} differs when recorded"
+
+
+def test_matrix_and_foreach_stages_get_their_items_reads_and_keep_their_shape(tmp_path):
+    root = _package(tmp_path, {
+        "src/qcar/__init__.py": "",
+        "src/qcar/m.py": "",
+        "analysis/fig.py": "from qcar import m\n",
+        "dvc.yaml": """\
+            # top comment
+            stages:
+              # per figure
+              figs:
+                matrix:
+                  fig: [a, b]
+                cmd: python analysis/fig.py ${item.fig}
+                deps:
+                  - analysis/fig.py
+                  - src/qcar
+                  - results/x.json
+                outs:
+                  - figures/${item.fig}.png: {cache: false}
+
+              each:
+                foreach: [c, d]
+                do:
+                  cmd: python analysis/fig.py ${item}
+                  deps:
+                    - analysis/fig.py
+                  outs:
+                    - figures/${item}.png
+            """,
+        "results/reads/figs@a.json": json.dumps({"params.yaml": ["s"], "src/qcar/data/thesis.yaml": ["k.a"]}),
+        "results/reads/figs@b.json": json.dumps({"params.yaml": ["s"], "src/qcar/data/thesis.yaml": ["k.b"]}),
+    })
+    text = pipeline.generate(root)
+    assert text.startswith("# top comment\nstages:\n  # per figure\n  figs:\n")
+    figs = yaml.safe_load(text)["stages"]["figs"]
+    assert figs["matrix"] == {"fig": ["a", "b"]} and figs["cmd"] == "python analysis/fig.py ${item.fig}"
+    assert figs["deps"] == ["analysis/fig.py", "src/qcar/__init__.py", "src/qcar/m.py", "results/x.json"]
+    assert figs["params"] == ["s", {reads.THESIS_FILE: ["k.a", "k.b"]}]
+    assert figs["outs"] == [{"figures/${item.fig}.png": {"cache": False}},
+                            {"results/reads/figs@${key}.json": {"cache": False}}]
+    each = yaml.safe_load(text)["stages"]["each"]
+    assert each["foreach"] == ["c", "d"] and each["do"]["outs"][0] == "figures/${item}.png"
+    assert each["do"]["deps"] == ["analysis/fig.py", "src/qcar/__init__.py", "src/qcar/m.py"]
+    (root / "dvc.yaml").write_text(text)
+    assert pipeline.generate(root) == text
+    assert pipeline.check(root) == ["each: no recorded reads in results/reads/ (run the stage)"]

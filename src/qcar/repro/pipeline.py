@@ -23,6 +23,12 @@ Run from the repository root::
 
 The stage order, commands, outputs and comments of dvc.yaml are kept;
 ``foreach``/``matrix`` stages get the union of their items' reads.
+
+When an edit changes what a stage reads, ``dvc repro`` records the new reads;
+``--write`` then declares them and ``dvc commit`` accepts the declaration
+without a second run (the outputs were made with exactly those reads).
+DVC compares parameter values, not text: an edit that keeps a number's value
+but changes its printed digits (``1.0000`` to ``1.000``) reruns nothing.
 """
 
 from __future__ import annotations
