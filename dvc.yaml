@@ -12,70 +12,356 @@ stages:
     cmd: python analysis/tab_5_hinf_norms.py
     deps:
       - analysis/tab_5_hinf_norms.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/verify.py
+    params:
+      - src/qcar/data/thesis.yaml:
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - appendix_c.controller.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - appendix_c.n4s4.printed_format
+          - appendix_c.n4s4_filtered.A
+          - appendix_c.n4s4_filtered.B
+          - appendix_c.n4s4_filtered.C
+          - appendix_c.n4s4_filtered.D
+          - appendix_c.n4s4_filtered.printed_format
+          - hinf_norms.mathematical.closed_loop
+          - hinf_norms.mathematical.open_loop
+          - hinf_norms.n4s4.closed_loop
+          - hinf_norms.n4s4.open_loop
+          - hinf_norms.tuned.closed_loop
+          - hinf_norms.tuned.open_loop
+          - n4s4_design.pole_region_max_real_part
+          - n4s4_design.pole_region_radius
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - results/tab_5_hinf_norms.json: {cache: false}
       - results/tab_5_hinf_norms.md: {cache: false}
+      - results/reads/tab_5_hinf_norms.json: {cache: false}
 
   app_ab_model_consistency:
     cmd: python analysis/app_ab_model_consistency.py
     deps:
       - analysis/app_ab_model_consistency.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+    params:
+      - src/qcar/data/thesis.yaml:
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4_filtered.A
+          - transfer_functions.denominator
+          - transfer_functions.exact_entries
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - results/app_ab_model_consistency.json: {cache: false}
       - results/app_ab_model_consistency.md: {cache: false}
+      - results/reads/app_ab_model_consistency.json: {cache: false}
 
   eq_4_46_transfer_functions:
     cmd: python analysis/eq_4_46_transfer_functions.py
     deps:
       - analysis/eq_4_46_transfer_functions.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+    params:
+      - src/qcar/data/thesis.yaml:
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - transfer_functions.TF11
+          - transfer_functions.TF12
+          - transfer_functions.TF21
+          - transfer_functions.TF22
+          - transfer_functions.denominator
+          - transfer_functions.exact_entries
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - results/eq_4_46_transfer_functions.json: {cache: false}
       - results/eq_4_46_transfer_functions.md: {cache: false}
+      - results/reads/eq_4_46_transfer_functions.json: {cache: false}
 
   app_c_filter:
     cmd: python analysis/app_c_filter.py
     deps:
       - analysis/app_c_filter.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/verify.py
     params:
       - app_c_filter
+      - src/qcar/data/thesis.yaml:
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - appendix_c.controller.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - appendix_c.n4s4.printed_format
+          - appendix_c.n4s4_filtered.A
+          - appendix_c.n4s4_filtered.B
+          - appendix_c.n4s4_filtered.C
+          - appendix_c.n4s4_filtered.D
+          - appendix_c.n4s4_filtered.printed_format
     outs:
       - results/app_c_filter.json: {cache: false}
+      - results/reads/app_c_filter.json: {cache: false}
 
   fig_4_6_sine_test:
     cmd: python analysis/fig_4_6_sine_test.py
     deps:
       - analysis/fig_4_6_sine_test.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
       - results/fig_4_6_sine_test_rig.json
     params:
       - fig_4_6_sine_test
+      - src/qcar/data/thesis.yaml:
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - sine_test.band_rad_s
+          - sine_test.table_4_1
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - figures/fig_4_6_sine_test.png: {cache: false}
       - results/fig_4_6_sine_test.json: {cache: false}
+      - results/reads/fig_4_6_sine_test.json: {cache: false}
 
   fig_4_7_bode_tuned:
     cmd: python analysis/fig_4_7_bode_tuned.py
     deps:
       - analysis/fig_4_7_bode_tuned.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/thesis.py
     params:
       - fig_4_7_bode_tuned
+      - src/qcar/data/thesis.yaml:
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - figures/fig_4_7_bode_tuned.png: {cache: false}
       - results/fig_4_7_bode_tuned.json: {cache: false}
+      - results/reads/fig_4_7_bode_tuned.json: {cache: false}
 
   mjcf_quarter_car:
     cmd: python analysis/mjcf_quarter_car.py
     deps:
       - analysis/mjcf_quarter_car.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
     params:
-      - rig
       - mjcf_quarter_car
+      - rig
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - mjcf/quarter_car.xml: {cache: false}
       - mjcf/quarter_car_servo_road.xml: {cache: false}
@@ -83,6 +369,7 @@ stages:
       - mjcf/scene_servo_road.xml: {cache: false}
       - mjcf/README.md: {cache: false}
       - results/mjcf_quarter_car.json: {cache: false}
+      - results/reads/mjcf_quarter_car.json: {cache: false}
 
   # The rendering needs a headless OpenGL (EGL or OSMesa); without one the
   # script keeps the committed picture, which `persist` stops DVC deleting.
@@ -90,148 +377,526 @@ stages:
     cmd: python analysis/fig_rig.py
     deps:
       - analysis/fig_rig.py
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/thesis.py
       - mjcf/quarter_car.xml
       - mjcf/scene.xml
     params:
       - fig_rig
     outs:
       - figures/fig_rig.png: {cache: false, persist: true}
+      - results/reads/fig_rig.json: {cache: false}
 
   fig_4_6_sine_test_rig:
     cmd: python analysis/fig_4_6_sine_test_rig.py
     deps:
       - analysis/fig_4_6_sine_test_rig.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/datasource.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/fit.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - data/recordings
     params:
+      - fig_4_6_sine_test_rig
       - rig
       - sensors
-      - fig_4_6_sine_test_rig
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - sine_test.duration_s
+          - sine_test.repeats
+          - sine_test.table_4_1
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - figures/fig_4_6_sine_test_rig.png: {cache: false}
       - results/fig_4_6_sine_test_rig.json: {cache: false}
+      - results/reads/fig_4_6_sine_test_rig.json: {cache: false}
 
   fig_4_5_transient_response:
     cmd: python analysis/fig_4_5_transient_response.py
     deps:
       - analysis/fig_4_5_transient_response.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/transient.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/fig_4_6_sine_test_rig.json
     params:
+      - fig_4_5_transient_response
       - rig
       - sensors
-      - fig_4_5_transient_response
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - statements.step_response_damping_ratio
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - figures/fig_4_5_transient_response.png: {cache: false}
       - results/fig_4_5_transient_response.json: {cache: false}
+      - results/reads/fig_4_5_transient_response.json: {cache: false}
 
   fig_5_3_road_profiles:
     cmd: python analysis/fig_5_3_road_profiles.py
     deps:
       - analysis/fig_5_3_road_profiles.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
     params:
       - fig_5_3_road_profiles
+      - src/qcar/data/thesis.yaml:
+          - road_profiles.n_sines
     outs:
       - figures/fig_5_3_road_profiles.png: {cache: false}
       - results/fig_5_3_road_profiles.json: {cache: false}
+      - results/reads/fig_5_3_road_profiles.json: {cache: false}
 
   tab_5_synthesis:
     cmd: python analysis/tab_5_synthesis.py
     deps:
       - analysis/tab_5_synthesis.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/lmi.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/synthesis.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/verify.py
       - results/tab_5_hinf_norms.json
     params:
       - tab_5_synthesis
+      - src/qcar/data/thesis.yaml:
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - appendix_c.controller.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - appendix_c.n4s4.printed_format
+          - appendix_c.n4s4_filtered.A
+          - appendix_c.n4s4_filtered.B
+          - appendix_c.n4s4_filtered.C
+          - appendix_c.n4s4_filtered.D
+          - appendix_c.n4s4_filtered.printed_format
+          - hinf_norms.mathematical.closed_loop
+          - hinf_norms.n4s4.closed_loop
+          - hinf_norms.tuned.closed_loop
+          - n4s4_design.pole_region_max_real_part
+          - n4s4_design.pole_region_radius
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - results/tab_5_synthesis.json: {cache: false}
       - results/tab_5_synthesis.md: {cache: false}
+      - results/reads/tab_5_synthesis.json: {cache: false}
 
   fig_5_4_to_5_9_mathematical:
     cmd: python analysis/fig_5_4_to_5_9_mathematical.py
     deps:
       - analysis/fig_5_4_to_5_9_mathematical.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/tab_5_synthesis.json
     params:
-      - rig
       - fig_5_3_road_profiles
+      - rig
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - road_profiles.n_sines
     outs:
       - figures/fig_5_4_to_5_9_mathematical.png: {cache: false}
       - results/fig_5_4_to_5_9_mathematical.json: {cache: false}
+      - results/reads/fig_5_4_to_5_9_mathematical.json: {cache: false}
 
   fig_5_10_to_5_15_tuned:
     cmd: python analysis/fig_5_10_to_5_15_tuned.py
     deps:
       - analysis/fig_5_10_to_5_15_tuned.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/tab_5_synthesis.json
     params:
-      - rig
       - fig_5_3_road_profiles
+      - rig
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - road_profiles.n_sines
     outs:
       - figures/fig_5_10_to_5_15_tuned.png: {cache: false}
       - results/fig_5_10_to_5_15_tuned.json: {cache: false}
+      - results/reads/fig_5_10_to_5_15_tuned.json: {cache: false}
 
   fig_5_16_to_5_21_n4s4:
     cmd: python analysis/fig_5_16_to_5_21_n4s4.py
     deps:
       - analysis/fig_5_16_to_5_21_n4s4.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/tab_5_synthesis.json
     params:
-      - rig
       - fig_5_3_road_profiles
+      - rig
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - appendix_c.controller.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - appendix_c.n4s4.printed_format
+          - appendix_c.n4s4_filtered.A
+          - appendix_c.n4s4_filtered.B
+          - appendix_c.n4s4_filtered.C
+          - appendix_c.n4s4_filtered.D
+          - appendix_c.n4s4_filtered.printed_format
+          - road_profiles.n_sines
     outs:
       - figures/fig_5_16_to_5_21_n4s4.png: {cache: false}
       - results/fig_5_16_to_5_21_n4s4.json: {cache: false}
+      - results/reads/fig_5_16_to_5_21_n4s4.json: {cache: false}
 
   fig_5_22_to_5_27_real_system:
     cmd: python analysis/fig_5_22_to_5_27_real_system.py
     deps:
       - analysis/fig_5_22_to_5_27_real_system.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/datasource.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/synthesis.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/verify.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - data/recordings
       - results/fig_4_6_sine_test_rig.json
     params:
+      - fig_5_22_to_5_27_real_system
+      - fig_5_3_road_profiles
       - rig
       - sensors
-      - fig_5_3_road_profiles
-      - fig_5_22_to_5_27_real_system
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - road_profiles.n_sines
     outs:
       - figures/fig_5_22_to_5_27_real_system.png: {cache: false}
       - figures/fig_5_22_to_5_27_rig_recordings.png: {cache: false}
       - results/fig_5_22_to_5_27_real_system.json: {cache: false}
+      - results/reads/fig_5_22_to_5_27_real_system.json: {cache: false}
 
   tab_6_2_controller_comparison:
     cmd: python analysis/tab_6_2_controller_comparison.py
     deps:
       - analysis/tab_6_2_controller_comparison.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
+      - src/qcar/science/loworder.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/synthesis.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/fig_4_6_sine_test_rig.json
       - results/fig_5_22_to_5_27_real_system.json
     params:
+      - fig_5_3_road_profiles
       - rig
       - sensors
-      - fig_5_3_road_profiles
-      - fig_5_22_to_5_27_real_system
       - tab_6_2_controller_comparison
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
+          - road_profiles.n_sines
     outs:
       - results/tab_6_2_controller_comparison.json: {cache: false}
       - results/tab_6_2_controller_comparison.md: {cache: false}
+      - results/reads/tab_6_2_controller_comparison.json: {cache: false}
 
   fig_4_3_to_4_15_model_comparison:
     cmd: python analysis/fig_4_3_to_4_15_model_comparison.py
     deps:
       - analysis/fig_4_3_to_4_15_model_comparison.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/datasource.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/ident.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/fig_4_6_sine_test_rig.json
       - data/recordings
     params:
+      - identification
       - rig
       - sensors
-      - identification
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - table_4_2
     outs:
       - figures/fig_4_3_mathematical_deflection.png: {cache: false}
       - figures/fig_4_4_mathematical_acceleration.png: {cache: false}
@@ -243,52 +908,150 @@ stages:
       - figures/fig_4_15_all_deflection.png: {cache: false}
       - results/fig_4_3_to_4_15_model_comparison.json: {cache: false}
       - results/fig_4_3_to_4_15_model_comparison.md: {cache: false}
+      - results/reads/fig_4_3_to_4_15_model_comparison.json: {cache: false}
 
   fig_3_1_nonparametric_frf:
     cmd: python analysis/fig_3_1_nonparametric_frf.py
     deps:
       - analysis/fig_3_1_nonparametric_frf.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/datasource.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/ident.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/fig_4_6_sine_test_rig.json
       - data/recordings
     params:
+      - identification
       - rig
       - sensors
-      - identification
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
     outs:
       - figures/fig_3_1_nonparametric_frf.png: {cache: false}
       - results/fig_3_1_nonparametric_frf.json: {cache: false}
+      - results/reads/fig_3_1_nonparametric_frf.json: {cache: false}
 
   eq_2_13_to_4_40_formulas:
     cmd: python analysis/eq_2_13_to_4_40_formulas.py
     deps:
       - analysis/eq_2_13_to_4_40_formulas.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/derivation.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
     params:
       - eq_2_13_to_4_40_formulas
+      - src/qcar/data/thesis.yaml:
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - results/eq_2_13_to_4_40_formulas.json: {cache: false}
       - results/eq_2_13_to_4_40_formulas.md: {cache: false}
+      - results/reads/eq_2_13_to_4_40_formulas.json: {cache: false}
 
   eq_2_8_to_2_26_formulas:
     cmd: python analysis/eq_2_8_to_2_26_formulas.py
     deps:
       - analysis/eq_2_8_to_2_26_formulas.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/printed_formulas.py
+      - src/qcar/science/synthesis.py
+      - src/qcar/science/thesis.py
     params:
       - eq_2_8_to_2_26_formulas
+      - src/qcar/data/thesis.yaml:
+          - phase_angle.at_infinity_deg
+          - phase_angle.at_natural_frequency_deg
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - results/eq_2_8_to_2_26_formulas.json: {cache: false}
+      - results/reads/eq_2_8_to_2_26_formulas.json: {cache: false}
 
   eq_5_21_to_5_30_synthesis_formulas:
     cmd: python analysis/eq_5_21_to_5_30_synthesis_formulas.py
     deps:
       - analysis/eq_5_21_to_5_30_synthesis_formulas.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/printed_formulas.py
+      - src/qcar/science/synthesis.py
+      - src/qcar/science/thesis.py
     params:
       - eq_5_21_to_5_30_synthesis_formulas
+      - src/qcar/data/thesis.yaml:
+          - appendix_a.controller.D
+          - appendix_b.controller.D
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_c.controller.D
     outs:
       - results/eq_5_21_to_5_30_synthesis_formulas.json: {cache: false}
+      - results/reads/eq_5_21_to_5_30_synthesis_formulas.json: {cache: false}
 
   # The notebooks (jupytext .py sources) executed, with outputs, as .ipynb and
   # HTML; they read the results and figures below rather than recompute them.
@@ -296,7 +1059,38 @@ stages:
     cmd: python analysis/notebooks.py
     deps:
       - analysis/notebooks.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/claims.py
+      - src/qcar/repro/notebooks.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/derivation.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/ident.py
+      - src/qcar/science/lmi.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/synthesis.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/transient.py
+      - src/qcar/science/verify.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/fit.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - notebooks/01_modelling.py
       - notebooks/02_identification.py
       - notebooks/03_hinf_control.py
@@ -317,14 +1111,73 @@ stages:
       - figures/fig_4_15_all_deflection.png
       - figures/fig_5_10_to_5_15_tuned.png
     params:
-      - rig
-      - sine_sum
-      - mjcf_quarter_car
-      - fig_4_7_bode_tuned
+      - eq_2_13_to_4_40_formulas
       - fig_4_5_transient_response
       - fig_4_6_sine_test_rig
+      - fig_4_7_bode_tuned
+      - mjcf_quarter_car
+      - rig
+      - sensors
+      - sine_sum
       - tab_5_synthesis
-      - eq_2_13_to_4_40_formulas
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - appendix_c.controller.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - appendix_c.n4s4.printed_format
+          - appendix_c.n4s4_filtered.A
+          - appendix_c.n4s4_filtered.B
+          - appendix_c.n4s4_filtered.C
+          - appendix_c.n4s4_filtered.D
+          - appendix_c.n4s4_filtered.printed_format
+          - hinf_norms.mathematical.closed_loop
+          - hinf_norms.mathematical.open_loop
+          - hinf_norms.n4s4.closed_loop
+          - hinf_norms.n4s4.open_loop
+          - hinf_norms.tuned.closed_loop
+          - hinf_norms.tuned.open_loop
+          - sine_test.duration_s
+          - sine_test.table_4_1
+          - statements.step_response_damping_ratio.source
+          - table_4_2.mathematical
+          - table_4_2.n4s4
+          - table_4_2.tuned
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - notebooks/executed/01_modelling.ipynb: {cache: false}
       - notebooks/executed/01_modelling.html: {cache: false}
@@ -334,127 +1187,440 @@ stages:
       - notebooks/executed/03_hinf_control.html: {cache: false}
       - notebooks/executed/04_mujoco_rig.ipynb: {cache: false}
       - notebooks/executed/04_mujoco_rig.html: {cache: false}
+      - results/reads/notebooks.json: {cache: false}
 
   fig_4_6_identifiability:
     cmd: python analysis/fig_4_6_identifiability.py
     deps:
       - analysis/fig_4_6_identifiability.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/thesis.py
       - results/fig_4_6_sine_test_rig.json
     outs:
       - figures/fig_4_6_identifiability.png: {cache: false}
+      - results/reads/fig_4_6_identifiability.json: {cache: false}
 
   n4sid_implementation_choice:
     cmd: python analysis/n4sid_implementation_choice.py
     deps:
       - analysis/n4sid_implementation_choice.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/ident.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/fig_4_6_sine_test_rig.json
     params:
-      - sensors
-      - n4sid_implementation_choice
       - identification
+      - n4sid_implementation_choice
+      - sensors
     outs:
       - results/n4sid_implementation_choice.json: {cache: false}
       - results/n4sid_implementation_choice.md: {cache: false}
+      - results/reads/n4sid_implementation_choice.json: {cache: false}
 
   # Statements of Chapters 2, 4, 5 and 6 checked from values, and Figs. 2.4, 2.5, 4.11.
   fig_2_4_amplitude_peaks:
     cmd: python analysis/fig_2_4_amplitude_peaks.py
     deps:
       - analysis/fig_2_4_amplitude_peaks.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/derivation.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/thesis.py
     params:
       - fig_2_4_amplitude_peaks
     outs:
       - figures/fig_2_4_amplitude_peaks.png: {cache: false}
       - results/fig_2_4_amplitude_peaks.json: {cache: false}
+      - results/reads/fig_2_4_amplitude_peaks.json: {cache: false}
 
   fig_2_5_suspension_peaks:
     cmd: python analysis/fig_2_5_suspension_peaks.py
     deps:
       - analysis/fig_2_5_suspension_peaks.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
       - results/fig_4_6_sine_test_rig.json
     params:
       - fig_2_5_suspension_peaks
+      - src/qcar/data/thesis.yaml:
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - figures/fig_2_5_suspension_peaks.png: {cache: false}
       - results/fig_2_5_suspension_peaks.json: {cache: false}
+      - results/reads/fig_2_5_suspension_peaks.json: {cache: false}
 
   fig_4_11_sine_sum_inputs:
     cmd: python analysis/fig_4_11_sine_sum_inputs.py
     deps:
       - analysis/fig_4_11_sine_sum_inputs.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
     params:
       - fig_4_11_sine_sum_inputs
       - identification
     outs:
       - figures/fig_4_11_sine_sum_inputs.png: {cache: false}
       - results/fig_4_11_sine_sum_inputs.json: {cache: false}
+      - results/reads/fig_4_11_sine_sum_inputs.json: {cache: false}
 
   tab_4_1_phase:
     cmd: python analysis/tab_4_1_phase.py
     deps:
       - analysis/tab_4_1_phase.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/frf.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
       - results/fig_4_6_sine_test_rig.json
     params:
       - tab_4_1_phase
+      - src/qcar/data/thesis.yaml:
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - results/tab_4_1_phase.json: {cache: false}
+      - results/reads/tab_4_1_phase.json: {cache: false}
 
   eq_4_24_vs_4_28_dissipation:
     cmd: python analysis/eq_4_24_vs_4_28_dissipation.py
     deps:
       - analysis/eq_4_24_vs_4_28_dissipation.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/datasource.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/standin.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/ident.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/fit.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
       - results/fig_4_6_sine_test_rig.json
       - data/recordings
     params:
-      - rig
-      - sensors
+      - eq_4_24_vs_4_28_dissipation
       - fig_4_6_sine_test_rig
       - identification
-      - eq_4_24_vs_4_28_dissipation
+      - rig
+      - sensors
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - sine_test.duration_s
+          - sine_test.table_4_1
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - results/eq_4_24_vs_4_28_dissipation.json: {cache: false}
+      - results/reads/eq_4_24_vs_4_28_dissipation.json: {cache: false}
 
   eq_5_21_hinf_assumptions:
     cmd: python analysis/eq_5_21_hinf_assumptions.py
     deps:
       - analysis/eq_5_21_hinf_assumptions.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/synthesis.py
+      - src/qcar/science/thesis.py
+    params:
+      - src/qcar/data/thesis.yaml:
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - appendix_c.controller.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - appendix_c.n4s4.printed_format
+          - appendix_c.n4s4_filtered.A
+          - appendix_c.n4s4_filtered.B
+          - appendix_c.n4s4_filtered.C
+          - appendix_c.n4s4_filtered.D
+          - appendix_c.n4s4_filtered.printed_format
     outs:
       - results/eq_5_21_hinf_assumptions.json: {cache: false}
+      - results/reads/eq_5_21_hinf_assumptions.json: {cache: false}
 
   app_b_controller_realisability:
     cmd: python analysis/app_b_controller_realisability.py
     deps:
       - analysis/app_b_controller_realisability.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/realisability.py
+      - src/qcar/science/thesis.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/rig.py
     params:
+      - app_b_controller_realisability
       - rig
       - sensors
-      - app_b_controller_realisability
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.controller.printed_format
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - appendix_c.controller.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - appendix_c.n4s4.printed_format
+          - appendix_c.n4s4_filtered.A
+          - appendix_c.n4s4_filtered.B
+          - appendix_c.n4s4_filtered.C
+          - appendix_c.n4s4_filtered.D
+          - appendix_c.n4s4_filtered.printed_format
     outs:
       - results/app_b_controller_realisability.json: {cache: false}
+      - results/reads/app_b_controller_realisability.json: {cache: false}
 
   tab_5_norm_reduction:
     cmd: python analysis/tab_5_norm_reduction.py
     deps:
       - analysis/tab_5_norm_reduction.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+    params:
+      - src/qcar/data/thesis.yaml:
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.controller.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - appendix_c.controller.printed_format
+          - appendix_c.n4s4.A
+          - appendix_c.n4s4.B
+          - appendix_c.n4s4.C
+          - appendix_c.n4s4.D
+          - appendix_c.n4s4.printed_format
+          - appendix_c.n4s4_filtered.A
+          - appendix_c.n4s4_filtered.B
+          - appendix_c.n4s4_filtered.C
+          - appendix_c.n4s4_filtered.D
+          - appendix_c.n4s4_filtered.printed_format
+          - hinf_norms.mathematical.closed_loop
+          - hinf_norms.mathematical.open_loop
+          - hinf_norms.n4s4.closed_loop
+          - hinf_norms.n4s4.open_loop
+          - hinf_norms.tuned.closed_loop
+          - hinf_norms.tuned.open_loop
     outs:
       - results/tab_5_norm_reduction.json: {cache: false}
+      - results/reads/tab_5_norm_reduction.json: {cache: false}
 
   claims:
     cmd: python analysis/claims.py
     deps:
       - analysis/claims.py
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/claims.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/thesis.py
       - paper/claims.yaml
-      - src/qcar
       - results/tab_5_hinf_norms.json
       - results/app_ab_model_consistency.json
       - results/eq_4_46_transfer_functions.json
@@ -480,9 +1646,74 @@ stages:
       - results/eq_5_21_hinf_assumptions.json
       - results/app_b_controller_realisability.json
       - results/tab_5_norm_reduction.json
+    params:
+      - src/qcar/data/thesis.yaml:
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.exact_entries
+          - appendix_a.plant.printed_format
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
+          - appendix_c.n4s4.A
+          - hinf_norms.mathematical.closed_loop
+          - hinf_norms.mathematical.open_loop
+          - hinf_norms.n4s4.closed_loop
+          - hinf_norms.n4s4.open_loop
+          - hinf_norms.real_system.closed_loop
+          - hinf_norms.real_system.open_loop
+          - hinf_norms.tuned.closed_loop
+          - hinf_norms.tuned.open_loop
+          - n4s4_design.closed_loop_order
+          - n4s4_design.controller_order
+          - n4s4_design.filter_band_Hz
+          - n4s4_design.filter_order
+          - n4s4_design.filtered_plant_order
+          - phase_angle.at_natural_frequency_deg
+          - road_profiles.amplitude_m
+          - sine_test.n_frequencies
+          - sine_test.table_4_1.ratio
+          - statements.closed_loops_stable
+          - statements.dissipation_model_fits_best
+          - statements.filter_is_band_pass
+          - statements.low_order_small_sacrifice
+          - statements.mathematical_controller_exceeds_actuator_limits
+          - statements.n4s4_controller_from_riccati_synthesis
+          - statements.n4s4_controller_performs_better_than_tuned
+          - statements.n4s4_controller_realisable
+          - statements.n4s4_controller_within_actuator_limits
+          - statements.n4s4_poles_in_region
+          - statements.peaks_reduced_each_model
+          - statements.riccati_assumptions_hold
+          - statements.riccati_controller_meets_gamma
+          - statements.sine_test_locates_minus_90_phase
+          - statements.step_response_damping_ratio
+          - statements.table_4_2_ranking
+          - statements.transmissibility_grows_with_damping_above_sqrt2
+          - statements.transmissibility_unity_at_sqrt2
+          - statements.tuned_controller_gain_too_high
+          - statements.tuned_controller_within_actuator_limits
+          - statements.tuned_fits_better_than_mathematical
+          - table_4_2.mathematical.body_acceleration
+          - table_4_2.mathematical.suspension_deflection
+          - table_4_2.n4s4.body_acceleration
+          - table_4_2.n4s4.suspension_deflection
+          - table_4_2.tuned.body_acceleration
+          - table_4_2.tuned.suspension_deflection
+          - transfer_functions.TF11.numerator
+          - transfer_functions.TF12.numerator
+          - transfer_functions.TF21.numerator
+          - transfer_functions.TF22.numerator
+          - transfer_functions.denominator.value
+          - tuned_parameters.c_N_s_m
     outs:
       - results/claims.json: {cache: false}
       - results/claims.md: {cache: false}
+      - results/reads/claims.json: {cache: false}
 
   # The replication report: the template's placeholders read these results and
   # figures (tests/test_report.py checks that the list covers them).  A PDF is
@@ -491,7 +1722,16 @@ stages:
     cmd: python analysis/paper.py
     deps:
       - analysis/paper.py
-      - src/qcar
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/claims.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/report.py
+      - src/qcar/repro/results.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/thesis.py
       - paper/replication.md
       - requirements.lock
       - results/claims.json
@@ -545,8 +1785,79 @@ stages:
       - figures/fig_5_22_to_5_27_real_system.png
       - figures/fig_5_22_to_5_27_rig_recordings.png
     params:
-      - rig
-      - fig_5_3_road_profiles
-      - tab_5_synthesis
+      - fig_5_3_road_profiles.duration_s
+      - rig.gravity_m_s2
+      - tab_5_synthesis.hinfsyn_tolgam
+      - src/qcar/data/thesis.yaml:
+          - captions.fig_2_4
+          - captions.fig_2_5
+          - captions.fig_4_1
+          - captions.fig_4_11
+          - captions.fig_4_12
+          - captions.fig_4_13
+          - captions.fig_4_14
+          - captions.fig_4_15
+          - captions.fig_4_2
+          - captions.fig_4_3
+          - captions.fig_4_4
+          - captions.fig_4_5
+          - captions.fig_4_6
+          - captions.fig_4_7
+          - captions.fig_4_8
+          - captions.fig_4_9
+          - captions.fig_5_10
+          - captions.fig_5_11
+          - captions.fig_5_12
+          - captions.fig_5_13
+          - captions.fig_5_14
+          - captions.fig_5_15
+          - captions.fig_5_16
+          - captions.fig_5_17
+          - captions.fig_5_18
+          - captions.fig_5_19
+          - captions.fig_5_20
+          - captions.fig_5_21
+          - captions.fig_5_22
+          - captions.fig_5_23
+          - captions.fig_5_24
+          - captions.fig_5_25
+          - captions.fig_5_26
+          - captions.fig_5_27
+          - captions.fig_5_3
+          - captions.fig_5_4
+          - captions.fig_5_5
+          - captions.fig_5_6
+          - captions.fig_5_7
+          - captions.fig_5_8
+          - captions.fig_5_9
+          - hinf_norms.mathematical.closed_loop
+          - hinf_norms.mathematical.open_loop
+          - hinf_norms.n4s4.closed_loop
+          - hinf_norms.n4s4.open_loop
+          - hinf_norms.real_system.closed_loop
+          - hinf_norms.real_system.open_loop
+          - hinf_norms.tuned.closed_loop
+          - hinf_norms.tuned.open_loop
+          - n4s4_design.closed_loop_order
+          - n4s4_design.filter_band_Hz
+          - phase_angle.at_infinity_deg
+          - phase_angle.at_natural_frequency_deg
+          - road_profiles.n_sines
+          - sine_test.duration_s
+          - sine_test.n_frequencies
+          - sine_test.repeats
+          - statements.step_response_damping_ratio
+          - table_4_2.mathematical.body_acceleration
+          - table_4_2.mathematical.suspension_deflection
+          - table_4_2.n4s4.body_acceleration
+          - table_4_2.n4s4.suspension_deflection
+          - table_4_2.tuned.body_acceleration
+          - table_4_2.tuned.suspension_deflection
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
     outs:
       - paper/replication.html: {cache: false}
+      - results/reads/paper.json: {cache: false}

@@ -140,12 +140,14 @@ def _declared(stage: str) -> dict[str, list[str]]:
 def test_a_recorded_run_reads_what_dvc_yaml_declares(stage, tmp_path):
     """Run the stage as DVC would (DVC_STAGE set) in a copy of the inputs; its reads equal the declared params."""
     for rel in ("dvc.yaml", "params.yaml", "paper/claims.yaml", "results"):
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
         (shutil.copytree if (ROOT / rel).is_dir() else shutil.copy)(ROOT / rel, tmp_path / rel)
     shutil.rmtree(tmp_path / "results" / "reads")
     env = {**os.environ, reads.STAGE_ENV: stage, "QCAR_ROOT": str(tmp_path), "PYTHONPATH": str(SRC)}
     env.pop("QCAR_READS_NESTED", None)
-    subprocess.run(STAGES[stage]["cmd"].replace("analysis/", f"{ROOT / 'analysis'}/"), shell=True,
-                   cwd=tmp_path, env=env, check=True, capture_output=True)
+    python, script, *args = STAGES[stage]["cmd"].split()
+    assert python == "python"
+    subprocess.run([sys.executable, str(ROOT / script), *args], cwd=tmp_path, env=env, check=True, capture_output=True)
     recorded = reads.read_file(reads.reads_path(stage, tmp_path))
     assert recorded == _declared(stage)
     assert recorded[reads.THESIS_FILE] or recorded[reads.PARAMS_FILE]
