@@ -21,7 +21,9 @@ and counts the stages it ran, then resets the clone:
 * ``core``: a comment added to ``qcar/science/norms.py``;
 * ``cold``: ``dvc repro --force`` of everything.
 
-Prints tables; asserts nothing (speed goals are read, not tested).
+With ``--dry`` the edits are listed, not run (``dvc repro --dry``: the stages
+an edit makes out of date directly, without those whose inputs it changes in
+turn).  Prints tables; asserts nothing (speed goals are read, not tested).
 """
 
 from __future__ import annotations
@@ -78,12 +80,18 @@ def stage_table() -> None:
 # edits in a scratch clone
 
 
-_NUMBER = re.compile(r"^(-?\d+)(\.\d*)?([eE][-+]?\d+)?(\s*(#.*)?)$")
+_NUMBER = re.compile(r"-?\d+(\.\d*)?([eE][-+]?\d+)?")
 _KEY_LINE = re.compile(r"^(\s*)([A-Za-z0-9_]+):\s*(.*)$")
 
 
+def _bumped(number: str) -> str:
+    mantissa, _, exp = number.partition("e") if "e" in number else number.partition("E")
+    exp = f"e{exp}" if exp else ""
+    return f"{mantissa}1{exp}" if "." in mantissa else f"{int(mantissa) + 1}{exp}"
+
+
 def bump_number(text: str, key: str) -> str | None:
-    """``text`` with the number at dotted ``key`` (or ``key.value``) given one more digit; None if not a plain number."""
+    """``text`` with the number at ``key`` (``key: 5`` or ``key: {value: 5, ...}``) given one more digit, else None."""
     stack: list[tuple[int, str]] = []
     lines = text.split("\n")
     for i, line in enumerate(lines):
@@ -95,14 +103,19 @@ def bump_number(text: str, key: str) -> str | None:
             stack.pop()
         stack.append((indent, m.group(2)))
         path = ".".join(k for _, k in stack)
-        if path in (key, f"{key}.value"):
-            n = _NUMBER.match(m.group(3))
-            if n is None:
-                return None
-            whole, frac, exp, rest = n.group(1), n.group(2), n.group(3) or "", n.group(4)
-            number = f"{whole}{frac}1{exp}" if frac else f"{int(whole) + 1}{exp}"
-            lines[i] = f"{line[:m.start(3)]}{number}{rest}"
-            return "\n".join(lines)
+        if path not in (key, f"{key}.value"):
+            continue
+        rest = m.group(3)
+        plain = _NUMBER.fullmatch(rest.split("#")[0].strip())
+        flow = re.match(r"\{\s*value:\s*(" + _NUMBER.pattern + r")[,}]", rest)
+        if plain:
+            start, end = m.start(3), m.start(3) + len(rest.split("#")[0].strip())
+        elif flow:
+            start, end = m.start(3) + flow.start(1), m.start(3) + flow.end(1)
+        else:
+            return None
+        lines[i] = line[:start] + _bumped(line[start:end]) + line[end:]
+        return "\n".join(lines)
     return None
 
 
@@ -110,36 +123,33 @@ def _declared_keys(stage: dict) -> list[str]:
     return [k for e in stage.get("params", []) if isinstance(e, dict) for k in (e.get(THESIS) or [])]
 
 
-def number_edit(clone: Path) -> tuple[str, str]:
-    """Bump a transcribed number read by one stage, preferring the stage with the fewest stages downstream."""
+def number_edit(clone: Path) -> tuple[str, list[str]]:
+    """Bump one transcribed number that a single stage reads (counting readers of its ancestors)."""
     stages = yaml.safe_load((clone / "dvc.yaml").read_text())["stages"]
-    readers: dict[str, list[str]] = {}
-    for name, stage in stages.items():
-        for key in _declared_keys(stage):
-            readers.setdefault(key, []).append(name)
+    declared = {name: _declared_keys(stage) for name, stage in stages.items()}
 
-    def downstream(name: str) -> int:
-        outs = {next(iter(o)) if isinstance(o, dict) else o for o in stages[name].get("outs", [])}
-        return sum(1 for s in stages.values() if outs & {d if isinstance(d, str) else next(iter(d)) for d in s["deps"]})
+    def readers(path: str) -> list[str]:
+        return [n for n, keys in declared.items() if any(path == k or path.startswith(k + ".") for k in keys)]
 
     text = (clone / THESIS).read_text(encoding="utf-8")
-    for key, names in sorted(readers.items(), key=lambda kv: (downstream(kv[1][0]), kv[0])):
-        if len(names) == 1:
+    for key in sorted({k for keys in declared.values() for k in keys}):
+        if len(readers(key)) == 1 and len(readers(key + ".value")) == 1:
             edited = bump_number(text, key)
             if edited is not None:
                 (clone / THESIS).write_text(edited, encoding="utf-8")
-                return key, names[0]
+                return key, readers(key)
     raise RuntimeError("no transcribed number is read by exactly one stage")
 
 
 def repro(clone: Path, env: dict[str, str], *args: str) -> tuple[list[str], float]:
+    """Run ``dvc repro`` in the clone; the stages it ran and the wall time."""
     t0 = time.perf_counter()
     out = subprocess.run([dvc_exe(), "repro", *args], cwd=clone, env=env, check=True,
                          capture_output=True, text=True).stdout
     return re.findall(r"Running stage '([^']+)'", out), time.perf_counter() - t0
 
 
-def edit_cases(cases: list[str]) -> None:
+def edit_cases(cases: list[str], dry: bool = False) -> None:
     scratch = Path(tempfile.mkdtemp(prefix="qcar-pipeline-bench-"))
     clone = scratch / "clone"
     try:
@@ -154,30 +164,29 @@ def edit_cases(cases: list[str]) -> None:
             subprocess.run([dvc_exe(), "commit", "--force", "-q"], cwd=clone, env=env, check=True,
                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
-        rows = []
+        extra = ["--dry"] if dry else []
+        print(f"\nedits in a scratch clone ({total} stages{'; dvc repro --dry: the stages an edit reruns directly' if dry else ''}):",
+              flush=True)
         for case in cases:
             baseline()
             if case == "number":
                 key, reader = number_edit(clone)
-                what = f"{THESIS} {key} (read by {reader})"
-                ran, dt = repro(clone, env)
+                what = f"{THESIS} {key} (read by {reader[0]})"
+                ran, dt = repro(clone, env, *extra)
             elif case in ("hardware", "core"):
                 rel = "src/qcar/hardware/emulator.py" if case == "hardware" else "src/qcar/science/norms.py"
                 with open(clone / rel, "a", encoding="utf-8") as fh:
                     fh.write("\n# an edited comment\n")
                 what = f"comment in {rel}"
-                ran, dt = repro(clone, env)
+                ran, dt = repro(clone, env, *extra)
             elif case == "cold":
                 what = "dvc repro --force"
-                ran, dt = repro(clone, env, "--force")
+                ran, dt = repro(clone, env, "--force", *extra)
             else:
                 raise SystemExit(f"unknown case {case!r}; cases: {', '.join(CASES)}")
-            rows.append((case, what, ran, dt))
-        print(f"\nedits in a scratch clone ({total} stages):")
-        for case, what, ran, dt in rows:
-            print(f"{case:9s} {len(ran):3d} stages {dt:8.1f} s   {what}")
+            print(f"{case:9s} {len(ran):3d} stages {dt:8.1f} s   {what}", flush=True)
             if ran and len(ran) < total:
-                print(f"{'':9s} ran: {', '.join(ran)}")
+                print(f"{'':9s} ran: {', '.join(ran)}", flush=True)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
 
@@ -186,12 +195,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
     ap.add_argument("--no-stage-table", action="store_true", help="skip the per-stage table (run in the checkout)")
+    ap.add_argument("--dry", action="store_true", help="list what each edit would rerun (dvc repro --dry), not run it")
     args = ap.parse_args()
     if not args.no_stage_table:
         stage_table()
     cases = [c for c in args.cases.split(",") if c]
     if cases:
-        edit_cases(cases)
+        edit_cases(cases, dry=args.dry)
 
 
 if __name__ == "__main__":
