@@ -23,3 +23,12 @@ Planned: ``mjcfdoc`` (the documentation of the MuJoCo rig's files),
 """
 
 __all__: list[str] = []
+
+import os as _os
+
+if _os.environ.get("DVC_STAGE"):
+    # Inside a DVC stage: record what it reads, for its declared params (qcar.repro.reads).  The
+    # transcription keeps what was read before this import, so the order of a script's imports is free.
+    from qcar.repro import reads as _reads
+
+    _reads.record_stage(_os.environ["DVC_STAGE"])

@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import yaml
@@ -21,6 +21,26 @@ from qcar.repro import paths
 __all__ = ["SIGNIFICANT_DIGITS", "as_float", "markdown_table", "params", "read_json", "write_json", "write_text"]
 
 SIGNIFICANT_DIGITS = 10
+
+#: Called with every ``params.yaml`` key path read (a section, or ``""`` for
+#: the whole file).  Empty except while :mod:`qcar.repro.pipeline` records a
+#: pipeline stage's reads, from which the stage's DVC ``params:`` are written.
+PARAM_HOOKS: list[Callable[[str], None]] = []
+
+
+def note_param_read(path: str) -> None:
+    """Tell the recorders in :data:`PARAM_HOOKS` that ``params.yaml``'s ``path`` was read.
+
+    For readers that take ``params.yaml`` apart themselves (the report's
+    ``params:`` placeholders) rather than through :func:`params`.
+
+    Parameters
+    ----------
+    path : str
+        Dotted key path into ``params.yaml`` (``""``: the whole file).
+    """
+    for hook in PARAM_HOOKS:
+        hook(path)
 
 
 def _clean(obj: Any, where: str = "$") -> Any:
@@ -147,6 +167,7 @@ def params(section: str | None = None) -> dict[str, Any]:
     KeyError
         If ``params.yaml`` has no such section (the message lists those it has).
     """
+    note_param_read(section or "")
     with open(paths.PARAMS, encoding="utf-8") as fh:
         data = yaml.safe_load(fh)
     if section is None:

@@ -18,7 +18,7 @@ Examples
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import yaml
@@ -27,7 +27,7 @@ from pathlib import Path
 
 __all__ = [
     "THESIS_DATA", "ThesisKeyError", "load", "load_printed", "node", "printed", "printed_format",
-    "exact_entries", "value", "source", "matrix",
+    "exact_entries", "value", "source", "matrix", "keys_read", "READ_HOOKS",
 ]
 
 
@@ -39,23 +39,51 @@ class ThesisKeyError(KeyError):
     """A key path that does not exist in the transcription."""
 
 
-@lru_cache(maxsize=1)
-def load() -> dict[str, Any]:
-    """The whole transcription as nested dictionaries (cached, do not mutate).
+#: Called with every key path the accessors below read (``""`` for the whole
+#: file), after it is added to :func:`keys_read`.  The reproduction tooling
+#: registers here to record a pipeline stage's reads, from which the stage's DVC
+#: ``params:`` are written; so a read that bypasses these accessors would go
+#: unrecorded.
+READ_HOOKS: list[Callable[[str], None]] = []
+
+# Every key path read in this process, so that a recorder started late (after
+# modules that read the transcription at import) still sees the earlier reads.
+_READ: set[str] = set()
+
+
+def _note(path: str) -> None:
+    _READ.add(path)
+    for hook in READ_HOOKS:
+        hook(path)
+
+
+def keys_read() -> frozenset[str]:
+    """Every key path this process has read through the accessors of this module so far.
 
     Returns
     -------
-    dict of str to Any
-        ``data/thesis.yaml`` parsed by ``yaml.safe_load`` (numbers as int or
-        float); the same object on every call.
+    frozenset of str
+        Dotted key paths (``""``: the whole transcription, by :func:`load`).
 
-    Raises
-    ------
-    FileNotFoundError
-        If the transcription file is missing.
+    Examples
+    --------
+    >>> _ = value("hinf_norms.tuned.open_loop")
+    >>> "hinf_norms.tuned.open_loop" in keys_read()
+    True
     """
+    return frozenset(_READ)
+
+
+@lru_cache(maxsize=1)
+def _load() -> dict[str, Any]:
     with open(THESIS_DATA, encoding="utf-8") as fh:
         return yaml.safe_load(fh)
+
+
+def load() -> dict[str, Any]:
+    """The whole transcription as nested dictionaries (cached, do not mutate)."""
+    _note("")
+    return _load()
 
 
 class _TextLoader(yaml.SafeLoader):
@@ -130,7 +158,8 @@ def node(path: str) -> Any:
     >>> node("tuned_parameters.m_s_kg")
     {'value': 20, 'source': '§4.3.2'}
     """
-    return _walk(load(), path)
+    _note(path)
+    return _walk(_load(), path)
 
 
 def printed(path: str) -> Any:
@@ -158,6 +187,7 @@ def printed(path: str) -> Any:
     >>> printed("appendix_b.plant.A")[0]
     ['0', '0', '1.0000', '0']
     """
+    _note(path)
     item = _walk(load_printed(), path)
     if isinstance(item, dict) and "value" in item:
         return item["value"]
@@ -167,9 +197,13 @@ def printed(path: str) -> Any:
 def _nearest(path: str, key: str) -> Any:
     parts = path.split(".")
     for depth in range(len(parts), 0, -1):
-        item = node(".".join(parts[:depth]))
+        item = _walk(_load(), ".".join(parts[:depth]))
         if isinstance(item, dict) and key in item:
+            _note(".".join([*parts[:depth], key]))
             return item[key]
+    # Nothing found: what was read is the node itself (an absent key cannot be
+    # a DVC parameter, so a `key` added above `path` later is not noticed).
+    _note(path)
     return None
 
 
@@ -234,9 +268,11 @@ def exact_entries(path: str) -> list[list[int]]:
     [[0, 2], [1, 3]]
     """
     parts = path.split(".")
-    block = node(".".join(parts[:-1])) if len(parts) > 1 else None
+    block = _walk(_load(), ".".join(parts[:-1])) if len(parts) > 1 else None
     if isinstance(block, dict) and isinstance(block.get("exact_entries"), dict):
+        _note(".".join([*parts[:-1], "exact_entries"]))
         return [list(ix) for ix in block["exact_entries"].get(parts[-1], [])]
+    _note(path)
     return []
 
 
