@@ -32,8 +32,10 @@ True
 
 from __future__ import annotations
 
+import ctypes
 import math
 import multiprocessing as mp
+import os
 import resource
 import signal
 from dataclasses import dataclass, field
@@ -1175,9 +1177,36 @@ def hinf_riccati(P: ct.StateSpace, nmeas: int, ncon: int, *, rtol: float = 1e-4,
 # SLICOT through python-control, in a child process with a time limit
 
 
+def _single_threaded_blas() -> None:
+    """Make this process's OpenBLAS copies run one thread.
+
+    An idle OpenBLAS thread spins, and spins longer on a busy machine, so with
+    several threads the CPU time a computation uses depends on the load; with
+    one it is the computation's own.  Copies loaded later read the variable.
+    """
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    try:
+        with open("/proc/self/maps", encoding="utf-8") as fh:
+            libs = sorted({line.split()[-1] for line in fh if "openblas" in line.rsplit("/", 1)[-1]})
+    except OSError:
+        return
+    for lib in libs:
+        try:
+            handle = ctypes.CDLL(lib)
+        except OSError:
+            continue
+        for symbol in ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads",
+                       "openblas_set_num_threads64_", "openblas_set_num_threads"):
+            fn = getattr(handle, symbol, None)
+            if fn is not None:
+                fn(ctypes.c_int(1))
+                break
+
+
 def _hinfsyn_child(args: tuple, queue: "mp.Queue", cpu_limit_s: float) -> None:
     A, B, C, D, nmeas, ncon = args
     # A CPU-time limit, not a wall-clock one: whether SB10AD "finishes" must not depend on the machine's load.
+    _single_threaded_blas()
     limit = max(1, math.ceil(cpu_limit_s))
     resource.setrlimit(resource.RLIMIT_CPU, (limit, limit + 1))
     try:
@@ -1197,9 +1226,10 @@ def slicot_hinfsyn(P: ct.StateSpace, nmeas: int, ncon: int, *, cpu_limit_s: floa
     Nothing here hangs the caller.  The child is forked, so this needs a
     platform with ``fork`` (and ``resource``, POSIX).
 
-    The limit is on the child's CPU time (``RLIMIT_CPU``), so the outcome does
-    not depend on how busy the machine is; a wall-clock limit, by default
-    twenty times the CPU limit, only backs it up.
+    The limit is on the child's CPU time (``RLIMIT_CPU``), with its BLAS on
+    one thread (idle BLAS threads spin, longer on a busy machine), so the
+    outcome does not depend on how busy the machine is; a wall-clock limit,
+    by default twenty times the CPU limit, only backs it up.
 
     Parameters
     ----------
