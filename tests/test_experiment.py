@@ -63,6 +63,32 @@ def test_batch_path_gives_the_per_sample_samples(cfg):
                 np.testing.assert_allclose(rb.signals[s], rs.signals[s], rtol=0, atol=1e-14 * max(1, np.max(np.abs(rs.signals[s]))))
 
 
+def test_linear_batch_path_keeps_its_per_sample_products(cfg):
+    # run_batch makes its input products up front; every sample must still be bit-identical to the
+    # recurrence x_{k+1} = x_k Ad' + u_k Bd' made one sample at a time (road and force both nonzero,
+    # the force clamped, runs of several counts).
+    lin = backends.LinearBackend.from_params(cfg.params, force_limit_N=2.0)
+    rng = np.random.default_rng(8)
+    for n_runs in (1, 3, 7):
+        exps = [Experiment(f"r{i}", 1000.0, road_m=_road(seed=i, duration=1.5), force_N=rng.normal(0.0, 2.0, 1500))
+                for i in range(n_runs)]
+        got = lin.run_batch(exps)
+        road = np.stack([e.road_m for e in exps])
+        force = np.clip(np.stack([e.force_N for e in exps]), -2.0, 2.0)
+        U = np.stack([road, force], axis=-1)
+        X = np.zeros((n_runs, 1500, 4))
+        x = np.zeros((n_runs, 4))
+        for k in range(1500):
+            X[:, k] = x
+            x = x @ lin.Ad.T + U[:, k] @ lin.Bd.T
+        Y = X @ lin.C.T + U @ lin.D.T
+        for i, sig in enumerate(got):
+            assert np.array_equal(sig[models.FORCE], force[i]) and np.array_equal(sig[models.ROAD], road[i])
+            for j, name in enumerate(lin.outputs):
+                assert np.array_equal(sig[name], Y[i, :, j]), (n_runs, name)
+        assert np.sum(np.abs(force) == 2.0) > 10
+
+
 def test_closed_loop_on_the_linear_backend_equals_the_discrete_interconnection(cfg):
     # Independent reference: plant ZOH (scipy) and the discrete controller assembled into one
     # discrete closed loop and simulated by scipy.signal.dlsim.
@@ -106,6 +132,60 @@ def test_tight_mujoco_loop_equals_the_generic_step_path(cfg):
     slow = runner.run(exp, Generic(backends.MujocoBackend(cfg, sensors=sm)))
     for s in fast.signals:
         np.testing.assert_array_equal(fast.signals[s], slow.signals[s])
+
+
+class _SampleBySample(backends.Backend):
+    """The sample-by-sample interface of a backend only: the runner cannot take its block or batch path."""
+
+    name = "sample_by_sample"
+
+    def __init__(self, inner):
+        self.inner = inner
+
+    def reset(self, experiment):
+        self.inner.reset(experiment)
+
+    def feedback(self):
+        return self.inner.feedback()
+
+    def step(self, road_m, force_N):
+        return self.inner.step(road_m, force_N)
+
+    def describe(self):
+        return self.inner.describe()
+
+
+def test_linear_block_path_is_bit_identical_to_the_step_path(cfg):
+    # Closed loop, saturated (the 1 N clamp binds: checked below), noisy and quantised sensors, a
+    # block size that does not divide the run: run() takes LinearBackend.run_block; feedback()/step()
+    # must give exactly the same samples, not merely close ones.
+    sm = SensorModel(noise_std={models.DEFLECTION: 1e-5, models.ACCELERATION: 0.02, models.FORCE: 0.01},
+                     quantum={models.DEFLECTION: 1e-6, models.BODY_DISPLACEMENT: 1e-6})
+    exp = Experiment("cl", 1000.0, road_m=_road(duration=2.0), controller=_stable_controller(1e-3), seed=4,
+                     force_N=1.5 * np.sin(np.arange(2000) / 50.0))
+    fast_backend = backends.LinearBackend.from_params(cfg.params, force_limit_N=1.0, sensors=sm)
+    assert isinstance(fast_backend, backends.BlockBackend)
+    fast = runner.run(exp, fast_backend, block=300)
+    slow = runner.run(exp, _SampleBySample(backends.LinearBackend.from_params(cfg.params, force_limit_N=1.0,
+                                                                              sensors=sm)))
+    assert list(fast.signals) == list(slow.signals)
+    for s in fast.signals:
+        assert np.array_equal(fast.signals[s], slow.signals[s]), s
+    assert fast.meta["force_peak_commanded_N"] == slow.meta["force_peak_commanded_N"] > 1.0
+    true_force = np.abs(fast.signals[models.FORCE] - sm.draw(exp.n_samples, exp.seed)[models.FORCE])
+    assert np.sum(true_force > 1.0 - 1e-12) > 10          # saturated samples
+    assert np.max(true_force) <= 1.0 + 1e-12
+    # ... and so does the open loop, and a run stopped by its stroke limit in the middle of a block.
+    stopped = Experiment("stroke", 1000.0, road_m=np.zeros(1000), force_N=np.full(1000, 1.0),
+                         controller=_stable_controller(1e-3), limits=Limits(force_N=100.0, stroke_m=0.002, abort=True))
+    for e in (Experiment("ol", 1000.0, road_m=_road(duration=1.0), seed=2), stopped):
+        fast = runner.run(e, backends.LinearBackend.from_params(cfg.params, 137.0, sensors=sm), keep_partial=True)
+        slow = runner.run(e, _SampleBySample(backends.LinearBackend.from_params(cfg.params, 137.0, sensors=sm)),
+                          keep_partial=True)
+        assert fast.meta.get("aborted") == slow.meta.get("aborted")
+        for s in fast.signals:
+            assert np.array_equal(fast.signals[s], slow.signals[s]), s
+    assert "stroke limit" in fast.meta["aborted"] and 0 < len(fast) < stopped.n_samples
 
 
 def test_block_path_stops_at_a_stroke_violation_on_the_last_sample_of_a_block(cfg):

@@ -33,7 +33,7 @@ real rig samples its accelerometer before it applies command k; the hardware
 protocol documents that one-sample offset of the direct term.
 
 Backends here: :class:`LinearBackend` (exact zero-order-hold discretisation of
-a state-space model; a batch backend) and :class:`MujocoBackend` (the MJCF
+a state-space model; a block and batch backend) and :class:`MujocoBackend` (the MJCF
 rig; a block and batch backend, the batch path in C through
 ``mujoco.rollout`` on all cores).
 
@@ -46,7 +46,7 @@ Examples
 >>> exp = experiment.Experiment("demo", 1000.0, road_m=signals.sine(t, 0.01, 5.0))
 >>> lin = backends.LinearBackend.from_params(p, force_limit_N=137.0)
 >>> isinstance(lin, backends.BatchBackend), isinstance(lin, backends.BlockBackend)
-(True, False)
+(True, True)
 >>> rec = runner.run(exp, lin)
 >>> len(rec), sorted(rec.signals)[:2]
 (2000, ['actuator_force_N', 'body_acceleration_m_s2'])
@@ -261,13 +261,17 @@ def _sensors_description(sensors: SensorModel) -> dict[str, Any]:
     return {"noise_std": dict(sensors.noise_std), "quantum": dict(sensors.quantum)}
 
 
-class LinearBackend(SimulatedSensors, BatchBackend):
+class LinearBackend(SimulatedSensors, BlockBackend, BatchBackend):
     """A linear state-space model, discretised exactly (zero-order hold on the inputs).
 
     ``sys`` maps [x_r, F] to outputs that include
     :data:`~qcar.sim.experiment.FEEDBACK_SIGNALS`; the applied force is
     clamped to ``force_limit_N``.  Outputs the model does not have are absent
     from its recordings (the N4S4 model has no x_s).
+
+    Its block path (:meth:`run_block`) does the arithmetic of
+    :meth:`feedback` and :meth:`step` in the same order, so a closed loop run
+    in blocks is bit-identical to one run sample by sample.
 
     Parameters
     ----------
@@ -357,6 +361,111 @@ class LinearBackend(SimulatedSensors, BatchBackend):
         self._discretise(experiment.dt_s)
         self.x = np.zeros(self.sys.nstates)
         self.start_sensors(experiment)
+        self._exp = experiment
+        # What run_block measures, before the sensor model (block_signals applies it).
+        self._y = np.empty((experiment.n_samples, len(self.outputs)))
+        self._f = np.empty(experiment.n_samples)
+
+    def run_block(self, ctrl: DiscreteController | None, commanded: np.ndarray, a: int, b: int,
+                  force_cap: float, stroke_abort: float | None) -> BlockResult:
+        """Samples a .. b-1 in one tight loop: the runner's fast path, bit-identical to :meth:`feedback` and :meth:`step`.
+
+        Per sample it makes the same matrix products in the same order as the
+        sample-by-sample path (the feedback row ``C[i_y] @ x``, the
+        controller's update, ``C @ x + D @ u``, ``Ad @ x + Bd @ u``), clamps
+        the command first to ``force_cap`` and then to ``force_limit_N`` as
+        the runner and :meth:`step` do, and reads the run's noise at the same
+        indices; only the bookkeeping (dicts, per-sample sensor calls on the
+        recorded signals) is left out.
+
+        Parameters
+        ----------
+        ctrl : DiscreteController or None
+            The experiment's controller (already reset), or None.
+        commanded : array
+            Filled with the commanded force of samples a .. b-1 [N].
+        a, b : int
+            First sample and the sample after the last.
+        force_cap : float
+            Force clamp [N] (the experiment's limit; infinite if none).
+        stroke_abort : float or None
+            Stop after the first sample whose reported |deflection| exceeds this [m].
+
+        Returns
+        -------
+        BlockResult
+            Where the block ended and why.
+
+        Raises
+        ------
+        KeyError
+            If the controller reads a signal other than the deflection (as :meth:`feedback` would).
+        """
+        if ctrl is not None and ctrl.input_name != models.DEFLECTION:
+            raise KeyError(ctrl.input_name)
+        exp = self._exp
+        road, ff = exp.road_m, exp.force_N
+        C, D, Ad, Bd = self.C, self.D, self.Ad, self.Bd
+        iy = self._iy
+        c_fb = C[iy]
+        lim = self.force_limit_N
+        sensors = self.sensors
+        noisy = sensors.active
+        noise = self._noise
+        Y, F = self._y, self._f
+        x = self.x
+        defl = models.DEFLECTION
+        result = BlockResult(b)
+        for k in range(a, b):
+            u = ff[k]
+            if ctrl is not None:
+                y = float(c_fb @ x)
+                if noisy:
+                    y = float(sensors.measure(defl, y, noise, k))
+                u += ctrl.update(y)
+            commanded[k] = u
+            if not math.isfinite(u):
+                result = BlockResult(k, diverged=True)
+                break
+            u = min(max(u, -force_cap), force_cap)
+            f = min(max(u, -lim), lim)
+            uk = np.array([float(road[k]), f])
+            Y[k] = C @ x + D @ uk
+            x = Ad @ x + Bd @ uk
+            F[k] = f
+            if stroke_abort is not None:
+                d = float(Y[k, iy])
+                if noisy:
+                    d = float(sensors.measure(defl, d, noise, k))
+                if abs(d) > stroke_abort:
+                    result = BlockResult(k + 1, stroke_exceeded=True)
+                    break
+        self.x = x
+        self._k = result.end     # the sensors' sample counter, as step() leaves it
+        return result
+
+    def block_signals(self, a: int, b: int) -> dict[str, np.ndarray]:
+        """Road, applied force and every model output of samples a .. b-1 run by :meth:`run_block`, as reported.
+
+        The sensor model acts element by element, so applying it to the
+        block's arrays gives the values :meth:`step` reports sample by sample.
+
+        Parameters
+        ----------
+        a, b : int
+            First sample and the sample after the last.
+
+        Returns
+        -------
+        dict of str to array
+            One array of b - a samples per signal, in the order of :meth:`step`'s keys.
+        """
+        sig = {models.ROAD: np.array(self._exp.road_m[a:b], dtype=float), models.FORCE: self._f[a:b].copy()}
+        sig.update({name: self._y[a:b, j].copy() for j, name in enumerate(self.outputs)})
+        if self.sensors.active:
+            sig = {k: np.asarray(self.sensors.measure(k, v, self._noise, slice(a, b)), dtype=float)
+                   for k, v in sig.items()}
+        return sig
 
     def feedback(self) -> dict[str, float]:
         """The deflection at t_k as the sensor reports it.
@@ -411,12 +520,16 @@ class LinearBackend(SimulatedSensors, BatchBackend):
         force = np.clip(np.stack([e.force_N for e in experiments]), -self.force_limit_N, self.force_limit_N)
         U = np.stack([road, force], axis=-1)                      # (runs, n, 2)
         n_runs, n = road.shape
+        AdT, BdT = self.Ad.T, self.Bd.T
+        # x_{k+1} = x_k Ad' + u_k Bd' with (runs × 2) @ (2 × states) input products: they do not depend on
+        # the state, so they are made up front by one stacked matmul, which makes the same 2-d product
+        # for each sample as the loop would (same shapes, so the same kernel and the same bits).
+        UB = np.ascontiguousarray(U.transpose(1, 0, 2)) @ BdT    # (n, runs, states)
         X = np.zeros((n_runs, n, self.sys.nstates))
         x = np.zeros((n_runs, self.sys.nstates))
-        AdT, BdT = self.Ad.T, self.Bd.T
-        for k in range(n):
+        for k in range(1, n):
+            x = x @ AdT + UB[k - 1]
             X[:, k] = x
-            x = x @ AdT + U[:, k] @ BdT
         Y = X @ self.C.T + U @ self.D.T
         out = []
         for i, e in enumerate(experiments):

@@ -65,9 +65,9 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
     blocks of ``block`` samples; an exception (or Ctrl-C) flushes what was
     measured and marks the recording aborted before re-raising.  A
     non-finite controller output (a diverging loop) stops the run like a
-    limit violation.  A :class:`~qcar.sim.backends.BlockBackend` (MuJoCo)
-    runs each block in one tight loop; the samples are the same as through
-    ``step``.  Any other backend goes sample by sample and has its
+    limit violation.  A :class:`~qcar.sim.backends.BlockBackend` (MuJoCo,
+    linear) runs each block in one tight loop; the samples are the same as
+    through ``step``.  Any other backend goes sample by sample and has its
     ``after_sample(k, measured)`` called after sample k is stored; an
     exception from it stops the run with sample k kept.
 
