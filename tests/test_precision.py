@@ -174,3 +174,24 @@ def test_an_infinite_member_found_only_by_the_search_is_flagged():
     r = precision.value_range(lambda m: math.inf if m["a"][0, 0] >= 0.05 else 1.0, rs, n_samples=16,
                               n_vertices=4, finite_only=True)
     assert r.as_result()["infinite_members"] is True and r.hi == 1.0
+
+
+@pytest.mark.parametrize("key", ["mathematical", "tuned", "n4s4"])
+def test_printed_loops_are_bit_identical_to_the_generalized_plant_route(key):
+    # printed.closed_loop / open_loop skip building the generalized plant; the matrices, signal names
+    # and time base must be exactly those of plant.close_loop / plant.open_loop on plant.generalized_plant.
+    from qcar.science import plant
+    rs = printed.rounding_set(key, printed.BLOCKS[key])
+    rng = np.random.default_rng(3)
+    for u in [np.zeros(rs.dim), *rs.sample(rng, 3)]:
+        M = printed.members(key, rs.at(u))
+        for G in (M.design_plant, M.evaluation_plant):
+            for both in (False, True):
+                perf = list(G.output_labels) if both else [G.output_labels[0]]
+                P = plant.generalized_plant(G, performance=perf)
+                for fast, ref in ((printed.closed_loop(G, M.controller, both_outputs=both), plant.close_loop(P, M.controller)),
+                                  (printed.open_loop(G, both_outputs=both), plant.open_loop(P))):
+                    for a, b in zip((fast.A, fast.B, fast.C, fast.D), (ref.A, ref.B, ref.C, ref.D)):
+                        assert a.shape == b.shape and np.array_equal(a, b) and a.flags.c_contiguous == b.flags.c_contiguous
+                    assert (fast.input_labels, fast.output_labels, fast.state_labels, fast.name, fast.dt) == \
+                        (ref.input_labels, ref.output_labels, ref.state_labels, ref.name, ref.dt)

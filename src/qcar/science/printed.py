@@ -227,11 +227,71 @@ def closed_loop(plant_model: ct.StateSpace, K: ct.StateSpace, *, both_outputs: b
 
     Raises
     ------
+    ValueError
+        If the plant lacks the road or force input or the deflection output, or ``K`` is not SISO.
     IllPosedLoopError
         If the loop is ill-posed.
     """
-    perf = list(plant_model.output_labels) if both_outputs else [plant_model.output_labels[0]]
-    return plant.close_loop(plant.generalized_plant(plant_model, performance=perf), K)
+    # The arithmetic of plant.close_loop(plant.generalized_plant(...), K), in the same order on the
+    # same arrays, without building the generalized plant: a rounding-set search closes the loop of
+    # tens of thousands of members, and a StateSpace object costs more than the products.
+    perf, A, B, C, D = _generalized(plant_model, both_outputs)
+    if K.ninputs != 1 or K.noutputs != 1:
+        raise ValueError(f"K has {K.ninputs} inputs and {K.noutputs} outputs; expected nmeas=1, ncon=1")
+    Ak, Bk, Ck, Dk = (np.asarray(m, dtype=float) for m in (K.A, K.B, K.C, K.D))
+    nz = len(perf)
+    B1, B2 = B[:, :1], B[:, 1:]
+    C1, C2 = C[:nz], C[nz:]
+    D11, D12, D21, D22 = D[:nz, :1], D[:nz, 1:], D[nz:, :1], D[nz:, 1:]
+    I_minus = np.eye(1) - Dk @ D22
+    if np.linalg.cond(I_minus) > 1e12:
+        raise plant.IllPosedLoopError("I - D_K D_22 is singular: the loop u = K y has no unique solution")
+    M = np.linalg.inv(I_minus)
+    Ux, Uk, Uw = M @ Dk @ C2, M @ Ck, M @ Dk @ D21      # u = Ux x + Uk xk + Uw w
+    Yx, Yk, Yw = C2 + D22 @ Ux, D22 @ Uk, D21 + D22 @ Uw  # y = Yx x + Yk xk + Yw w
+    Acl = np.block([[A + B2 @ Ux, B2 @ Uk], [Bk @ Yx, Ak + Bk @ Yk]])
+    Bcl = np.vstack([B1 + B2 @ Uw, Bk @ Yw])
+    Ccl = np.hstack([C1 + D12 @ Ux, D12 @ Uk])
+    Dcl = D11 + D12 @ Uw
+    states = list(plant_model.state_labels) + [f"K.{s}" for s in K.state_labels]
+    return ct.ss(Acl, Bcl, Ccl, Dcl, plant.common_dt(plant_model, K), inputs=[models.ROAD], outputs=perf,
+                 states=states, name=f"Fl(P[{plant_model.name}],{K.name})")
+
+
+def _generalized(plant_model: ct.StateSpace, both_outputs: bool) -> tuple[list[str], np.ndarray, np.ndarray,
+                                                                          np.ndarray, np.ndarray]:
+    """The performance outputs and the matrices of ``plant.generalized_plant(plant_model, performance=...)``.
+
+    Parameters
+    ----------
+    plant_model : control.StateSpace
+        A plant of :class:`Members`.
+    both_outputs : bool
+        Performance outputs [z; y] instead of z alone.
+
+    Returns
+    -------
+    perf : list of str
+        The performance output names.
+    A, B, C, D : numpy.ndarray
+        The generalized plant's matrices, inputs [ROAD, FORCE], outputs perf + [DEFLECTION].
+
+    Raises
+    ------
+    ValueError
+        If the plant lacks one of those inputs or outputs.
+    """
+    outs, ins = list(plant_model.output_labels), list(plant_model.input_labels)
+    perf = outs if both_outputs else [outs[0]]
+    for what, labels, wanted in (("outputs", outs, perf + [models.DEFLECTION]),
+                                 ("inputs", ins, [models.ROAD, models.FORCE])):
+        for name in wanted:
+            if name not in labels:
+                raise ValueError(f"{what}: signal {name!r} is not one of the model's {what} {labels}")
+    out_idx = [outs.index(n) for n in perf + [models.DEFLECTION]]
+    in_idx = [ins.index(models.ROAD), ins.index(models.FORCE)]
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (plant_model.A, plant_model.B, plant_model.C, plant_model.D))
+    return perf, A, B[:, in_idx], C[out_idx, :], D[np.ix_(out_idx, in_idx)]
 
 
 def open_loop(plant_model: ct.StateSpace, *, both_outputs: bool = False) -> ct.StateSpace:
@@ -249,9 +309,17 @@ def open_loop(plant_model: ct.StateSpace, *, both_outputs: bool = False) -> ct.S
     -------
     control.StateSpace
         The plant's road channel(s).
+
+    Raises
+    ------
+    ValueError
+        If the plant lacks the road or force input or the deflection output.
     """
-    perf = list(plant_model.output_labels) if both_outputs else [plant_model.output_labels[0]]
-    return plant.open_loop(plant.generalized_plant(plant_model, performance=perf))
+    # plant.open_loop(plant.generalized_plant(...)) without building the generalized plant.
+    perf, A, B, C, D = _generalized(plant_model, both_outputs)
+    nz = len(perf)
+    return ct.ss(A, B[:, :1], C[:nz], D[:nz, :1], getattr(plant_model, "dt", 0), inputs=[models.ROAD], outputs=perf,
+                 states=list(plant_model.state_labels), name=f"open(P[{plant_model.name}])")
 
 
 def fast_peak(sys: ct.StateSpace, *, n_grid: int = 300) -> float:
