@@ -20,6 +20,8 @@ import numpy as np
 
 from qcar.science import models, norms, plant, precision, printed, printed_inputs, thesis, verify
 
+from qcar.sim import parallel
+
 from qcar.repro import paths, results
 
 NAME = "tab_5_hinf_norms"
@@ -229,8 +231,9 @@ def main() -> None:
                       f"≤ {ol['method_rel_difference']:.0e}); closest of {len(mine)} variants to {t:g}: "
                       f"{best} = {mine[best]:.6g}")
 
-    for key in models.DESIGNS:
-        add_ranges(values[key], rounding_ranges(key), key)
+    # The designs' rounding-set searches are independent and seeded: shared among the cores, same results.
+    for key, rr in zip(models.DESIGNS, parallel.ordered_map(rounding_ranges, list(models.DESIGNS))):
+        add_ranges(values[key], rr, key)
     values["peaks_reduced"] = {
         "value": [values[k]["peak_reduced"]["value"] for k in models.DESIGNS],
         "range": [[values[k]["peak_reduced"]["range"][0] for k in models.DESIGNS],
