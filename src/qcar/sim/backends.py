@@ -404,20 +404,22 @@ class LinearBackend(SimulatedSensors, BlockBackend, BatchBackend):
         if ctrl is not None and ctrl.input_name != models.DEFLECTION:
             raise KeyError(ctrl.input_name)
         exp = self._exp
-        road, ff = exp.road_m, exp.force_N
+        # Python floats of the same doubles: float arithmetic and comparisons give the same values.
+        road, ff = exp.road_m[a:b].tolist(), exp.force_N[a:b].tolist()
         C, D, Ad, Bd = self.C, self.D, self.Ad, self.Bd
         iy = self._iy
         c_fb = C[iy]
-        lim = self.force_limit_N
+        lim, cap = self.force_limit_N, force_cap
         sensors = self.sensors
         noisy = sensors.active
         noise = self._noise
         Y, F = self._y, self._f
         x = self.x
+        uk = np.empty(2)      # [road, applied force] of the sample, read by its two products only
         defl = models.DEFLECTION
         result = BlockResult(b)
         for k in range(a, b):
-            u = ff[k]
+            u = ff[k - a]
             if ctrl is not None:
                 y = float(c_fb @ x)
                 if noisy:
@@ -427,9 +429,13 @@ class LinearBackend(SimulatedSensors, BlockBackend, BatchBackend):
             if not math.isfinite(u):
                 result = BlockResult(k, diverged=True)
                 break
-            u = min(max(u, -force_cap), force_cap)
-            f = min(max(u, -lim), lim)
-            uk = np.array([float(road[k]), f])
+            # min(max(u, -cap), cap) of the runner, then of step(), written out (max(a, b) is a unless b > a)
+            u = -cap if -cap > u else u
+            u = cap if cap < u else u
+            f = -lim if -lim > u else u
+            f = lim if lim < f else f
+            uk[0] = road[k - a]
+            uk[1] = f
             Y[k] = C @ x + D @ uk
             x = Ad @ x + Bd @ uk
             F[k] = f
