@@ -22,6 +22,8 @@ stages:
       - src/qcar/science/printed_inputs.py
       - src/qcar/science/thesis.py
       - src/qcar/science/verify.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/parallel.py
     params:
       - src/qcar/data/thesis.yaml:
           - appendix_a.controller.A
@@ -41,13 +43,10 @@ stages:
           - appendix_b.controller.B
           - appendix_b.controller.C
           - appendix_b.controller.D
-          - appendix_b.controller.printed_format
           - appendix_b.plant.A
           - appendix_b.plant.B
           - appendix_b.plant.C
           - appendix_b.plant.D
-          - appendix_b.plant.exact_entries
-          - appendix_b.plant.printed_format
           - appendix_c.controller.A
           - appendix_c.controller.B
           - appendix_c.controller.C
@@ -660,6 +659,12 @@ stages:
           - appendix_a.plant.D
           - appendix_a.plant.exact_entries
           - appendix_a.plant.printed_format
+          - captions.fig_5_4
+          - captions.fig_5_5
+          - captions.fig_5_6
+          - captions.fig_5_7
+          - captions.fig_5_8
+          - captions.fig_5_9
           - road_profiles.n_sines
     outs:
       - figures/fig_5_4_to_5_9_mathematical.png: {cache: false}
@@ -731,6 +736,12 @@ stages:
           - appendix_b.plant.D
           - appendix_b.plant.exact_entries
           - appendix_b.plant.printed_format
+          - captions.fig_5_10
+          - captions.fig_5_11
+          - captions.fig_5_12
+          - captions.fig_5_13
+          - captions.fig_5_14
+          - captions.fig_5_15
           - road_profiles.n_sines
     outs:
       - figures/fig_5_10_to_5_15_tuned.png: {cache: false}
@@ -806,6 +817,12 @@ stages:
           - appendix_c.n4s4_filtered.C
           - appendix_c.n4s4_filtered.D
           - appendix_c.n4s4_filtered.printed_format
+          - captions.fig_5_16
+          - captions.fig_5_17
+          - captions.fig_5_18
+          - captions.fig_5_19
+          - captions.fig_5_20
+          - captions.fig_5_21
           - road_profiles.n_sines
     outs:
       - figures/fig_5_16_to_5_21_n4s4.png: {cache: false}
@@ -877,6 +894,12 @@ stages:
           - appendix_c.controller.B
           - appendix_c.controller.C
           - appendix_c.controller.D
+          - captions.fig_5_22
+          - captions.fig_5_23
+          - captions.fig_5_24
+          - captions.fig_5_25
+          - captions.fig_5_26
+          - captions.fig_5_27
           - road_profiles.n_sines
     outs:
       - figures/fig_5_22_to_5_27_real_system.png: {cache: false}

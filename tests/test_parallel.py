@@ -47,3 +47,17 @@ def test_processes_rejects_a_bad_environment_value(monkeypatch):
     monkeypatch.setenv("QCAR_PROCESSES", "1")
     assert parallel.processes() == 1
     assert parallel.ordered_map(lambda i: -i, [1, 2, 3]) == [-1, -2, -3]
+
+
+def test_transcription_reads_of_the_workers_count_in_the_parent():
+    from qcar.science import thesis
+
+    keys = ["hinf_norms.tuned.open_loop", "hinf_norms.tuned.closed_loop", "tuned_parameters.m_s_kg"]
+    seen: list[str] = []
+    thesis.READ_HOOKS.append(seen.append)
+    try:
+        parallel.ordered_map(thesis.value, keys, n_processes=2)
+    finally:
+        thesis.READ_HOOKS.remove(seen.append)
+    # Item 0 is read in this process, items 1 and 2 in the worker: all three reach the hooks.
+    assert set(keys) <= set(seen) and set(keys) <= thesis.keys_read()

@@ -14,7 +14,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from qcar.repro import paths, pipeline, reads, report, results
+from qcar.repro import paths, pipeline, reads, results
+from qcar.repro.report import placeholders
 from qcar.science import thesis
 
 ROOT = paths.ROOT
@@ -75,7 +76,7 @@ def test_static_deps_cover_what_importing_the_script_loads(stage):
 
 def test_no_stage_depends_on_the_whole_library_or_the_transcription_file():
     for name, stage in STAGES.items():
-        deps = stage["deps"]
+        deps = stage.get("do", stage)["deps"]       # a foreach stage's deps are in its "do" template
         assert "src/qcar" not in deps and reads.THESIS_FILE not in deps and "params.yaml" not in deps, name
 
 
@@ -106,10 +107,10 @@ def test_accessors_record_the_key_they_read():
 
 
 def test_report_placeholders_record_their_keys():
-    src = report.Sources()
+    src = placeholders.Sources()
     with reads.recording() as r:
-        report.resolve("thesis:hinf_norms.tuned.open_loop", src)
-        report.resolve("params:rig.gravity_m_s2", src)
+        placeholders.resolve("thesis:hinf_norms.tuned.open_loop", src)
+        placeholders.resolve("params:rig.gravity_m_s2", src)
     assert r.thesis == {"hinf_norms.tuned.open_loop"} and r.params == {"rig.gravity_m_s2"}
 
 

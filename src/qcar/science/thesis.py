@@ -18,7 +18,7 @@ Examples
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Any, Callable
+from typing import Any, Callable, Iterable
 
 import numpy as np
 import yaml
@@ -27,7 +27,7 @@ from pathlib import Path
 
 __all__ = [
     "THESIS_DATA", "ThesisKeyError", "load", "load_printed", "node", "printed", "printed_format",
-    "exact_entries", "value", "source", "matrix", "keys_read", "READ_HOOKS",
+    "exact_entries", "value", "source", "matrix", "keys_read", "note_reads", "READ_HOOKS",
 ]
 
 
@@ -55,6 +55,19 @@ def _note(path: str) -> None:
     _READ.add(path)
     for hook in READ_HOOKS:
         hook(path)
+
+
+def note_reads(keys: Iterable[str]) -> None:
+    """Count key paths read elsewhere (a worker process of this one) as read here.
+
+    Parameters
+    ----------
+    keys : iterable of str
+        Dotted key paths, as :func:`keys_read` gives them; each is passed to
+        :data:`READ_HOOKS` as a read of this process would be.
+    """
+    for key in keys:
+        _note(str(key))
 
 
 def keys_read() -> frozenset[str]:

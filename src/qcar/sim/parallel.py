@@ -5,7 +5,8 @@ while it loops over independent runs (rounding-set members, grid points).
 :func:`ordered_map` spreads such a loop over forked copies of the process:
 each item is evaluated by the same code on the same inputs as in the serial
 loop, so every result is bit-identical to it, and results come back in the
-order of the items.
+order of the items.  The transcription keys a worker reads
+(:func:`qcar.science.thesis.keys_read`) are added to this process's.
 
 ``QCAR_PROCESSES=1`` in the environment turns the forking off (serial loop).
 """
@@ -16,6 +17,8 @@ import multiprocessing as mp
 import os
 import pickle
 from typing import Any, Callable, Iterable, TypeVar
+
+from qcar.science import thesis
 
 __all__ = ["ordered_map", "processes"]
 
@@ -57,9 +60,9 @@ def _worker(fn: Callable[[Any], Any], items: list, conn: Any) -> None:
     try:
         for x in items:
             out.append(fn(x))
-        conn.send_bytes(pickle.dumps(("ok", out), protocol=pickle.HIGHEST_PROTOCOL))
+        conn.send_bytes(pickle.dumps(("ok", out, sorted(thesis.keys_read())), protocol=pickle.HIGHEST_PROTOCOL))
     except BaseException:         # the parent re-runs the failing item itself, to raise the real exception
-        conn.send_bytes(pickle.dumps(("error", len(out)), protocol=pickle.HIGHEST_PROTOCOL))
+        conn.send_bytes(pickle.dumps(("error", len(out), []), protocol=pickle.HIGHEST_PROTOCOL))
     finally:
         conn.close()
 
@@ -107,9 +110,11 @@ def ordered_map(fn: Callable[[T], R], items: Iterable[T], *, n_processes: int | 
         results = [[fn(x) for x in shares[0]]]
         for j, (proc, recv) in enumerate(workers, start=1):
             try:
-                status, payload = pickle.loads(recv.recv_bytes())
+                status, payload, keys = pickle.loads(recv.recv_bytes())
             except EOFError:
-                status, payload = "error", 0
+                status, payload, keys = "error", 0, []
+            # What the worker read from the transcription counts as read here (a stage's recorded reads).
+            thesis.note_reads(keys)
             if status != "ok":
                 for x in shares[j][payload:]:   # raises where the worker failed (or finishes its share)
                     fn(x)
