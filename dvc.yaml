@@ -43,10 +43,13 @@ stages:
           - appendix_b.controller.B
           - appendix_b.controller.C
           - appendix_b.controller.D
+          - appendix_b.controller.printed_format
           - appendix_b.plant.A
           - appendix_b.plant.B
           - appendix_b.plant.C
           - appendix_b.plant.D
+          - appendix_b.plant.exact_entries
+          - appendix_b.plant.printed_format
           - appendix_c.controller.A
           - appendix_c.controller.B
           - appendix_c.controller.C
@@ -930,33 +933,14 @@ stages:
         - analysis/fig_5_4_to_5_27.py
         - src/qcar/__init__.py
         - src/qcar/repro/__init__.py
+        - src/qcar/repro/panels.py
         - src/qcar/repro/paths.py
         - src/qcar/repro/plotting.py
         - src/qcar/repro/reads.py
         - src/qcar/repro/results.py
-        - src/qcar/repro/roadtests.py
         - src/qcar/repro/series.py
         - src/qcar/science/__init__.py
-        - src/qcar/science/models.py
-        - src/qcar/science/norms.py
-        - src/qcar/science/plant.py
-        - src/qcar/science/precision.py
-        - src/qcar/science/printed.py
-        - src/qcar/science/printed_inputs.py
         - src/qcar/science/thesis.py
-        - src/qcar/sim/__init__.py
-        - src/qcar/sim/backends.py
-        - src/qcar/sim/catalog.py
-        - src/qcar/sim/controller.py
-        - src/qcar/sim/experiment.py
-        - src/qcar/sim/parallel.py
-        - src/qcar/sim/recording.py
-        - src/qcar/sim/rig.py
-        - src/qcar/sim/roadtest.py
-        - src/qcar/sim/runner.py
-        - src/qcar/sim/sensors.py
-        - src/qcar/sim/signals.py
-        - src/qcar/sim/sweep.py
         - results/${key}_${item}.json
         - results/${key}_${item}.csv
       outs:

@@ -3,7 +3,7 @@
 The road-test stages (fig_5_4_to_5_9_mathematical, fig_5_10_to_5_15_tuned,
 fig_5_16_to_5_21_n4s4, fig_5_22_to_5_27_real_system) run the simulations and
 write each figure's curves to results/<figure>.json and .csv; this script
-draws one of them (qcar.repro.roadtests.draw_thesis_figure), so
+draws one of them (qcar.repro.panels.draw_thesis_figure), so
 ``dvc repro fig_5_4_to_5_27@fig_5_7`` rebuilds Fig. 5.7 without re-running
 the road tests.
 
@@ -13,11 +13,11 @@ Usage: ``python analysis/fig_5_4_to_5_27.py <figure name>``, e.g.
 
 import sys
 
-from qcar.repro import plotting, roadtests
+from qcar.repro import panels, plotting
 
 if __name__ == "__main__":
     plotting.use_pipeline_backend()
     if len(sys.argv) != 2:
         sys.exit(f"usage: {sys.argv[0]} <figure name>, one of "
-                 f"{[n for g in roadtests.GROUPS for n in roadtests.thesis_figure_names(g)]}")
-    print(roadtests.draw_thesis_figure(sys.argv[1]))
+                 f"{panels.saved_figures()}")
+    print(panels.draw_thesis_figure(sys.argv[1]))

@@ -100,7 +100,9 @@ repro.report.document      template -> self-contained HTML page, and the file wr
 repro.report.pdf           the optional PDF
 repro.mjcfdoc      the documentation of the MuJoCo rig's files (``mjcf/README.md``)
 repro.roadtests    the road-test stages (Figs. 5.4-5.27): runs to results and figures
-repro.pipeline     (planned) the pipeline's stages
+repro.panels       one thesis figure of Figs. 5.4-5.27 drawn from the data its stage saved
+repro.pipeline     dvc.yaml's deps from imports and its params from the stages' recorded reads
+repro.reads        what a DVC stage reads from the transcription and params.yaml, recorded as it runs
 
 The application:
 

@@ -17,9 +17,13 @@ Modules
 ``notebooks``    executing and rendering the jupytext notebooks, reproducibly
 ``report``       the replication report (a package: sources, placeholders, markup, tables, figures,
                  blocks, document, pdf)
-
-Planned: ``mjcfdoc`` (the documentation of the MuJoCo rig's files),
-``pipeline`` (the pipeline's stages), ``roadtests`` (the road-test stages).
+``mjcfdoc``      the README of the MuJoCo rig's files (parameter table, modifications)
+``roadtests``    the road-test stages (Figs. 5.4-5.27): runs, overview grids, each figure's data
+``panels``       one thesis figure of Figs. 5.4-5.27 drawn from its saved data
+``series``       small deterministic CSV files of figure data (``dvc plots``)
+``metrics``      the verdict counts and headline values for ``dvc metrics``
+``pipeline``     ``dvc.yaml``'s deps from the stages' imports, its params from their recorded reads
+``reads``        what a DVC stage reads from the transcription and ``params.yaml``, recorded as it runs
 """
 
 __all__: list[str] = []

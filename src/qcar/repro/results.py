@@ -18,7 +18,8 @@ import yaml
 
 from qcar.repro import paths
 
-__all__ = ["SIGNIFICANT_DIGITS", "as_float", "markdown_table", "params", "read_json", "write_json", "write_text"]
+__all__ = ["SIGNIFICANT_DIGITS", "PARAM_HOOKS", "as_float", "markdown_table", "note_param_read", "params", "read_json",
+           "write_json", "write_text"]
 
 SIGNIFICANT_DIGITS = 10
 

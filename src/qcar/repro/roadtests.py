@@ -36,8 +36,7 @@ from qcar.science import models, printed, thesis
 from qcar.sim import roadtest
 
 __all__ = ["SYNTHESIS_STAGE", "BUCKET", "ROWS", "GROUPS", "saved_controller", "synthesised_controller", "stage",
-           "plot_group", "thesis_figure_names", "figure_curves", "envelope", "write_thesis_figures",
-           "draw_thesis_figure"]
+           "plot_group", "thesis_figure_names", "figure_curves", "envelope", "write_thesis_figures"]
 
 SYNTHESIS_STAGE = "tab_5_synthesis"
 
@@ -356,52 +355,3 @@ def write_thesis_figures(group: str, design: str, t: np.ndarray, panels: list[di
                 meta["caption_note"] = _CAPTION_NOTES[n]
             results.write_json(paths.result(name), {"stage": group, "values": meta})
     return names
-
-
-def draw_thesis_figure(name: str) -> Path:
-    """Draw one thesis figure from its saved data, ``figures/<name>.png``.
-
-    Each curve is drawn through its bucket minima and maxima in turn, which
-    covers what the full record's line covers at this resolution; the widest
-    curve is drawn at the back.  The legend sits below the axes, so it hides
-    no data.
-
-    Parameters
-    ----------
-    name : str
-        The figure (one of :func:`thesis_figure_names`).
-
-    Returns
-    -------
-    pathlib.Path
-        The PNG written.
-
-    Raises
-    ------
-    FileNotFoundError
-        If the road-test stage has not written the figure's data.
-    """
-    meta_path = paths.result(name)
-    if not meta_path.exists():
-        raise FileNotFoundError(f"{meta_path} missing: run the {name} road-test stage first")
-    meta = results.read_json(meta_path)["values"]
-    data = series.read_csv(paths.ROOT / meta["data"])
-    t = data["time_s"]
-    half = 0.5 * meta["bucket_samples"] / meta["sample_rate_Hz"]
-    x = np.column_stack([t, t + half]).ravel()
-    fig, ax = plotting.figure(figsize=(8.0, 3.8))
-    ys = [np.column_stack([data[c["column"] + "_min"], data[c["column"] + "_max"]]).ravel() for c in meta["curves"]]
-    # the widest curve (a diverging loop) at the back, so that it does not cover the others
-    spans = [float(np.nanmax(np.abs(y))) if np.any(np.isfinite(y)) else 0.0 for y in ys]
-    order = {j: rank for rank, j in enumerate(sorted(range(len(ys)), key=lambda j: -spans[j]))}
-    for j, (c, y) in enumerate(zip(meta["curves"], ys)):
-        ax.plot(x, y, c["style"], color=c["color"], lw=0.8, label=c["label"], zorder=2 + order[j])
-    ax.set_xlim(0.0, meta["record_s"])
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel(meta["ylabel"])
-    ax.ticklabel_format(axis="y", style="plain", useOffset=False)
-    title = f"Fig. {meta['figure']} re-run: {meta['design']}, road {meta['road']}"
-    caption = "thesis: " + meta["caption"] + (f" ({meta['caption_note']})" if "caption_note" in meta else "")
-    ax.set_title(title + "\n" + textwrap.fill(caption, 110), fontsize=8.5)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=7, frameon=False)
-    return plotting.save(fig, paths.figure(name))

@@ -94,7 +94,22 @@ def _load() -> dict[str, Any]:
 
 
 def load() -> dict[str, Any]:
-    """The whole transcription as nested dictionaries (cached, do not mutate)."""
+    """The whole transcription as nested dictionaries (cached, do not mutate).
+
+    A read of every key (for the recorded reads of :data:`READ_HOOKS`);
+    prefer the accessors below, which name what they read.
+
+    Returns
+    -------
+    dict of str to Any
+        ``data/thesis.yaml`` parsed by ``yaml.safe_load`` (numbers as int or
+        float); the same object on every call.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the transcription file is missing.
+    """
     _note("")
     return _load()
 
