@@ -1064,7 +1064,7 @@ stages:
       - figures/fig_4_14_all_acceleration.png: {cache: false}
       - figures/fig_4_15_all_deflection.png: {cache: false}
       - results/fig_4_3_to_4_15_model_comparison.json: {cache: false}
-      - results/fig_4_3_to_4_15_model_comparison.md: {cache: false}
+      - results/tab_4_2_model_errors.md: {cache: false}
       - results/reads/fig_4_3_to_4_15_model_comparison.json: {cache: false}
 
   fig_3_1_nonparametric_frf:

@@ -28,7 +28,7 @@ fitting one.  Those checks read only the transcribed table; the same
 comparisons on this stage's records are the rig's surrogate values.
 
 Writes one figure per thesis figure (FIGURES) and
-results/fig_4_3_to_4_15_model_comparison.json and .md.
+results/fig_4_3_to_4_15_model_comparison.json and Table 4.2 as results/tab_4_2_model_errors.md.
 """
 
 from __future__ import annotations
@@ -44,6 +44,7 @@ from qcar.repro import datasource, paths, plotting, results, standin
 from qcar.science import ident, models, norms, precision, thesis
 
 NAME = "fig_4_3_to_4_15_model_comparison"
+TABLE_4_2 = "tab_4_2_model_errors"          # Table 4.2 re-run, a file of its own
 INPUTS = [models.ROAD, models.FORCE]
 OUTPUTS = [models.ACCELERATION, models.DEFLECTION]
 
@@ -241,7 +242,7 @@ def main() -> None:
           f"{values['output_error']['sampled_band_error']['relative']:.3g} of the rig's peak."
           "\n\n" + results.markdown_table(["model", "mean |error| acceleration [m/s²]", "mean |error| deflection [m]",
                                             "fit % acceleration", "fit % deflection"], rows) + "\n")
-    results.write_text(paths.result(NAME, ".md"), md)
+    results.write_text(paths.result(TABLE_4_2, ".md"), md)
     print(md)
 
 
