@@ -83,8 +83,10 @@ def test_every_claim_stage_exists_and_every_analysis_script_is_a_stage():
     scripts = {p.stem for p in paths.ANALYSIS.glob("*.py")}
     assert scripts == set(stages), "analysis scripts and DVC stages must correspond one to one"
     for name, stage in stages.items():
-        assert stage["cmd"] == f"python analysis/{name}.py"
-        assert f"analysis/{name}.py" in stage["deps"]
+        body = stage.get("do", stage)      # a foreach stage: one script, its item as the argument
+        script = f"python analysis/{name}.py"
+        assert body["cmd"] == script or ("do" in stage and body["cmd"].startswith(script + " ")), name
+        assert f"analysis/{name}.py" in body["deps"]
 
 
 def test_committed_claims_json_is_what_the_ledger_computes(tmp_path):
