@@ -352,6 +352,7 @@ stages:
       - src/qcar/sim/catalog.py
       - src/qcar/sim/controller.py
       - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
       - src/qcar/sim/runner.py
@@ -471,6 +472,7 @@ stages:
       - src/qcar/sim/catalog.py
       - src/qcar/sim/controller.py
       - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
       - src/qcar/sim/runner.py
@@ -514,6 +516,7 @@ stages:
       - src/qcar/sim/catalog.py
       - src/qcar/sim/controller.py
       - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
       - src/qcar/sim/runner.py
@@ -1025,6 +1028,7 @@ stages:
       - src/qcar/sim/catalog.py
       - src/qcar/sim/controller.py
       - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
       - src/qcar/sim/runner.py
@@ -1090,6 +1094,7 @@ stages:
       - src/qcar/sim/catalog.py
       - src/qcar/sim/controller.py
       - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
       - src/qcar/sim/runner.py
@@ -1392,6 +1397,7 @@ stages:
       - src/qcar/sim/catalog.py
       - src/qcar/sim/controller.py
       - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
       - src/qcar/sim/runner.py
@@ -1485,6 +1491,7 @@ stages:
       - src/qcar/sim/catalog.py
       - src/qcar/sim/controller.py
       - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
       - src/qcar/sim/runner.py

@@ -56,7 +56,6 @@ from __future__ import annotations
 
 import abc
 import math
-import os
 from typing import Any, NamedTuple, Sequence
 
 import control as ct
@@ -65,7 +64,7 @@ import numpy as np
 
 from qcar.science import models
 
-from qcar.sim import rig
+from qcar.sim import parallel, rig
 from qcar.sim.controller import DiscreteController
 from qcar.sim.experiment import Experiment, ExperimentError
 from qcar.sim.sensors import SensorModel, SimulatedSensors
@@ -747,7 +746,7 @@ class MujocoBackend(SimulatedSensors, BlockBackend, BatchBackend):
             control[:, :, ix.actuator_road] = np.repeat(road, nsub, axis=1)
         else:
             control[:, :, m.nu + 3 * ix.mocap_road + 2] = rig.Z_ROAD + np.repeat(road, nsub, axis=1)
-        nthread = self.nthread or max(1, min(n_runs, _cpu_count()))
+        nthread = self.nthread or max(1, min(n_runs, parallel.cores()))
         datas = [mujoco.MjData(m) for _ in range(nthread)]
         _, sens = rollout.rollout(m, datas, np.tile(s0, (n_runs, 1)), control, control_spec=cspec)
         sens = sens[:, ::nsub]  # sensors at the first substep of each sample: t_k
@@ -759,10 +758,3 @@ class MujocoBackend(SimulatedSensors, BlockBackend, BatchBackend):
                 d[models.ROAD] = road[i]
             out.append(self.sensed_batch(d, experiments[i].seed))
         return out
-
-
-def _cpu_count() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:   # not on every platform (macOS)
-        return os.cpu_count() or 1

@@ -20,7 +20,7 @@ from typing import Any, Callable, Iterable, TypeVar
 
 from qcar.science import thesis
 
-__all__ = ["ordered_map", "processes"]
+__all__ = ["ordered_map", "processes", "cores"]
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -50,7 +50,21 @@ def processes() -> int:
         if n < 1:
             raise ValueError(f"QCAR_PROCESSES must be a positive integer, got {env!r}")
         return n
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return cores()
+
+
+def cores() -> int:
+    """The cores this process may run on (its CPU affinity where the platform has one).
+
+    Returns
+    -------
+    int
+        At least 1.
+    """
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:   # not on every platform (macOS)
+        return os.cpu_count() or 1
 
 
 def _worker(fn: Callable[[Any], Any], items: list, conn: Any) -> None:
