@@ -47,6 +47,9 @@ science.iso2631           ISO 2631-1 W_k comfort weighting and weighted RMS
 science.derivation        the §4.2 equations of motion re-derived, Chapter 2's formulas as printed
 science.consistency       consistency checks between the thesis's parameters, matrices and formulas
 science.realisability     whether a controller can be realised on a sampled rig (DAQ, sensor, actuator)
+science.mu                the structured singular value: D/G-scaling upper bound (LMI, AB13MD), lower bound
+science.uncertain         the physical model with real parametric uncertainty as an LFT
+science.robust            robust stability margin and worst-case H∞ norm over a parameter box
 
 ``qcar.sim``:
 
