@@ -232,6 +232,8 @@ def axis_rank_condition(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarr
         at ω = 0 and at those zeros) and ``"method"`` (``"square pencil"``,
         ``"random square compression, candidates checked"``,
         ``"dimensions"``, ``"singular pencil"`` or ``"grid (fallback)"``).
+        A ``min_sv`` at round-off level (below ``10 (n+m+p) ε ‖pencil‖``) is
+        reported as 0.0, so that results do not depend on the machine's BLAS.
     """
     A, B, C, D = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (A, B, C, D))
     if rows:                                   # row rank of M  <=>  column rank of Mᵀ
@@ -265,7 +267,10 @@ def axis_rank_condition(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarr
     on_axis = z[np.abs(z.real) <= rtol * (1.0 + np.abs(z))]
     bad = [complex(1j * zk.imag) for zk in on_axis if smin(1j * zk.imag) <= 1e-7 * scale]
     checks = [smin(0.0)] + [smin(1j * abs(zk.imag)) for zk in on_axis]
-    return {"full_rank": not bad, "axis_zeros": bad, "min_sv": float(min(checks)), "method": method}
+    # Below round-off the computed value is noise that differs between machines; it stands for 0.
+    floor = 10 * (n + m + p) * np.finfo(float).eps * scale
+    worst = float(min(checks))
+    return {"full_rank": not bad, "axis_zeros": bad, "min_sv": worst if worst > floor else 0.0, "method": method}
 
 
 def check_assumptions(P: ct.StateSpace, nmeas: int, ncon: int, *, raise_on_failure: bool = False) -> dict[str, Any]:
@@ -437,8 +442,15 @@ def section_5_1_2_assumptions(P: ct.StateSpace, nmeas: int, ncon: int) -> dict[s
         if B.shape[1] == C.shape[0]:
             on_axis = _axis_zeros(A, B, C, D)
             pencil_ok: bool | None = not on_axis
-            evidence[f"{key}_zeros"] = [[z.real, z.imag] for z in invariant_zeros(A, B, C, D)]
-            evidence[f"{key}_zeros_on_axis"] = [[z.real, z.imag] for z in on_axis]
+            # Parts below the axis tolerance are the perturbation of a multiple zero (~sqrt(eps)), which
+            # differs between machines; they are recorded as 0.
+            tol = AXIS_ZERO_RTOL * max(np.linalg.norm(A), 1.0)
+
+            def snap(z: complex) -> list[float]:
+                return [0.0 if abs(z.real) <= tol else z.real, 0.0 if abs(z.imag) <= tol else z.imag]
+
+            evidence[f"{key}_zeros"] = [snap(z) for z in invariant_zeros(A, B, C, D)]
+            evidence[f"{key}_zeros_on_axis"] = [snap(z) for z in on_axis]
         else:
             pencil_ok = None
         evidence[f"{key}_min_sv"] = base[sv_key]
