@@ -3,10 +3,11 @@
 ``rig.example.yaml`` next to this module is a complete, commented example
 (the emulator on loopback).  Sections:
 
-``rig``       the target: ``address``, ``port`` (measurements are accepted from here only), ``name``
-``host``      this computer: ``bind_address`` (loopback unless ``allow_remote: true``), ``port`` (0: any)
+``rig``       the target: ``address`` (an IPv4 address, loopback unless ``host.allow_remote: true``),
+              ``port`` (measurements are accepted from here only), ``name``
+``host``      this computer: ``bind_address`` (IPv4, loopback unless ``allow_remote: true``), ``port`` (0: any)
 ``sample_rate_Hz``       the rate the target ticks at; every experiment must use it
-``handshake_timeout_s``  how long to wait for HELLO_ACK (HELLO is resent three times in that window)
+``handshake_timeout_s``  how long to wait for HELLO_ACK (HELLO is sent up to three times in all in that window)
 ``safety``    :class:`qcar.hardware.safety.SafetyConfig` (no defaults: every field must be stated)
 ``dry_run``   ``parameters``: ``tuned`` or ``fitted``, the nominal model of the dry run and controller check
 ``emulator``  settings of ``python -m qcar emulate`` (ignored by a real rig)
@@ -30,6 +31,7 @@ import yaml
 
 from qcar.science import models
 from qcar.hardware.safety import SafetyConfig, SafetyConfigError
+from qcar.hardware.transport import ipv4
 
 __all__ = ["FORMAT", "EXAMPLE_PATH", "RigFileError", "EmulatorSettings", "RigAdapterConfig", "from_mapping", "load"]
 
@@ -220,7 +222,11 @@ def from_mapping(d: Mapping[str, Any], path: str = "rig config") -> RigAdapterCo
     ------
     RigFileError
         ``d`` is not a mapping, has the wrong ``format``, misses a field, has
-        an unknown field or a bad value (including a bad ``safety`` section).
+        an unknown field or a bad value (including a bad ``safety`` section),
+        an address is not an IPv4 address or not loopback without
+        ``host.allow_remote``, ``safety.watchdog_s`` is shorter than two
+        sample periods, or the emulator's ``target_watchdog_s`` is not
+        between two periods and twice ``safety.watchdog_s``.
     """
     if not isinstance(d, Mapping):
         raise RigFileError(f"{path}: expected a mapping, got {type(d).__name__}")
@@ -257,14 +263,34 @@ def from_mapping(d: Mapping[str, Any], path: str = "rig config") -> RigAdapterCo
     allow_remote = host.get("allow_remote", False)
     if not isinstance(allow_remote, bool):
         raise RigFileError(f"{path}.host.allow_remote: expected true or false, got {allow_remote!r}")
+    addresses = {}
+    for sec, key, what in ((rig, "rig.address", "the target's IPv4 address"),
+                           (host, "host.bind_address", "an IPv4 address to bind, e.g. 127.0.0.1")):
+        value = _get(sec, key.split(".")[1], f"{path}.{key.split('.')[0]}", str, what)
+        try:
+            ip = ipv4(value)
+        except ValueError:
+            raise RigFileError(f"{path}.{key}: expected {what} (dotted quad, no host name), got {value!r}") from None
+        if not ip.is_loopback and not allow_remote:
+            raise RigFileError(f"{path}.{key}: {value} is not loopback; set host.allow_remote: true to use a lab "
+                               "network (a rig on a network is a deliberate choice, never a default)")
+        addresses[key] = value
+    T = 1.0 / float(fs)
+    if safety.watchdog_s < 2 * T:
+        raise RigFileError(f"{path}: safety.watchdog_s: expected at least two sample periods ({2 * T:g} s), "
+                           f"got {safety.watchdog_s!r}")
+    emulator = EmulatorSettings(**emu)
+    if not 2 * T <= emulator.target_watchdog_s <= 2 * safety.watchdog_s:
+        raise RigFileError(f"{path}.emulator.target_watchdog_s: expected between two sample periods ({2 * T:g} s) "
+                           f"and twice safety.watchdog_s ({2 * safety.watchdog_s:g} s), got "
+                           f"{emulator.target_watchdog_s!r}")
     return RigAdapterConfig(
         path=path,
         rig_name=str(rig.get("name", "")),
-        rig_address=(_get(rig, "address", f"{path}.rig", str, "the target's IPv4 address"), _port(rig, f"{path}.rig")),
-        host_bind=(_get(host, "bind_address", f"{path}.host", str, "an IPv4 address to bind, e.g. 127.0.0.1"),
-                   _port(host, f"{path}.host")),
+        rig_address=(addresses["rig.address"], _port(rig, f"{path}.rig")),
+        host_bind=(addresses["host.bind_address"], _port(host, f"{path}.host")),
         allow_remote=allow_remote, sample_rate_Hz=float(fs), handshake_timeout_s=float(hs), safety=safety,
-        dry_run_parameters=params, emulator=EmulatorSettings(**emu))
+        dry_run_parameters=params, emulator=emulator)
 
 
 def load(path: Path | str) -> RigAdapterConfig:

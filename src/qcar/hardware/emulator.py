@@ -36,7 +36,7 @@ from qcar.sim.sensors import SensorModel
 from qcar.science import models
 from qcar.hardware import protocol as P
 from qcar.hardware.backend import SIGNALS as _SAMPLE_SIGNALS   # the signals of a sample group, in protocol.SAMPLE_FIELDS order
-from qcar.hardware.faults import FaultConfig, FaultPlan
+from qcar.hardware.faults import TARGET_FAULTS, FaultConfig, FaultPlan
 from qcar.hardware.realtime import loop_settings
 from qcar.hardware.transport import Transport, UdpTransport
 
@@ -310,7 +310,8 @@ class Emulator:
             self._refuse(head, "sample rate not supported")
             log.done.set()
             return
-        caps = P.Capability.BODY_POSITION | P.Capability.UNSPRUNG_POSITION
+        # EMULATED: recordings of this target are never taken for rig data.
+        caps = P.Capability.BODY_POSITION | P.Capability.UNSPRUNG_POSITION | P.Capability.EMULATED
         if self.post_command_sample:
             caps |= P.Capability.POST_COMMAND_SAMPLE
         self._ack = P.encode(P.HelloAck(status=0, capabilities=int(caps), sample_rate_Hz=fs,
@@ -363,6 +364,12 @@ class Emulator:
                     self._end(session, P.Stop(reason=int(P.StopReason.FAULT), text="session too long"))
                 return
             tf = plan.at(k)
+            if faults.target_fault is not None and k == faults.target_fault_at_sample:
+                # The target's own fault: zero force, drive disabled, the bit latched for the rest of the session.
+                status |= TARGET_FAULTS[faults.target_fault]
+                force_cmd = 0.0
+                r.set_force(0.0)
+                log.events.append(f"target fault {faults.target_fault} at tick {k}: force set to zero")
             # --- tick k: sample the position sensors (before command k)
             t_tick = _now_ns()
             log.tick_ns.append(t_tick)
@@ -390,6 +397,13 @@ class Emulator:
                 self._send_measurement(log, k, P.encode(meas, session=session, sequence=k,
                                                         timestamp_ns=max(0, t_tick - t0)), tf)
             status &= ~int(P.Status.COMMAND_LATE | P.Status.FORCE_CLAMPED)
+            if status & int(P.Status.DRIVE_FAULT | P.Status.LIMIT_SWITCH | P.Status.ESTOP):
+                # The fault bit has gone out with this tick's MEASUREMENT (and sample k-1): end the session.
+                log.end_reason = f"target fault {faults.target_fault}"
+                if not dead:
+                    self._end(session, P.Stop(reason=int(P.StopReason.EMERGENCY_STOP if status & int(P.Status.ESTOP)
+                                                         else P.StopReason.FAULT), text="rig fault"))
+                return
             # --- wait for command k
             # Command k must arrive within one period of the tick actually sent: an emulator tick that
             # started late (Python on a busy OS) must not eat into the host's window.  Ticks then

@@ -27,7 +27,10 @@ from qcar.sim import experiment
 from qcar.science import models
 
 
-__all__ = ["FaultConfigError", "FaultConfig", "TickFaults", "FaultPlan"]
+__all__ = ["TARGET_FAULTS", "FaultConfigError", "FaultConfig", "TickFaults", "FaultPlan"]
+
+# The target's own faults it can inject, by name: the MEASUREMENT status bit (protocol.Status) each reports.
+TARGET_FAULTS = {"drive_fault": 1 << 0, "limit_switch": 1 << 1, "estop": 1 << 2}
 
 
 class FaultConfigError(ValueError):
@@ -61,13 +64,18 @@ class FaultConfig:
         (a cut cable); its own watchdog then zeroes the force.
     spike_rate, spike_signal, spike_size : float, str, float
         Additive spikes of ``spike_size`` (SI units) on ``spike_signal``.
+    target_fault, target_fault_at_sample : str or None, int or None
+        The target's own fault (``"drive_fault"``, ``"limit_switch"`` or
+        ``"estop"``: its e-stop button) from tick ``target_fault_at_sample``
+        on: reported in that MEASUREMENT, force zeroed, STOP sent.
 
     Raises
     ------
     FaultConfigError
         A rate is not in [0, 1], a time is negative or not finite, a sample
-        index is negative, ``spike_signal`` is not a signal name or
-        ``spike_size`` is not finite.
+        index is negative, ``spike_signal`` is not a signal name,
+        ``spike_size`` is not finite, or ``target_fault`` is unknown or given
+        without ``target_fault_at_sample`` (or the other way round).
     """
 
     seed: int = 0
@@ -82,6 +90,8 @@ class FaultConfig:
     spike_rate: float = 0.0
     spike_signal: str = models.ACCELERATION
     spike_size: float = 0.0
+    target_fault: str | None = None
+    target_fault_at_sample: int | None = None
 
     def __post_init__(self) -> None:
         for name in ("loss_rate", "command_loss_rate", "duplicate_rate", "reorder_rate", "spike_rate"):
@@ -92,7 +102,13 @@ class FaultConfig:
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
                 raise FaultConfigError(f"FaultConfig.{name}: expected a finite number of seconds >= 0, got {v!r}")
-        for name in ("stall_at_sample", "dead_after_samples"):
+        if self.target_fault is not None and self.target_fault not in TARGET_FAULTS:
+            raise FaultConfigError(f"FaultConfig.target_fault: expected one of {sorted(TARGET_FAULTS)} or null, "
+                                   f"got {self.target_fault!r}")
+        if (self.target_fault is None) != (self.target_fault_at_sample is None):
+            raise FaultConfigError("FaultConfig.target_fault and target_fault_at_sample: give both or neither, got "
+                                   f"{self.target_fault!r} and {self.target_fault_at_sample!r}")
+        for name in ("stall_at_sample", "dead_after_samples", "target_fault_at_sample"):
             v = getattr(self, name)
             if v is not None and (not isinstance(v, int) or v < 0):
                 raise FaultConfigError(f"FaultConfig.{name}: expected a sample index >= 0 or null, got {v!r}")

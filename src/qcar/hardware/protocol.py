@@ -38,13 +38,14 @@ import zlib
 from dataclasses import dataclass, fields
 from typing import ClassVar, Union
 
-__all__ = ["MAGIC", "VERSION", "HEADER", "CRC", "NAME_BYTES", "MAX_DATAGRAM", "SAMPLE_FIELDS", "MESSAGES",
+__all__ = ["MAGIC", "VERSION", "DOCUMENT_VERSION", "HEADER", "CRC", "NAME_BYTES", "MAX_DATAGRAM", "SAMPLE_FIELDS", "MESSAGES",
            "TEST_VECTORS", "BAD_TEST_VECTORS", "CRC_CHECK", "TAIL_LIMIT_S", "max_session_ticks", "Message", "ProtocolError", "PacketType", "CommandFlag", "Status", "Valid", "Capability",
            "StopReason", "Hello", "HelloAck", "Command", "Measurement", "Stop", "Header", "packet_size", "encode",
            "decode"]
 
 MAGIC = b"QCAR"
 VERSION = 1
+DOCUMENT_VERSION = "1.1"   # PROTOCOL.md's version of wire version 1
 HEADER = struct.Struct("<4sBBHIIQ")
 CRC = struct.Struct("<I")
 NAME_BYTES = 32          # fixed-size UTF-8 text fields, NUL padded
@@ -157,6 +158,7 @@ class Capability(enum.IntFlag):
     BODY_POSITION = 1 << 1
     UNSPRUNG_POSITION = 1 << 2
     ROAD_FORCE = 1 << 3            # the road motor accepts force commands
+    EMULATED = 1 << 4              # no physical rig: an emulator or a test plant (a lab's real target clears it)
 
 
 class StopReason(enum.IntEnum):
@@ -168,6 +170,25 @@ class StopReason(enum.IntEnum):
     WATCHDOG = 3
     FAULT = 4
     REFUSED = 5
+
+    @classmethod
+    def of(cls, code: int) -> "StopReason":
+        """The reason for a received code; an unknown code is FAULT (PROTOCOL.md, STOP).
+
+        Parameters
+        ----------
+        code : int
+            STOP.reason as received.
+
+        Returns
+        -------
+        StopReason
+            The code's reason, or :attr:`FAULT` for a code this version does not define.
+        """
+        try:
+            return cls(code)
+        except ValueError:
+            return cls.FAULT
 
 
 def _text(value: str, field: str) -> bytes:

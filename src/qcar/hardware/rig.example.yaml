@@ -37,7 +37,8 @@ safety:                      # no defaults: a missing field is an error and noth
   ramp_in_s: 0.2             # raised-cosine ramp-in of every command (road profiles start off zero); 0 keeps the inputs unchanged
   ramp_out_s: 0.5            # after the run, the last command is ramped to zero over this time
   estop_ramp_s: 0.05         # ramp to zero after Ctrl-C or a stop key (q, space, Esc)
-  watchdog_s: 0.05           # no valid measurement for this long: zero force, STOP, recording aborted
+  watchdog_s: 0.05           # no valid measurement for this long: zero force, STOP, recording aborted (<= 0.5 s)
+  max_missed_commands: 10    # this many ticks in a row without a host command (a stalled host) stop the run
 
 dry_run:
   parameters: tuned          # nominal model of the dry run and the controller check: tuned (§4.3.2) or fitted
@@ -49,5 +50,5 @@ emulator:                    # used by `python -m qcar emulate` only
   parameters: tuned
   sensors: standin           # params.yaml sensor noise, seeded by the experiment's seed; or none
   post_command_sample: true  # sample groups taken right after each command (see PROTOCOL.md, Timing)
-  target_watchdog_s: 0.05
+  target_watchdog_s: 0.05    # two sample periods .. twice safety.watchdog_s (the host refuses others)
   lockstep_timeout_s: 0.05

@@ -8,14 +8,23 @@
   command to zero after the run or on an emergency stop.
 * :class:`Guard`: a Backend wrapper that applies the envelope, clamps the
   force to the effective limit and stops the run (:class:`SafetyStop`) when
-  a measured stroke or stroke velocity exceeds its effective limit.  The same
+  a measured stroke or stroke velocity exceeds its effective limit: in the
+  controller's input of each tick (checked before the controller sees it)
+  and in each recorded sample.  It keeps the peak force asked for and the
+  peak force sent (after the clamp).  The same
   wrapper runs the dry run on the linear model, so the prediction includes
   the ramp and the clamp.
 * :func:`dry_run`: the experiment on :class:`qcar.sim.backends.LinearBackend`
   first; :class:`DryRunRefused` if the predicted force, stroke or velocity
   exceeds a limit with margin.
-* :class:`EmergencyStop`: Ctrl-C (SIGINT) and, on a tty, the keys ``q``,
-  space or Esc set a flag that the hardware loop checks every sample.
+* :class:`EmergencyStop`: Ctrl-C (SIGINT), SIGTERM, SIGHUP and, on a tty,
+  the keys ``q``, space or Esc set a flag that the hardware loop checks
+  every sample.
+
+Bounds: ``watchdog_s`` at most :data:`MAX_WATCHDOG_S`; ``ramp_out_s`` and
+``estop_ramp_s`` at most :data:`MAX_RAMP_S` (half the protocol's bound on a
+session's tail, so a ramp-out and its STOP always fit in it);
+``max_missed_commands`` an integer >= 1.
 
 Effective limit = stated limit × (1 − margin).
 
@@ -46,9 +55,10 @@ import numpy as np
 from qcar.sim import backends, experiment, runner
 
 from qcar.science import models
+from qcar.hardware.protocol import TAIL_LIMIT_S
 
-__all__ = ["LIMITS", "TIMES", "EXAMPLE", "SafetyConfigError", "SafetyStop", "DryRunRefused", "EmergencyStopped",
-           "SafetyConfig", "envelope", "ramp_out", "check_experiment", "Guard", "dry_run", "EmergencyStop"]
+__all__ = ["LIMITS", "TIMES", "MAX_WATCHDOG_S", "MAX_RAMP_S", "EXAMPLE", "SafetyConfigError", "SafetyStop", "DryRunRefused", "EmergencyStopped",
+           "SafetyConfig", "envelope", "ramp_out", "check_experiment", "Guard", "dry_run", "SIGNALS", "EmergencyStop"]
 
 LIMITS = {
     "upper_force_N": "largest upper-motor force command magnitude [N]",
@@ -63,6 +73,8 @@ TIMES = {
     "estop_ramp_s": "ramp to zero after an emergency stop [s] (> 0, short)",
     "watchdog_s": "no valid measurement for this long: zero force, STOP, recording aborted [s] (> 0)",
 }
+MAX_WATCHDOG_S = 0.5            # a host watchdog longer than this leaves a dead link unanswered too long
+MAX_RAMP_S = TAIL_LIMIT_S / 2   # a ramp-out and its STOP must fit well within the target's session bound
 
 # A complete, deliberately conservative safety section for doctests and tests (rig.example.yaml holds the
 # emulator's own numbers, with their sources).
@@ -75,7 +87,7 @@ EXAMPLE: dict[str, Any] = {
         "road_stroke_m": {"value": 0.05, "source": "assumed"},
         "road_velocity_m_s": {"value": 0.5, "source": "assumed"},
     },
-    "ramp_in_s": 0.2, "ramp_out_s": 0.5, "estop_ramp_s": 0.05, "watchdog_s": 0.05,
+    "ramp_in_s": 0.2, "ramp_out_s": 0.5, "estop_ramp_s": 0.05, "watchdog_s": 0.05, "max_missed_commands": 10,
 }
 
 
@@ -123,7 +135,10 @@ class SafetyConfig:
     estop_ramp_s : float
         Ramp to zero after an emergency stop [s] (> 0).
     watchdog_s : float
-        The host watchdog: no valid measurement for this long stops the run [s] (> 0).
+        The host watchdog: no valid measurement for this long stops the run [s] (> 0, <= :data:`MAX_WATCHDOG_S`).
+    max_missed_commands : int
+        This many ticks in a row without a command of the host (a stalled
+        host, or one too slow for the rate) stop the run (>= 1).
     """
 
     limits: Mapping[str, float]
@@ -133,6 +148,7 @@ class SafetyConfig:
     ramp_out_s: float
     estop_ramp_s: float
     watchdog_s: float
+    max_missed_commands: int
 
     @classmethod
     def from_mapping(cls, d: Mapping[str, Any], where: str = "safety") -> "SafetyConfig":
@@ -185,10 +201,23 @@ class SafetyConfig:
             if name not in d:
                 raise SafetyConfigError(f"{where}: missing field {name!r} ({what})")
             times[name] = _number(d[name], f"{where}.{name}", positive=name != "ramp_in_s")
-        unknown = sorted(set(d) - {"margin", "limits", *TIMES})
+        if times["watchdog_s"] > MAX_WATCHDOG_S:
+            raise SafetyConfigError(f"{where}.watchdog_s: expected at most {MAX_WATCHDOG_S} s (a dead link must stop "
+                                    f"the run quickly), got {times['watchdog_s']!r}")
+        for name in ("ramp_out_s", "estop_ramp_s"):
+            if times[name] > MAX_RAMP_S:
+                raise SafetyConfigError(f"{where}.{name}: expected at most {MAX_RAMP_S:g} s (half the protocol's "
+                                        f"{TAIL_LIMIT_S:g} s bound on a session's tail), got {times[name]!r}")
+        if "max_missed_commands" not in d:
+            raise SafetyConfigError(f"{where}: missing field 'max_missed_commands' (ticks in a row without a host "
+                                    "command that stop the run, an integer >= 1)")
+        missed = d["max_missed_commands"]
+        if isinstance(missed, bool) or not isinstance(missed, int) or missed < 1:
+            raise SafetyConfigError(f"{where}.max_missed_commands: expected an integer >= 1, got {missed!r}")
+        unknown = sorted(set(d) - {"margin", "limits", "max_missed_commands", *TIMES})
         if unknown:
             raise SafetyConfigError(f"{where}: unknown field(s) {unknown}")
-        return cls(limits=values, sources=sources, margin=margin, **times)
+        return cls(limits=values, sources=sources, margin=margin, max_missed_commands=missed, **times)
 
     def effective(self, name: str) -> float:
         """The limit ``name`` with the margin taken off.
@@ -211,11 +240,12 @@ class SafetyConfig:
         Returns
         -------
         dict
-            ``margin``, ``limits``, ``sources``, ``effective_limits`` and the times of :data:`TIMES`.
+            ``margin``, ``limits``, ``sources``, ``effective_limits``,
+            ``max_missed_commands`` and the times of :data:`TIMES`.
         """
         return {"margin": self.margin, "limits": dict(self.limits), "sources": dict(self.sources),
                 "effective_limits": {k: self.effective(k) for k in self.limits},
-                **{k: getattr(self, k) for k in TIMES}}
+                "max_missed_commands": self.max_missed_commands, **{k: getattr(self, k) for k in TIMES}}
 
 
 def envelope(n: int, sample_rate_Hz: float, ramp_s: float) -> np.ndarray:
@@ -341,6 +371,8 @@ class Guard(backends.Backend):
         self.name = backend.name
         self.counts: dict[str, int] = {}
         self.peaks: dict[str, float] = {}
+        self.sent_peaks: dict[str, float] = {}
+        self.force_limit_N = cfg.effective("upper_force_N")
 
     def reset(self, exp: experiment.Experiment) -> None:
         """Check the experiment's road commands, start the ramp, reset the inner backend.
@@ -362,20 +394,64 @@ class Guard(backends.Backend):
         self._fs = float(exp.sample_rate_Hz)
         self._k = 0
         self._prev_defl: tuple[int, float] | None = None   # (sample, deflection) of the last finite one
+        self._prev_input: tuple[int, float] | None = None  # the same for the controller's input
         self.counts = {"force_clamped": 0}
         self.peaks = {"upper_force_N": 0.0, "upper_stroke_m": 0.0, "upper_velocity_m_s": 0.0}
+        self.sent_peaks = {"upper_force_N": 0.0}
+        self.force_limit_N = self.cfg.effective("upper_force_N")
         self.last_command = (0.0, 0.0)
         self.inner.reset(exp)
 
+    def limit_force(self, limit_N: float) -> None:
+        """Clamp the force to ``limit_N`` from now on if that is below the effective limit (a target's own limit).
+
+        Parameters
+        ----------
+        limit_N : float
+            The force limit [N] (the smaller of it and the effective one applies).
+        """
+        self.force_limit_N = min(self.force_limit_N, float(limit_N))
+
     def feedback(self) -> dict[str, float]:
-        """The inner backend's feedback, unchanged.
+        """The inner backend's feedback, checked against the stroke and velocity limits before the controller reads it.
+
+        A one-tick glitch of the sensor would otherwise become a full-limit
+        force command before any recorded sample showed it.
 
         Returns
         -------
         dict of str to float
-            The measurements at the current sample.
+            The measurements at the current sample, unchanged.
+
+        Raises
+        ------
+        SafetyStop
+            The deflection is not finite, or it or its velocity since the last
+            reading exceeds its effective limit (when enforcing).
         """
-        return self.inner.feedback()
+        fb = self.inner.feedback()
+        d = fb.get(models.DEFLECTION)
+        if d is not None:
+            if not math.isfinite(d):
+                if self.enforce:
+                    raise SafetyStop(f"sample {self._k}: the controller's input {models.DEFLECTION} is {d!r}")
+            else:
+                self._prev_input = self._check_measured(self._k, d, self._prev_input, "the controller's input")
+        return fb
+
+    def _check_measured(self, k: int, d: float, prev: tuple[int, float] | None, what: str) -> tuple[int, float]:
+        """Peaks of |d| and its velocity since ``prev``; SafetyStop over a limit (when enforcing)."""
+        stroke = abs(d)
+        vel = abs(d - prev[1]) * self._fs / (k - prev[0]) if prev is not None and k > prev[0] else 0.0
+        self.peaks["upper_stroke_m"] = max(self.peaks["upper_stroke_m"], stroke)
+        self.peaks["upper_velocity_m_s"] = max(self.peaks["upper_velocity_m_s"], vel)
+        if self.enforce:
+            for name, value in (("upper_stroke_m", stroke), ("upper_velocity_m_s", vel)):
+                if value > self.cfg.effective(name):
+                    raise SafetyStop(f"sample {k}: {what}: {name} {value:.4g} exceeds the limit "
+                                     f"{self.cfg.limits[name]:g} × (1 - margin {self.cfg.margin:g}) = "
+                                     f"{self.cfg.effective(name):.4g}")
+        return (k, d) if prev is None or k > prev[0] else prev
 
     def step(self, road_m: float, force_N: float) -> dict[str, float]:
         """Ramp both commands, clamp the force to the effective limit, then step the inner backend.
@@ -397,10 +473,11 @@ class Guard(backends.Backend):
         k, w = self._k, self._w[self._k]
         road, force = road_m * w, force_N * w
         self.peaks["upper_force_N"] = max(self.peaks["upper_force_N"], abs(force))
-        limit = self.cfg.effective("upper_force_N")
+        limit = self.force_limit_N
         if abs(force) > limit:
             force = math.copysign(limit, force)
             self.counts["force_clamped"] += 1
+        self.sent_peaks["upper_force_N"] = max(self.sent_peaks["upper_force_N"], abs(force))
         self.last_command = (road, force)
         out = self.inner.step(road, force)
         self._k += 1
@@ -429,17 +506,7 @@ class Guard(backends.Backend):
         d = measured.get(models.DEFLECTION)
         if d is None or not math.isfinite(d):
             return   # a lost sample: nothing measured to check
-        self.peaks["upper_stroke_m"] = max(self.peaks["upper_stroke_m"], abs(d))
-        if self._prev_defl is not None:
-            self.peaks["upper_velocity_m_s"] = max(self.peaks["upper_velocity_m_s"],
-                                                   abs(d - self._prev_defl[1]) * self._fs / (k - self._prev_defl[0]))
-        self._prev_defl = (k, d)
-        if self.enforce:
-            for name in ("upper_stroke_m", "upper_velocity_m_s"):
-                if self.peaks[name] > self.cfg.effective(name):
-                    raise SafetyStop(f"sample {k}: measured {name} {self.peaks[name]:.4g} exceeds the limit "
-                                     f"{self.cfg.limits[name]:g} × (1 - margin {self.cfg.margin:g}) = "
-                                     f"{self.cfg.effective(name):.4g}")
+        self._prev_defl = self._check_measured(k, d, self._prev_defl, "measured")
 
     def describe(self) -> dict[str, Any]:
         """The inner backend's description with the safety settings, counts and peaks added.
@@ -447,10 +514,14 @@ class Guard(backends.Backend):
         Returns
         -------
         dict
-            JSON-ready description.
+            JSON-ready description: ``safety`` adds the settings, ``counts``,
+            ``peaks`` (force asked for before the clamp; stroke and velocity
+            measured, controller inputs included), ``peaks_sent`` (the force
+            sent, after the clamp) and ``force_limit_N`` (the clamp applied).
         """
         d = dict(self.inner.describe())
-        d["safety"] = {**self.cfg.describe(), "counts": dict(self.counts), "peaks": dict(self.peaks)}
+        d["safety"] = {**self.cfg.describe(), "counts": dict(self.counts), "peaks": dict(self.peaks),
+                       "peaks_sent": dict(self.sent_peaks), "force_limit_N": self.force_limit_N}
         return d
 
 
@@ -501,12 +572,18 @@ def dry_run(exp: experiment.Experiment, cfg: SafetyConfig, params: models.Quarte
     return report
 
 
+# Signals that stop a hardware run like Ctrl-C (ramp to zero, STOP, samples written, reason recorded).
+SIGNALS: dict[int, str] = {signal.SIGINT: "SIGINT (Ctrl-C)", signal.SIGTERM: "SIGTERM"}
+if hasattr(signal, "SIGHUP"):
+    SIGNALS[signal.SIGHUP] = "SIGHUP (terminal closed)"
+
+
 @dataclass
 class EmergencyStop:
     """A flag raised by SIGINT or a stop key; :meth:`check` raises :class:`EmergencyStopped` once it is set.
 
-    Use as a context manager around a hardware run: it installs the SIGINT
-    handler (main thread only) and, if stdin is a tty, a key reader thread,
+    Use as a context manager around a hardware run: it installs handlers of
+    :data:`SIGNALS` (SIGINT, SIGTERM, SIGHUP; main thread only) and, if stdin is a tty, a key reader thread,
     and restores both on exit.
 
     Parameters
@@ -548,9 +625,10 @@ class EmergencyStop:
             raise EmergencyStopped(f"emergency stop: {self.reason}")
 
     def __enter__(self) -> "EmergencyStop":
-        self._old = None
+        self._old: dict[int, Any] = {}
         if threading.current_thread() is threading.main_thread():
-            self._old = signal.signal(signal.SIGINT, lambda *_: self.trigger("SIGINT (Ctrl-C)"))
+            for sig, what in SIGNALS.items():
+                self._old[sig] = signal.signal(sig, lambda *_, what=what: self.trigger(what))
         self._tty = None
         if sys.stdin is not None and sys.stdin.isatty():
             self._start_keys()
@@ -579,8 +657,8 @@ class EmergencyStop:
         self._key_thread.start()
 
     def __exit__(self, *exc: object) -> None:
-        if self._old is not None:
-            signal.signal(signal.SIGINT, self._old)
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
         if self._tty is not None:
             import termios
 

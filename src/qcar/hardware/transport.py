@@ -30,7 +30,7 @@ from typing import Any
 
 from qcar.hardware.protocol import MAX_DATAGRAM
 
-__all__ = ["LOOPBACK", "TransportError", "Transport", "UdpTransport", "MemoryTransport"]
+__all__ = ["LOOPBACK", "ipv4", "TransportError", "Transport", "UdpTransport", "MemoryTransport"]
 
 LOOPBACK = "127.0.0.1"
 
@@ -97,11 +97,36 @@ class Transport(abc.ABC):
         self.close()
 
 
-def _is_loopback(address: str) -> bool:
+def ipv4(address: str) -> ipaddress.IPv4Address:
+    """An IPv4 address from its dotted-quad text; host names are refused (nothing is resolved).
+
+    Parameters
+    ----------
+    address : str
+        E.g. ``"127.0.0.1"``.
+
+    Returns
+    -------
+    ipaddress.IPv4Address
+        The address.
+
+    Raises
+    ------
+    ValueError
+        ``address`` is not an IPv4 address in dotted-quad form.
+    """
+    return ipaddress.IPv4Address(address)
+
+
+def _check_address(address: str, what: str, allow_remote: bool) -> None:
     try:
-        return ipaddress.ip_address(address).is_loopback
+        ip = ipv4(address)
     except ValueError:
-        return address == "localhost"
+        raise TransportError(f"{what} {address!r}: expected an IPv4 address (dotted quad; host names are not "
+                             "resolved)") from None
+    if not allow_remote and not ip.is_loopback:
+        raise TransportError(f"{what} {address!r} is not loopback; set allow_remote (rig config "
+                             "host.allow_remote: true) to use a lab network")
 
 
 class UdpTransport(Transport):
@@ -118,21 +143,21 @@ class UdpTransport(Transport):
         (emulator only) locks onto the sender of the first datagram that
         :meth:`lock_peer` is called with.
     allow_remote : bool
-        Permit a non-loopback ``local`` address.
+        Permit non-loopback ``local`` and ``peer`` addresses.
 
     Raises
     ------
     TransportError
-        ``local`` is not loopback and ``allow_remote`` is false, or the
-        address cannot be bound.
+        ``local`` or ``peer`` is not an IPv4 address, or not loopback while
+        ``allow_remote`` is false, or the address cannot be bound.
     """
 
     def __init__(self, local: tuple[str, int] = (LOOPBACK, 0), peer: tuple[str, int] | None = None,
                  allow_remote: bool = False) -> None:
-        if not allow_remote and not _is_loopback(local[0]):
-            raise TransportError(f"bind address {local[0]!r} is not loopback; set allow_remote (rig config "
-                                 "host.allow_remote: true) to bind a lab network interface")
-        self.peer = None if peer is None else (socket.gethostbyname(peer[0]), int(peer[1]))
+        _check_address(local[0], "bind address", allow_remote)
+        if peer is not None:
+            _check_address(peer[0], "rig address", allow_remote)
+        self.peer = None if peer is None else (str(peer[0]), int(peer[1]))
         self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
             self._sock.bind((local[0], int(local[1])))
@@ -164,7 +189,12 @@ class UdpTransport(Transport):
         self.peer = address
 
     def send(self, data: bytes) -> None:
-        """Send one datagram to the peer; an OS send error counts as a lost packet (``stats["send_errors"]``).
+        """Send one datagram to the peer.
+
+        An ICMP "port unreachable" reported for an earlier datagram is a lost
+        packet (counted in ``stats["send_errors"]``); any other send error
+        (no route, network down, a bad address) is raised: the datagram was
+        not sent.
 
         Parameters
         ----------
@@ -174,16 +204,19 @@ class UdpTransport(Transport):
         Raises
         ------
         TransportError
-            No peer address is set yet.
+            No peer address is set yet, or the operating system refused to send.
         """
         if self.peer is None:
             raise TransportError("UdpTransport.send: no peer address yet")
         try:
             self._sock.sendto(data, self.peer)
             self.stats["sent"] += 1
-        except OSError:
-            # UDP semantics: a send error (ICMP port unreachable from an earlier datagram) is a lost packet.
+        except ConnectionRefusedError:
+            # UDP semantics: the target's port was closed for an earlier datagram; this one may still arrive.
             self.stats["send_errors"] = self.stats.get("send_errors", 0) + 1
+        except OSError as exc:
+            self.stats["send_errors"] = self.stats.get("send_errors", 0) + 1
+            raise TransportError(f"cannot send to {self.peer[0]}:{self.peer[1]}: {exc.strerror or exc}") from None
 
     def recv(self, timeout_s: float) -> bytes | None:
         """One datagram from the peer within ``timeout_s``; datagrams of other senders are dropped and counted.
