@@ -9,6 +9,9 @@
  * Options: --bind ADDR (default 127.0.0.1), --port N (default 47601),
  * --watchdog S (target watchdog, default 0.05 s), --force-limit N (default
  * 100 N), --max-rate HZ (highest sample rate accepted, default 10000 Hz).
+ * Test plant only: --fault-at-tick K and --fault BITS (status bits 0-2: 1 drive
+ * fault, 2 limit switch, 4 e-stop button) make every session's rig report
+ * that fault from its tick K on (a host's fault handling is tested with it).
  * It serves sessions until SIGINT or SIGTERM and prints one line per session
  * on stderr (how it ended, and its packet counters).
  *
@@ -129,7 +132,7 @@ static int parse(const uint8_t *d, uint32_t len, struct packet *pk) {
 /* A linear quarter car: body m_s on spring k_s and damper c_s over the unsprung mass m_u on tyre stiffness k_t,
  * the road position an ideal servo, the upper force between the masses. RK4, 10 steps per tick. */
 static const double MS = 20.0, MU = 5.0, KS = 2000.0, CS = 40.0, KT = 20000.0;
-static struct { double x[4]; double road, force, dt; int enabled; } sim;
+static struct { double x[4]; double road, force, dt; int enabled; long ticks, fault_at_tick; uint32_t fault; } sim;
 
 static void sim_deriv(const double *x, double *dx) {
     double defl = x[0] - x[2], rate = x[1] - x[3];
@@ -146,12 +149,14 @@ int qcar_hw_open(double sample_rate_Hz) {
     sim.road = sim.force = 0.0;
     sim.enabled = 0;
     sim.dt = 1.0 / sample_rate_Hz;
+    sim.ticks = 0;
     return 0;
 }
 
 void qcar_hw_at_tick(void) {
     int s, i;
     double h = sim.dt / 10.0, k1[4], k2[4], k3[4], k4[4], t[4];
+    sim.ticks++;
     for (s = 0; s < 10; s++) {
         sim_deriv(sim.x, k1);
         for (i = 0; i < 4; i++) t[i] = sim.x[i] + 0.5 * h * k1[i];
@@ -176,7 +181,8 @@ void qcar_hw_read(struct qcar_sensors *out) {
 
 void qcar_hw_write(double road_position_m, double upper_force_N) { sim.road = road_position_m; sim.force = upper_force_N; }
 void qcar_hw_enable(int on) { sim.enabled = on; }
-uint32_t qcar_hw_faults(void) { return 0; }
+uint32_t qcar_hw_faults(void) { return sim.fault && sim.ticks >= sim.fault_at_tick ? sim.fault : 0; }
+uint32_t qcar_hw_capabilities(void) { return QCAR_CAP_EMULATED; }
 uint64_t qcar_hw_clock_ns(void) {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
@@ -416,7 +422,8 @@ static void on_hello(const struct packet *pk) {
     qcar_hw_enable(0);
     qcar_hw_write(0.0, 0.0);
     send_ack(pk->session, &net_from, 0, fs,
-             QCAR_CAP_POST_COMMAND_SAMPLE | QCAR_CAP_BODY_POSITION | QCAR_CAP_UNSPRUNG_POSITION);
+             QCAR_CAP_POST_COMMAND_SAMPLE | QCAR_CAP_BODY_POSITION | QCAR_CAP_UNSPRUNG_POSITION |
+             (qcar_hw_capabilities() & QCAR_CAP_EMULATED));
     T.state = RUNNING;
     T.t0 = T.last_valid_ns = qcar_hw_clock_ns();
     send_measurement(T.t0);   /* MEASUREMENT 0, at rest */
@@ -493,6 +500,12 @@ int main(int argc, char **argv) {
         else if (strcmp(argv[i], "--watchdog") == 0) T.watchdog_s = arg_double("--watchdog", argv[i + 1]);
         else if (strcmp(argv[i], "--force-limit") == 0) T.force_limit_N = arg_double("--force-limit", argv[i + 1]);
         else if (strcmp(argv[i], "--max-rate") == 0) T.max_rate_Hz = arg_double("--max-rate", argv[i + 1]);
+#ifndef QCAR_TARGET_NO_SIM_PLANT
+        else if (strcmp(argv[i], "--fault-at-tick") == 0)
+            sim.fault_at_tick = (long)arg_double("--fault-at-tick", argv[i + 1]);
+        else if (strcmp(argv[i], "--fault") == 0)
+            sim.fault = (uint32_t)arg_double("--fault", argv[i + 1]) & (QCAR_ST_DRIVE_FAULT | QCAR_ST_LIMIT_SWITCH | QCAR_ST_ESTOP);
+#endif
         else { fprintf(stderr, "qcar_target: unknown option '%s'\n", argv[i]); return 2; }
     }
     if (i < argc) { fprintf(stderr, "qcar_target: option '%s' needs a value\n", argv[i]); return 2; }

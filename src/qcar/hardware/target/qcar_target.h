@@ -67,6 +67,7 @@ enum qcar_type { QCAR_HELLO = 1, QCAR_HELLO_ACK = 2, QCAR_COMMAND = 3, QCAR_MEAS
 #define QCAR_CAP_BODY_POSITION       (1u << 1)
 #define QCAR_CAP_UNSPRUNG_POSITION   (1u << 2)
 #define QCAR_CAP_ROAD_FORCE          (1u << 3)
+#define QCAR_CAP_EMULATED            (1u << 4)   /* no physical rig behind the target (a test plant) */
 
 /* STOP.reason (and HELLO_ACK.status 5) */
 enum qcar_stop_reason {
@@ -97,6 +98,9 @@ void qcar_hw_write(double road_position_m, double upper_force_N);
 void qcar_hw_enable(int on);
 /* The rig's own faults now: QCAR_ST_DRIVE_FAULT | QCAR_ST_LIMIT_SWITCH | QCAR_ST_ESTOP bits. */
 uint32_t qcar_hw_faults(void);
+/* Capability bits the hardware adds to HELLO_ACK: a real rig returns 0; the built-in test plant QCAR_CAP_EMULATED
+ * (so a recording of it is never taken for rig data). */
+uint32_t qcar_hw_capabilities(void);
 /* A monotonic clock [ns]. */
 uint64_t qcar_hw_clock_ns(void);
 
