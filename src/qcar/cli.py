@@ -281,9 +281,11 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
     Raises
     ------
     CliError
-        ``out`` exists (and, from the helpers, a bad ``--config`` or
-        ``--controller-file``).  The errors of the rig configuration, the
-        checks and the run itself come from :mod:`qcar.hardware`.
+        ``out`` exists, or the UDP link cannot be opened (bind address
+        refused, port in use: nothing ran, no recording was made); from the
+        helpers, a bad ``--config`` or ``--controller-file``.  The errors of
+        the rig configuration, the checks and the run itself come from
+        :mod:`qcar.hardware`.
     """
     from qcar.hardware import backend as hw_backend, config as hw_config, safety, transport
 
@@ -305,7 +307,10 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
         raise CliError(f"--out {out}: exists; recordings are never overwritten")
     recs = []
     # One link for the whole series (one session per experiment), bound once: the target sees one host address.
-    link = transport.UdpTransport(hw_cfg.host_bind, peer=hw_cfg.rig_address, allow_remote=hw_cfg.allow_remote)
+    try:
+        link = transport.UdpTransport(hw_cfg.host_bind, peer=hw_cfg.rig_address, allow_remote=hw_cfg.allow_remote)
+    except transport.TransportError as exc:
+        raise CliError(f"{rig_config}: {exc} (nothing ran, no recording was made)") from None
     with link, safety.EmergencyStop() as estop:
         for exp in exps:
             bar = runner.progress_bar(exp.n_samples, progress, exp.name)
@@ -317,11 +322,16 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
             finally:
                 bar.close()
     print(f"{len(recs)} recording(s) in {out}")
-    print(_summary(recs))
     for r in recs[:6]:
-        c = r.meta["backend"]["counts"]
-        print(f"  {r.meta['experiment']['name']}: lost {c['lost_samples']}, late {c['late_commands_reported']}, "
-              f"skipped {c['skipped_commands']}, malformed {c['malformed']}, stale {c['stale_session']}")
+        c, sent = r.meta["backend"]["counts"], r.meta["backend"]["safety"]["peaks_sent"]
+        # The force actually sent (after the clamp), not what the controller asked for.
+        print(f"  {r.meta['experiment']['name']}: {len(r)} samples, peak force sent {sent['upper_force_N']:.3g} N, "
+              f"peak |deflection| {r.meta.get('deflection_peak_m', float('nan')):.3g} m; lost {c['lost_samples']}, "
+              f"late {c['late_commands_reported']}, skipped {c['skipped_commands']}, missed deadlines "
+              f"{c['missed_deadlines']}, clamped by the target {c['force_clamped_by_target']}, malformed "
+              f"{c['malformed']}, stale {c['stale_session']}")
+    if len(recs) > 6:
+        print(f"  ... and {len(recs) - 6} more")
     return recs
 
 

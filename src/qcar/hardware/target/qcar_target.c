@@ -11,7 +11,7 @@
  * 100 N), --max-rate HZ (highest sample rate accepted, default 10000 Hz).
  * Test plant only: --fault-at-tick K and --fault BITS (status bits 0-2: 1 drive
  * fault, 2 limit switch, 4 e-stop button) make every session's rig report
- * that fault from its tick K on (a host's fault handling is tested with it).
+ * that fault at its tick K (momentary; the target latches it; a host's fault handling is tested with it).
  * It serves sessions until SIGINT or SIGTERM and prints one line per session
  * on stderr (how it ended, and its packet counters).
  *
@@ -181,7 +181,7 @@ void qcar_hw_read(struct qcar_sensors *out) {
 
 void qcar_hw_write(double road_position_m, double upper_force_N) { sim.road = road_position_m; sim.force = upper_force_N; }
 void qcar_hw_enable(int on) { sim.enabled = on; }
-uint32_t qcar_hw_faults(void) { return sim.fault && sim.ticks >= sim.fault_at_tick ? sim.fault : 0; }
+uint32_t qcar_hw_faults(void) { return sim.fault && sim.ticks == sim.fault_at_tick ? sim.fault : 0;   /* momentary: the target latches it */ }
 uint32_t qcar_hw_capabilities(void) { return QCAR_CAP_EMULATED; }
 uint64_t qcar_hw_clock_ns(void) {
     struct timespec t;
