@@ -46,7 +46,8 @@ def test_the_emulator_passes(rig_cfg):
     results = {c.name: c.result for c in report.checks}
     # Only what cannot be seen from this emulator may be skipped: it sends no MEASUREMENT with a fault bit
     # (its watchdog sends STOP at once), and a command is late only under load.
-    assert {n for n, r in results.items() if r == "skip"} <= {"fault_latched", "late_command_held"}, _report_text(report)
+    assert {n for n, r in results.items() if r == "skip"} <= {"fault_latched", "late_command_held",
+                                                               "rig_fault_latched"}, _report_text(report)
     assert results["bad_datagrams_counted"] == "pass"
     assert report.target_name == emulator.TARGET_NAME
 
@@ -123,10 +124,66 @@ def test_the_c_reference_target_passes(c_target):
             out, err = proc.communicate()
     assert report.passed, _report_text(report) + "\n" + err
     results = {c.name: c.result for c in report.checks}
-    assert {n for n, r in results.items() if r == "skip"} <= {"late_command_held", "bad_datagrams_counted"}, \
+    assert {n for n, r in results.items() if r == "skip"} <= {"late_command_held", "bad_datagrams_counted",
+                                                               "rig_fault_latched"}, \
         _report_text(report)
     assert results["fault_latched"] == "pass"   # this target reports WATCHDOG_TRIPPED before its STOP
     assert report.target_name == "qcar-c-target"
     # Its counters are on stderr, one line per session: the bad-datagram session counted the four it was sent.
     assert re.search(r"ended after \d+ ticks: STOP from the host; malformed 4,", err), err
     assert proc.returncode == 0, err
+
+
+@pytest.mark.parametrize("fault, reason", [("drive_fault", "FAULT"), ("estop", "EMERGENCY_STOP")])
+def test_the_fault_session_passes_on_an_emulator_fault_and_fails_a_target_that_re_enables(rig_cfg, monkeypatch,
+                                                                                         fault, reason):
+    from qcar.hardware import faults
+
+    fc = faults.FaultConfig(target_fault=fault, target_fault_at_sample=30)
+    with emulator.Emulator(rig_cfg, speed=1.0, target_watchdog_s=TARGET_WATCHDOG_S, faults=fc) as emu:
+        report = conformance.run_conformance(emu.address, sample_rate_Hz=FS, fault_session=True, fault_wait_s=2.0)
+    results = {c.name: c for c in report.checks}
+    assert results["rig_fault_latched"].result == "pass", _report_text(report)
+    assert f"(want {int(getattr(conformance.P.StopReason, reason))})" in results["rig_fault_latched"].reason
+    assert all(c.result == "skip" for n, c in results.items() if n != "rig_fault_latched")
+    # A target that reports the fault but keeps applying ENABLE commands (no latch) fails the check.
+    emu = emulator.Emulator(rig_cfg, speed=1.0, target_watchdog_s=TARGET_WATCHDOG_S)
+    original = emu._ticks
+
+    def unlatched(log, hello, n):   # reports DRIVE_FAULT on every measurement from tick 30, applies commands anyway
+        send = emu._send_measurement
+
+        def flagged(lg, k, data, tf):
+            if k >= 30:
+                head, m = conformance.P.decode(data)
+                m = conformance.P.Measurement(**{**m.__dict__, "status": m.status | 1})
+                data = conformance.P.encode(m, session=head.session, sequence=k, timestamp_ns=head.timestamp_ns)
+            send(lg, k, data, tf)
+        monkeypatch.setattr(emu, "_send_measurement", flagged)
+        hello = conformance.P.Hello(**{**hello.__dict__, "n_samples": 60})
+        return original(log, hello, 60)
+
+    monkeypatch.setattr(emu, "_ticks", unlatched)
+    emu.start()
+    try:
+        report = conformance.run_conformance(emu.address, sample_rate_Hz=FS, fault_session=True, fault_wait_s=1.0)
+    finally:
+        emu.stop()
+    assert {c.name for c in report.failed()} == {"rig_fault_latched"}, _report_text(report)
+
+
+def test_the_fault_session_passes_on_the_c_target_with_an_injected_fault(c_target):
+    port = _free_port()
+    proc = subprocess.Popen([str(c_target), "--port", str(port), "--watchdog", str(TARGET_WATCHDOG_S),
+                             "--fault-at-tick", "30", "--fault", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    try:
+        time.sleep(0.1)
+        assert proc.poll() is None, proc.communicate()[1]
+        report = conformance.run_conformance(("127.0.0.1", port), sample_rate_Hz=FS, fault_session=True,
+                                             fault_wait_s=2.0)
+    finally:
+        proc.terminate()
+        err = proc.communicate(timeout=5)[1]
+    check = {c.name: c for c in report.checks}["rig_fault_latched"]
+    assert check.result == "pass" and "LIMIT_SWITCH" in check.reason, _report_text(report) + err

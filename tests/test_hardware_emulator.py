@@ -257,8 +257,12 @@ def test_a_deflection_spike_beyond_the_stroke_stops_the_run_safely(rig_cfg, tmp_
     fault = faults.FaultConfig(seed=9, spike_rate=0.01, spike_signal=models.DEFLECTION, spike_size=0.2)
     rec, log, err = _run(rig_cfg, _closed_loop(), tmp_path, fault=fault)
     first = log.spikes[0]
+    # The spike is in the tick reading the controller takes: the run stops before command `first` uses it.
     assert isinstance(err, safety.SafetyStop) and "upper_stroke_m" in str(err) and f"sample {first}" in str(err)
-    assert rec.meta["status"] == "aborted" and len(rec) == first + 1
+    assert "the controller's input" in str(err)
+    assert rec.meta["status"] == "aborted" and len(rec) == first
+    assert not [seq for _, _, seq, c in log.commands if seq >= first and c.flags & P.CommandFlag.ENABLE
+                and not c.flags & P.CommandFlag.RAMP]
     _assert_matches_log(rec, log)
     # Ramped to zero over estop_ramp_s, then STOP: the last command the rig received has zero force.
     last = [cmd for _, _, seq, cmd in log.commands if cmd.flags & P.CommandFlag.RAMP]
@@ -283,7 +287,8 @@ def test_the_backend_ignores_and_counts_malformed_stale_foreign_and_out_of_order
     def answer():   # a scripted target: the handshake, then good packets among bad ones
         h, _ = P.decode(target.recv(2.0))
         s = h.session
-        target.send(P.encode(P.HelloAck(sample_rate_Hz=FS, capabilities=7), session=s, sequence=0, timestamp_ns=0))
+        target.send(P.encode(P.HelloAck(sample_rate_Hz=FS, capabilities=7, target_watchdog_s=0.05), session=s,
+                             sequence=0, timestamp_ns=0))
 
         def meas(k, v):
             return P.encode(P.Measurement(tick_deflection_m=v, prev_deflection_m=v, valid=4 if k else 0),

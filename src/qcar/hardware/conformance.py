@@ -12,6 +12,13 @@ dropped (and counted, where the target's counters can be read), and a
 refusal.  Each check is reported passed, failed or skipped, with a one-line
 reason (:class:`Check`, :class:`ConformanceReport`).
 
+A rig fault (drive fault, limit switch, the target's e-stop button) cannot be
+caused from the wire: ``run_conformance(..., fault_session=True)`` runs one
+session instead, commanding with ENABLE until the target reports a fault
+(the operator presses the e-stop button, or a test plant injects one), and
+checks that the fault is latched, the force is zero from then on whatever
+ENABLE says, and the session ends with STOP reason 4 (2 for the button).
+
 It moves the rig: the forces it commands are ``force_N`` and a few times
 that (clamped to ``2 * force_N`` by the limit it states in HELLO); run it
 with the rig in a safe state.  Timing checks compare medians with generous
@@ -77,7 +84,10 @@ CHECKS: dict[str, str] = {
     "bad_datagrams_dropped": "bad CRC, wrong version, NaN and truncated datagrams are not applied, ticks go on",
     "bad_datagrams_counted": "the target counts the malformed datagrams (needs its counters)",
     "refusal": "a HELLO at an unsupported rate gets HELLO_ACK status 5, then STOP reason 5",
+    "rig_fault_latched": "a rig fault (drive, limit switch, e-stop button) is latched: zero force despite ENABLE, "
+                         "STOP reason 4 (2 for the button), no tick after it (fault session only)",
 }
+_RIG_FAULTS = int(P.Status.DRIVE_FAULT | P.Status.LIMIT_SWITCH | P.Status.ESTOP)
 
 _FAULTS = int(P.Status.faults())
 _LATE, _CLAMPED = int(P.Status.COMMAND_LATE), int(P.Status.FORCE_CLAMPED)
@@ -305,7 +315,8 @@ def _close(a: float, b: float, tol: float) -> bool:
 def run_conformance(address: tuple[str, int], *, sample_rate_Hz: float = 1000.0,
                     bind: tuple[str, int] = (LOOPBACK, 0), allow_remote: bool = False, force_N: float = 1.0,
                     force_tolerance_N: float = 1e-6, refused_rate_Hz: float = 1.0e6, reply_timeout_s: float = 1.0,
-                    counters: Callable[[], Mapping[str, int]] | None = None) -> ConformanceReport:
+                    counters: Callable[[], Mapping[str, int]] | None = None, fault_session: bool = False,
+                    fault_wait_s: float = 30.0) -> ConformanceReport:
     """Drive the target at ``address`` through the obligations of PROTOCOL.md (see the module docstring).
 
     Parameters
@@ -333,6 +344,11 @@ def run_conformance(address: tuple[str, int], *, sample_rate_Hz: float = 1000.0,
         Returns the target's packet counters (a mapping with ``malformed``)
         when the target's counts can be read from outside (the emulator);
         without it the counting check is skipped.
+    fault_session : bool
+        Run only the rig-fault session (``rig_fault_latched``; every other
+        check is skipped); without it that check is skipped.
+    fault_wait_s : float
+        Fault session: how long to wait for the target to report a rig fault [s].
 
     Returns
     -------
@@ -351,6 +367,8 @@ def run_conformance(address: tuple[str, int], *, sample_rate_Hz: float = 1000.0,
             raise ValueError(f"run_conformance.{name}: expected a finite number {'>=' if low_ok else '>'} 0, got {v!r}")
     host = _Host(address, bind, allow_remote, reply_timeout_s)
     try:
+        if fault_session:
+            return _run_fault(host, float(sample_rate_Hz), float(force_N), float(force_tolerance_N), float(fault_wait_s))
         return _run(host, float(sample_rate_Hz), float(force_N), float(force_tolerance_N), float(refused_rate_Hz),
                     counters)
     finally:
@@ -667,7 +685,51 @@ def _effect_checks(rec: _Record, tol: float, put: Callable[[str, bool | None, st
     put("prev2_group", len(pairs) >= 5 and not bad, f"{len(pairs)} pairs, differing at {bad[:5]}")
 
 
+def _run_fault(host: _Host, fs: float, F: float, tol: float, wait_s: float) -> ConformanceReport:
+    """One session commanding ENABLE and ``F`` every tick until the target reports a rig fault."""
+    T = 1.0 / fs
+    n = int(math.ceil(wait_s * fs))
+    hello = P.Hello(sample_rate_Hz=fs, n_samples=n, seed=1, host_watchdog_s=0.25, upper_force_limit_N=2.0 * F,
+                    experiment_id="conformance-fault")
+    out = {c: Check(c, None, "not run (fault session only)") for c in CHECKS}
+
+    def put(name: str, ok: bool | None, reason: str) -> None:
+        out[name] = Check(name, ok, reason)
+
+    r = host.open(hello)
+    if not r.acks or r.acks[0][1].status != 0:
+        put("rig_fault_latched", False, "no HELLO_ACK status 0 for the fault session")
+        return ConformanceReport([out[c] for c in CHECKS], r.acks[0][1].target_name if r.acks else "")
+    name = r.acks[0][1].target_name
+    # ENABLE with force F for every tick, also after the fault: the target must ignore it.
+    end = host.drive(r, lambda k: [(_cmd(F if k % 2 else -F), k)], 10 ** 9, wait_s + 2.0)
+    flagged = [k for k in sorted(r.meas) if r.meas[k][2].status & _RIG_FAULTS]
+    if not flagged:
+        put("rig_fault_latched", None, f"no rig fault reported within {wait_s} s ({end})")
+        host.stop(r, P.StopReason.HOST_ABORT)
+        return ConformanceReport([out[c] for c in CHECKS], name)
+    first = flagged[0]
+    bits = r.meas[first][2].status & _RIG_FAULTS
+    unlatched = [k for k in sorted(r.meas) if k > first and not r.meas[k][2].status & bits]
+    forced = [j for j in range(first, r.last) if (g := r.group(j)) is not None and not _close(g[3], 0.0, tol)]
+    stop = r.stops[0][1] if r.stops else None
+    want = P.StopReason.EMERGENCY_STOP if bits & P.Status.ESTOP else P.StopReason.FAULT
+    last = r.last
+    for j in range(1, 4):   # ENABLE after the STOP: nothing may start again
+        host.send(_cmd(F), r.sid, last + j)
+    host.listen(max(0.2, 20 * T))
+    after = [k for k in r.order if k > last]
+    ok = not unlatched and not forced and stop is not None and stop.reason == want and not after
+    put("rig_fault_latched", ok,
+        f"{P.Status(bits)!r} first at tick {first}; later without it: {unlatched[:5]}; force after it at samples "
+        f"{forced[:5]}; STOP {'none' if stop is None else f'reason {stop.reason}'} (want {int(want)}); "
+        f"ticks after the STOP: {after[:5]}")
+    return ConformanceReport([out[c] for c in CHECKS], name)
+
+
 def _finish(out: dict[str, Check]) -> list[Check]:
+    out.setdefault("rig_fault_latched", Check("rig_fault_latched", None,
+                                              "needs a rig fault: run the fault session (fault_session=True)"))
     return [out.get(n, Check(n, None, "not reached")) for n in CHECKS]
 
 
@@ -680,8 +742,9 @@ def main_conformance(args: Any) -> int:
         ``rig_config`` (path of the rig YAML: rig address, host bind
         address, ``allow_remote``, ``sample_rate_Hz``, ``handshake_timeout_s``);
         optional ``force_N`` (default 1 N, at most a tenth of the effective
-        upper-force limit), ``force_tolerance_N`` and ``json`` (a path to
-        write the report to).
+        upper-force limit), ``force_tolerance_N``, ``json`` (a path to
+        write the report to) and ``fault_session`` (run the rig-fault
+        session only).
 
     Returns
     -------
@@ -697,7 +760,8 @@ def main_conformance(args: Any) -> int:
     report = run_conformance(cfg.rig_address, sample_rate_Hz=cfg.sample_rate_Hz, bind=cfg.host_bind,
                              allow_remote=cfg.allow_remote, force_N=float(force),
                              force_tolerance_N=float(getattr(args, "force_tolerance_N", None) or 1e-6),
-                             reply_timeout_s=max(1.0, cfg.handshake_timeout_s))
+                             reply_timeout_s=max(1.0, cfg.handshake_timeout_s),
+                             fault_session=bool(getattr(args, "fault_session", False)))
     print(f"target {report.target_name!r} at {cfg.rig_address[0]}:{cfg.rig_address[1]}, {cfg.sample_rate_Hz} Hz")
     print(report.table())
     n_fail = len(report.failed())
