@@ -553,8 +553,13 @@ class HardwareBackend(backends.Backend):
                 w = weights[i]
                 # One command per tick: answer the current tick unless it has been answered already.
                 self._drain()
-                if self.target_fault is not None:
-                    raise RigFault(self.target_fault)
+                if self.target_fault is not None:   # nothing with ENABLE after a target fault
+                    self._pending = None
+                    self.shutdown = {"how": f"ramp-out stopped after {sent} of {len(weights)} commands: target "
+                                            f"fault ({self.target_fault}); " + self._zero_and_stop(reason, text),
+                                     "sent_ns": _now_ns()}
+                    self.link_down = True
+                    return self.shutdown
                 if self._tick <= self._commanded:
                     target = self._commanded + 1
                     self._wait(lambda: self._tick >= target, "a ramp-out tick")
