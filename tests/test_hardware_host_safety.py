@@ -283,6 +283,21 @@ def test_the_cli_prints_the_peak_force_sent(rig_cfg, tmp_path, capsys):
     assert f"peak force sent {sent:.3g} N" in out
 
 
+def test_a_target_fault_during_the_ramp_out_ends_it_with_no_enable_after_the_fault():
+    k_fault = 15   # the run is samples 0 .. 9; the ramp-out answers ticks 10 .. and meets the fault at tick 15
+    script = _Script(tick=lambda k, s: [_meas(k, s, status=int(P.Status.DRIVE_FAULT) if k == k_fault else 0)]
+                     if k <= k_fault else [], n_ticks=k_fault + 2)
+    hw = _backend(script)
+    from qcar.sim import runner
+    runner.run(experiment.Experiment("x", FS, road_m=np.zeros(10), force_N=np.full(10, 1.0)), hw)
+    shutdown = hw.finish(0.2)
+    script.thread.join(3.0)
+    cmds = [(h.sequence, m) for h, m in script.received if h.type == P.PacketType.COMMAND]
+    assert max(seq for seq, c in cmds if c.flags & P.CommandFlag.ENABLE) == k_fault - 1
+    assert [c.flags for seq, c in cmds if seq > k_fault - 1] == [int(P.CommandFlag.ESTOP)] * hb.ZERO_STOP_REPEATS
+    assert "target fault" in shutdown["how"] and hw.link_down
+
+
 def test_an_unknown_stop_reason_from_the_target_is_a_fault():
     script = _Script(tick=lambda k, s: [_meas(k, s)] if k < 3 else
                      [P.encode(P.Stop(reason=99, text="?"), session=s, sequence=0, timestamp_ns=0)], n_ticks=4)

@@ -553,6 +553,9 @@ class HardwareBackend(backends.Backend):
                 w = weights[i]
                 # One command per tick: answer the current tick unless it has been answered already.
                 self._drain()
+                if self._tick <= self._commanded and self.target_fault is None:
+                    target = self._commanded + 1
+                    self._wait(lambda: self._tick >= target, "a ramp-out tick")
                 if self.target_fault is not None:   # nothing with ENABLE after a target fault
                     self._pending = None
                     self.shutdown = {"how": f"ramp-out stopped after {sent} of {len(weights)} commands: target "
@@ -560,9 +563,6 @@ class HardwareBackend(backends.Backend):
                                      "sent_ns": _now_ns()}
                     self.link_down = True
                     return self.shutdown
-                if self._tick <= self._commanded:
-                    target = self._commanded + 1
-                    self._wait(lambda: self._tick >= target, "a ramp-out tick")
                 self._send(P.Command(road_position_m=road0 * w, upper_force_N=force0 * w,
                                      flags=int(P.CommandFlag.ENABLE | P.CommandFlag.RAMP)), seq=self._tick)
                 self._commanded = self._tick
