@@ -17,7 +17,8 @@ def _write(folder, backend_name: str, status: str = "complete", seed: int = 0, l
     exp = catalog.sine_sum(duration_s=1.0, sample_rate_Hz=rate, seed=seed, n_sines=5, band_rad_s=(2.0, 50.0),
                            road_peak_m=0.005, force_peak_N=10.0)
     rec = runner.run(exp, backends.LinearBackend.from_params(models.QuarterCarParams.tuned(), 137.0))
-    meta = dict(rec.meta, backend={"backend": backend_name})
+    meta = dict(rec.meta, backend={"backend": backend_name},
+                target={"name": "lab rig", "emulated": False, "capabilities": [], "protocol_version": "1.1"})
     if lose is not None:
         rec.signals[models.ACCELERATION][lose] = np.nan
     if unmeasured is not None:
