@@ -2,7 +2,10 @@
 # the transcription data/thesis.yaml), so no library change can leave a stale
 # result.  Every output is `cache: false`: results and figures are small and committed
 # to git, so a reader sees them without running anything, and CI checks that
-# a forced rebuild reproduces them byte for byte.
+# a forced rebuild reproduces them byte for byte.  Every output is also
+# `persist: true`: DVC does not delete it before the stage runs, and the stage
+# puts its new outputs in place only if it succeeds (qcar.repro.results), so a
+# failed stage leaves the committed outputs as they were.
 stages:
   tab_5_hinf_norms:
     cmd: python analysis/tab_5_hinf_norms.py
@@ -79,9 +82,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - results/tab_5_hinf_norms.json: {cache: false}
-      - results/tab_5_hinf_norms.md: {cache: false}
-      - results/reads/tab_5_hinf_norms.json: {cache: false}
+      - results/tab_5_hinf_norms.json: {cache: false, persist: true}
+      - results/tab_5_hinf_norms.md: {cache: false, persist: true}
+      - results/reads/tab_5_hinf_norms.json: {cache: false, persist: true}
 
   app_ab_model_consistency:
     cmd: python analysis/app_ab_model_consistency.py
@@ -138,9 +141,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - results/app_ab_model_consistency.json: {cache: false}
-      - results/app_ab_model_consistency.md: {cache: false}
-      - results/reads/app_ab_model_consistency.json: {cache: false}
+      - results/app_ab_model_consistency.json: {cache: false, persist: true}
+      - results/app_ab_model_consistency.md: {cache: false, persist: true}
+      - results/reads/app_ab_model_consistency.json: {cache: false, persist: true}
 
   eq_4_46_transfer_functions:
     cmd: python analysis/eq_4_46_transfer_functions.py
@@ -186,9 +189,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - results/eq_4_46_transfer_functions.json: {cache: false}
-      - results/eq_4_46_transfer_functions.md: {cache: false}
-      - results/reads/eq_4_46_transfer_functions.json: {cache: false}
+      - results/eq_4_46_transfer_functions.json: {cache: false, persist: true}
+      - results/eq_4_46_transfer_functions.md: {cache: false, persist: true}
+      - results/reads/eq_4_46_transfer_functions.json: {cache: false, persist: true}
 
   app_c_filter:
     cmd: python analysis/app_c_filter.py
@@ -228,8 +231,8 @@ stages:
           - appendix_c.n4s4_filtered.D
           - appendix_c.n4s4_filtered.printed_format
     outs:
-      - results/app_c_filter.json: {cache: false}
-      - results/reads/app_c_filter.json: {cache: false}
+      - results/app_c_filter.json: {cache: false, persist: true}
+      - results/reads/app_c_filter.json: {cache: false, persist: true}
 
   fig_4_6_sine_test:
     cmd: python analysis/fig_4_6_sine_test.py
@@ -297,10 +300,10 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - figures/fig_4_6_sine_test.png: {cache: false}
-      - results/fig_4_6_sine_test.json: {cache: false}
-      - results/fig_4_6_sine_test_table_4_1.csv: {cache: false}
-      - results/reads/fig_4_6_sine_test.json: {cache: false}
+      - figures/fig_4_6_sine_test.png: {cache: false, persist: true}
+      - results/fig_4_6_sine_test.json: {cache: false, persist: true}
+      - results/fig_4_6_sine_test_table_4_1.csv: {cache: false, persist: true}
+      - results/reads/fig_4_6_sine_test.json: {cache: false, persist: true}
 
   fig_4_7_bode_tuned:
     cmd: python analysis/fig_4_7_bode_tuned.py
@@ -330,9 +333,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - figures/fig_4_7_bode_tuned.png: {cache: false}
-      - results/fig_4_7_bode_tuned.json: {cache: false}
-      - results/reads/fig_4_7_bode_tuned.json: {cache: false}
+      - figures/fig_4_7_bode_tuned.png: {cache: false, persist: true}
+      - results/fig_4_7_bode_tuned.json: {cache: false, persist: true}
+      - results/reads/fig_4_7_bode_tuned.json: {cache: false, persist: true}
 
   mjcf_quarter_car:
     cmd: python analysis/mjcf_quarter_car.py
@@ -370,13 +373,13 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - mjcf/quarter_car.xml: {cache: false}
-      - mjcf/quarter_car_servo_road.xml: {cache: false}
-      - mjcf/scene.xml: {cache: false}
-      - mjcf/scene_servo_road.xml: {cache: false}
-      - mjcf/README.md: {cache: false}
-      - results/mjcf_quarter_car.json: {cache: false}
-      - results/reads/mjcf_quarter_car.json: {cache: false}
+      - mjcf/quarter_car.xml: {cache: false, persist: true}
+      - mjcf/quarter_car_servo_road.xml: {cache: false, persist: true}
+      - mjcf/scene.xml: {cache: false, persist: true}
+      - mjcf/scene_servo_road.xml: {cache: false, persist: true}
+      - mjcf/README.md: {cache: false, persist: true}
+      - results/mjcf_quarter_car.json: {cache: false, persist: true}
+      - results/reads/mjcf_quarter_car.json: {cache: false, persist: true}
 
   # The rendering needs a headless OpenGL (EGL or OSMesa); without one the
   # script keeps the committed picture, which `persist` stops DVC deleting.
@@ -397,7 +400,7 @@ stages:
       - fig_rig
     outs:
       - figures/fig_rig.png: {cache: false, persist: true}
-      - results/reads/fig_rig.json: {cache: false}
+      - results/reads/fig_rig.json: {cache: false, persist: true}
 
   fig_4_6_sine_test_rig:
     cmd: python analysis/fig_4_6_sine_test_rig.py
@@ -447,9 +450,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - figures/fig_4_6_sine_test_rig.png: {cache: false}
-      - results/fig_4_6_sine_test_rig.json: {cache: false}
-      - results/reads/fig_4_6_sine_test_rig.json: {cache: false}
+      - figures/fig_4_6_sine_test_rig.png: {cache: false, persist: true}
+      - results/fig_4_6_sine_test_rig.json: {cache: false, persist: true}
+      - results/reads/fig_4_6_sine_test_rig.json: {cache: false, persist: true}
 
   fig_4_5_transient_response:
     cmd: python analysis/fig_4_5_transient_response.py
@@ -493,10 +496,10 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - figures/fig_4_5_transient_response.png: {cache: false}
-      - results/fig_4_5_transient_response.json: {cache: false}
-      - results/fig_4_5_transient_response.csv: {cache: false}
-      - results/reads/fig_4_5_transient_response.json: {cache: false}
+      - figures/fig_4_5_transient_response.png: {cache: false, persist: true}
+      - results/fig_4_5_transient_response.json: {cache: false, persist: true}
+      - results/fig_4_5_transient_response.csv: {cache: false, persist: true}
+      - results/reads/fig_4_5_transient_response.json: {cache: false, persist: true}
 
   fig_5_3_road_profiles:
     cmd: python analysis/fig_5_3_road_profiles.py
@@ -528,9 +531,9 @@ stages:
       - src/qcar/data/thesis.yaml:
           - road_profiles.n_sines
     outs:
-      - figures/fig_5_3_road_profiles.png: {cache: false}
-      - results/fig_5_3_road_profiles.json: {cache: false}
-      - results/reads/fig_5_3_road_profiles.json: {cache: false}
+      - figures/fig_5_3_road_profiles.png: {cache: false, persist: true}
+      - results/fig_5_3_road_profiles.json: {cache: false, persist: true}
+      - results/reads/fig_5_3_road_profiles.json: {cache: false, persist: true}
 
   tab_5_synthesis:
     cmd: python analysis/tab_5_synthesis.py
@@ -606,9 +609,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - results/tab_5_synthesis.json: {cache: false}
-      - results/tab_5_synthesis.md: {cache: false}
-      - results/reads/tab_5_synthesis.json: {cache: false}
+      - results/tab_5_synthesis.json: {cache: false, persist: true}
+      - results/tab_5_synthesis.md: {cache: false, persist: true}
+      - results/reads/tab_5_synthesis.json: {cache: false, persist: true}
 
   fig_5_4_to_5_9_mathematical:
     cmd: python analysis/fig_5_4_to_5_9_mathematical.py
@@ -673,21 +676,21 @@ stages:
           - captions.fig_5_9
           - road_profiles.n_sines
     outs:
-      - figures/fig_5_4_to_5_9_mathematical.png: {cache: false}
-      - results/fig_5_4_to_5_9_mathematical.json: {cache: false}
-      - results/fig_5_4_mathematical_input1_deflection.json: {cache: false}
-      - results/fig_5_4_mathematical_input1_deflection.csv: {cache: false}
-      - results/fig_5_5_mathematical_input1_performance.json: {cache: false}
-      - results/fig_5_5_mathematical_input1_performance.csv: {cache: false}
-      - results/fig_5_6_mathematical_input1_control.json: {cache: false}
-      - results/fig_5_6_mathematical_input1_control.csv: {cache: false}
-      - results/fig_5_7_mathematical_input2_deflection.json: {cache: false}
-      - results/fig_5_7_mathematical_input2_deflection.csv: {cache: false}
-      - results/fig_5_8_mathematical_input2_performance.json: {cache: false}
-      - results/fig_5_8_mathematical_input2_performance.csv: {cache: false}
-      - results/fig_5_9_mathematical_input2_control.json: {cache: false}
-      - results/fig_5_9_mathematical_input2_control.csv: {cache: false}
-      - results/reads/fig_5_4_to_5_9_mathematical.json: {cache: false}
+      - figures/fig_5_4_to_5_9_mathematical.png: {cache: false, persist: true}
+      - results/fig_5_4_to_5_9_mathematical.json: {cache: false, persist: true}
+      - results/fig_5_4_mathematical_input1_deflection.json: {cache: false, persist: true}
+      - results/fig_5_4_mathematical_input1_deflection.csv: {cache: false, persist: true}
+      - results/fig_5_5_mathematical_input1_performance.json: {cache: false, persist: true}
+      - results/fig_5_5_mathematical_input1_performance.csv: {cache: false, persist: true}
+      - results/fig_5_6_mathematical_input1_control.json: {cache: false, persist: true}
+      - results/fig_5_6_mathematical_input1_control.csv: {cache: false, persist: true}
+      - results/fig_5_7_mathematical_input2_deflection.json: {cache: false, persist: true}
+      - results/fig_5_7_mathematical_input2_deflection.csv: {cache: false, persist: true}
+      - results/fig_5_8_mathematical_input2_performance.json: {cache: false, persist: true}
+      - results/fig_5_8_mathematical_input2_performance.csv: {cache: false, persist: true}
+      - results/fig_5_9_mathematical_input2_control.json: {cache: false, persist: true}
+      - results/fig_5_9_mathematical_input2_control.csv: {cache: false, persist: true}
+      - results/reads/fig_5_4_to_5_9_mathematical.json: {cache: false, persist: true}
 
   fig_5_10_to_5_15_tuned:
     cmd: python analysis/fig_5_10_to_5_15_tuned.py
@@ -750,21 +753,21 @@ stages:
           - captions.fig_5_15
           - road_profiles.n_sines
     outs:
-      - figures/fig_5_10_to_5_15_tuned.png: {cache: false}
-      - results/fig_5_10_to_5_15_tuned.json: {cache: false}
-      - results/fig_5_10_tuned_input1_deflection.json: {cache: false}
-      - results/fig_5_10_tuned_input1_deflection.csv: {cache: false}
-      - results/fig_5_11_tuned_input1_performance.json: {cache: false}
-      - results/fig_5_11_tuned_input1_performance.csv: {cache: false}
-      - results/fig_5_12_tuned_input1_control.json: {cache: false}
-      - results/fig_5_12_tuned_input1_control.csv: {cache: false}
-      - results/fig_5_13_tuned_input2_deflection.json: {cache: false}
-      - results/fig_5_13_tuned_input2_deflection.csv: {cache: false}
-      - results/fig_5_14_tuned_input2_performance.json: {cache: false}
-      - results/fig_5_14_tuned_input2_performance.csv: {cache: false}
-      - results/fig_5_15_tuned_input2_control.json: {cache: false}
-      - results/fig_5_15_tuned_input2_control.csv: {cache: false}
-      - results/reads/fig_5_10_to_5_15_tuned.json: {cache: false}
+      - figures/fig_5_10_to_5_15_tuned.png: {cache: false, persist: true}
+      - results/fig_5_10_to_5_15_tuned.json: {cache: false, persist: true}
+      - results/fig_5_10_tuned_input1_deflection.json: {cache: false, persist: true}
+      - results/fig_5_10_tuned_input1_deflection.csv: {cache: false, persist: true}
+      - results/fig_5_11_tuned_input1_performance.json: {cache: false, persist: true}
+      - results/fig_5_11_tuned_input1_performance.csv: {cache: false, persist: true}
+      - results/fig_5_12_tuned_input1_control.json: {cache: false, persist: true}
+      - results/fig_5_12_tuned_input1_control.csv: {cache: false, persist: true}
+      - results/fig_5_13_tuned_input2_deflection.json: {cache: false, persist: true}
+      - results/fig_5_13_tuned_input2_deflection.csv: {cache: false, persist: true}
+      - results/fig_5_14_tuned_input2_performance.json: {cache: false, persist: true}
+      - results/fig_5_14_tuned_input2_performance.csv: {cache: false, persist: true}
+      - results/fig_5_15_tuned_input2_control.json: {cache: false, persist: true}
+      - results/fig_5_15_tuned_input2_control.csv: {cache: false, persist: true}
+      - results/reads/fig_5_10_to_5_15_tuned.json: {cache: false, persist: true}
 
   fig_5_16_to_5_21_n4s4:
     cmd: python analysis/fig_5_16_to_5_21_n4s4.py
@@ -831,21 +834,21 @@ stages:
           - captions.fig_5_21
           - road_profiles.n_sines
     outs:
-      - figures/fig_5_16_to_5_21_n4s4.png: {cache: false}
-      - results/fig_5_16_to_5_21_n4s4.json: {cache: false}
-      - results/fig_5_16_n4s4_input1_deflection.json: {cache: false}
-      - results/fig_5_16_n4s4_input1_deflection.csv: {cache: false}
-      - results/fig_5_17_n4s4_input1_performance.json: {cache: false}
-      - results/fig_5_17_n4s4_input1_performance.csv: {cache: false}
-      - results/fig_5_18_n4s4_input1_control.json: {cache: false}
-      - results/fig_5_18_n4s4_input1_control.csv: {cache: false}
-      - results/fig_5_19_n4s4_input2_deflection.json: {cache: false}
-      - results/fig_5_19_n4s4_input2_deflection.csv: {cache: false}
-      - results/fig_5_20_n4s4_input2_performance.json: {cache: false}
-      - results/fig_5_20_n4s4_input2_performance.csv: {cache: false}
-      - results/fig_5_21_n4s4_input2_control.json: {cache: false}
-      - results/fig_5_21_n4s4_input2_control.csv: {cache: false}
-      - results/reads/fig_5_16_to_5_21_n4s4.json: {cache: false}
+      - figures/fig_5_16_to_5_21_n4s4.png: {cache: false, persist: true}
+      - results/fig_5_16_to_5_21_n4s4.json: {cache: false, persist: true}
+      - results/fig_5_16_n4s4_input1_deflection.json: {cache: false, persist: true}
+      - results/fig_5_16_n4s4_input1_deflection.csv: {cache: false, persist: true}
+      - results/fig_5_17_n4s4_input1_performance.json: {cache: false, persist: true}
+      - results/fig_5_17_n4s4_input1_performance.csv: {cache: false, persist: true}
+      - results/fig_5_18_n4s4_input1_control.json: {cache: false, persist: true}
+      - results/fig_5_18_n4s4_input1_control.csv: {cache: false, persist: true}
+      - results/fig_5_19_n4s4_input2_deflection.json: {cache: false, persist: true}
+      - results/fig_5_19_n4s4_input2_deflection.csv: {cache: false, persist: true}
+      - results/fig_5_20_n4s4_input2_performance.json: {cache: false, persist: true}
+      - results/fig_5_20_n4s4_input2_performance.csv: {cache: false, persist: true}
+      - results/fig_5_21_n4s4_input2_control.json: {cache: false, persist: true}
+      - results/fig_5_21_n4s4_input2_control.csv: {cache: false, persist: true}
+      - results/reads/fig_5_16_to_5_21_n4s4.json: {cache: false, persist: true}
 
   fig_5_22_to_5_27_real_system:
     cmd: python analysis/fig_5_22_to_5_27_real_system.py
@@ -908,22 +911,22 @@ stages:
           - captions.fig_5_27
           - road_profiles.n_sines
     outs:
-      - figures/fig_5_22_to_5_27_real_system.png: {cache: false}
-      - figures/fig_5_22_to_5_27_rig_recordings.png: {cache: false}
-      - results/fig_5_22_to_5_27_real_system.json: {cache: false}
-      - results/fig_5_22_real_system_input1_deflection.json: {cache: false}
-      - results/fig_5_22_real_system_input1_deflection.csv: {cache: false}
-      - results/fig_5_23_real_system_input1_performance.json: {cache: false}
-      - results/fig_5_23_real_system_input1_performance.csv: {cache: false}
-      - results/fig_5_24_real_system_input1_control.json: {cache: false}
-      - results/fig_5_24_real_system_input1_control.csv: {cache: false}
-      - results/fig_5_25_real_system_input2_deflection.json: {cache: false}
-      - results/fig_5_25_real_system_input2_deflection.csv: {cache: false}
-      - results/fig_5_26_real_system_input2_performance.json: {cache: false}
-      - results/fig_5_26_real_system_input2_performance.csv: {cache: false}
-      - results/fig_5_27_real_system_input2_control.json: {cache: false}
-      - results/fig_5_27_real_system_input2_control.csv: {cache: false}
-      - results/reads/fig_5_22_to_5_27_real_system.json: {cache: false}
+      - figures/fig_5_22_to_5_27_real_system.png: {cache: false, persist: true}
+      - figures/fig_5_22_to_5_27_rig_recordings.png: {cache: false, persist: true}
+      - results/fig_5_22_to_5_27_real_system.json: {cache: false, persist: true}
+      - results/fig_5_22_real_system_input1_deflection.json: {cache: false, persist: true}
+      - results/fig_5_22_real_system_input1_deflection.csv: {cache: false, persist: true}
+      - results/fig_5_23_real_system_input1_performance.json: {cache: false, persist: true}
+      - results/fig_5_23_real_system_input1_performance.csv: {cache: false, persist: true}
+      - results/fig_5_24_real_system_input1_control.json: {cache: false, persist: true}
+      - results/fig_5_24_real_system_input1_control.csv: {cache: false, persist: true}
+      - results/fig_5_25_real_system_input2_deflection.json: {cache: false, persist: true}
+      - results/fig_5_25_real_system_input2_deflection.csv: {cache: false, persist: true}
+      - results/fig_5_26_real_system_input2_performance.json: {cache: false, persist: true}
+      - results/fig_5_26_real_system_input2_performance.csv: {cache: false, persist: true}
+      - results/fig_5_27_real_system_input2_control.json: {cache: false, persist: true}
+      - results/fig_5_27_real_system_input2_control.csv: {cache: false, persist: true}
+      - results/reads/fig_5_22_to_5_27_real_system.json: {cache: false, persist: true}
 
   # Figs. 5.4-5.27, one file each, drawn from the data the four road-test
   # stages above saved (``dvc repro fig_5_4_to_5_27@fig_5_7`` draws Fig. 5.7
@@ -947,8 +950,8 @@ stages:
         - results/${key}_${item}.json
         - results/${key}_${item}.csv
       outs:
-        - figures/${key}_${item}.png: {cache: false}
-        - results/reads/fig_5_4_to_5_27@${key}.json: {cache: false}
+        - figures/${key}_${item}.png: {cache: false, persist: true}
+        - results/reads/fig_5_4_to_5_27@${key}.json: {cache: false, persist: true}
 
   tab_6_2_controller_comparison:
     cmd: python analysis/tab_6_2_controller_comparison.py
@@ -1001,9 +1004,9 @@ stages:
           - actuator_xtb38.peak_force_N
           - road_profiles.n_sines
     outs:
-      - results/tab_6_2_controller_comparison.json: {cache: false}
-      - results/tab_6_2_controller_comparison.md: {cache: false}
-      - results/reads/tab_6_2_controller_comparison.json: {cache: false}
+      - results/tab_6_2_controller_comparison.json: {cache: false, persist: true}
+      - results/tab_6_2_controller_comparison.md: {cache: false, persist: true}
+      - results/reads/tab_6_2_controller_comparison.json: {cache: false, persist: true}
 
   fig_4_3_to_4_15_model_comparison:
     cmd: python analysis/fig_4_3_to_4_15_model_comparison.py
@@ -1059,17 +1062,17 @@ stages:
           - appendix_c.n4s4.D
           - table_4_2
     outs:
-      - figures/fig_4_3_mathematical_deflection.png: {cache: false}
-      - figures/fig_4_4_mathematical_acceleration.png: {cache: false}
-      - figures/fig_4_8_tuned_deflection.png: {cache: false}
-      - figures/fig_4_9_tuned_acceleration.png: {cache: false}
-      - figures/fig_4_12_n4s4_deflection.png: {cache: false}
-      - figures/fig_4_13_n4s4_acceleration.png: {cache: false}
-      - figures/fig_4_14_all_acceleration.png: {cache: false}
-      - figures/fig_4_15_all_deflection.png: {cache: false}
-      - results/fig_4_3_to_4_15_model_comparison.json: {cache: false}
-      - results/tab_4_2_model_errors.md: {cache: false}
-      - results/reads/fig_4_3_to_4_15_model_comparison.json: {cache: false}
+      - figures/fig_4_3_mathematical_deflection.png: {cache: false, persist: true}
+      - figures/fig_4_4_mathematical_acceleration.png: {cache: false, persist: true}
+      - figures/fig_4_8_tuned_deflection.png: {cache: false, persist: true}
+      - figures/fig_4_9_tuned_acceleration.png: {cache: false, persist: true}
+      - figures/fig_4_12_n4s4_deflection.png: {cache: false, persist: true}
+      - figures/fig_4_13_n4s4_acceleration.png: {cache: false, persist: true}
+      - figures/fig_4_14_all_acceleration.png: {cache: false, persist: true}
+      - figures/fig_4_15_all_deflection.png: {cache: false, persist: true}
+      - results/fig_4_3_to_4_15_model_comparison.json: {cache: false, persist: true}
+      - results/tab_4_2_model_errors.md: {cache: false, persist: true}
+      - results/reads/fig_4_3_to_4_15_model_comparison.json: {cache: false, persist: true}
 
   fig_3_1_nonparametric_frf:
     cmd: python analysis/fig_3_1_nonparametric_frf.py
@@ -1110,9 +1113,9 @@ stages:
       - src/qcar/data/thesis.yaml:
           - actuator_xtb38.continuous_force_N
     outs:
-      - figures/fig_3_1_nonparametric_frf.png: {cache: false}
-      - results/fig_3_1_nonparametric_frf.json: {cache: false}
-      - results/reads/fig_3_1_nonparametric_frf.json: {cache: false}
+      - figures/fig_3_1_nonparametric_frf.png: {cache: false, persist: true}
+      - results/fig_3_1_nonparametric_frf.json: {cache: false, persist: true}
+      - results/reads/fig_3_1_nonparametric_frf.json: {cache: false, persist: true}
 
   eq_2_13_to_4_40_formulas:
     cmd: python analysis/eq_2_13_to_4_40_formulas.py
@@ -1155,9 +1158,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - results/eq_2_13_to_4_40_formulas.json: {cache: false}
-      - results/eq_2_13_to_4_40_formulas.md: {cache: false}
-      - results/reads/eq_2_13_to_4_40_formulas.json: {cache: false}
+      - results/eq_2_13_to_4_40_formulas.json: {cache: false, persist: true}
+      - results/eq_2_13_to_4_40_formulas.md: {cache: false, persist: true}
+      - results/reads/eq_2_13_to_4_40_formulas.json: {cache: false, persist: true}
 
   eq_2_8_to_2_26_formulas:
     cmd: python analysis/eq_2_8_to_2_26_formulas.py
@@ -1186,8 +1189,8 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - results/eq_2_8_to_2_26_formulas.json: {cache: false}
-      - results/reads/eq_2_8_to_2_26_formulas.json: {cache: false}
+      - results/eq_2_8_to_2_26_formulas.json: {cache: false, persist: true}
+      - results/reads/eq_2_8_to_2_26_formulas.json: {cache: false, persist: true}
 
   eq_5_21_to_5_30_synthesis_formulas:
     cmd: python analysis/eq_5_21_to_5_30_synthesis_formulas.py
@@ -1216,8 +1219,8 @@ stages:
           - appendix_b.plant.D
           - appendix_c.controller.D
     outs:
-      - results/eq_5_21_to_5_30_synthesis_formulas.json: {cache: false}
-      - results/reads/eq_5_21_to_5_30_synthesis_formulas.json: {cache: false}
+      - results/eq_5_21_to_5_30_synthesis_formulas.json: {cache: false, persist: true}
+      - results/reads/eq_5_21_to_5_30_synthesis_formulas.json: {cache: false, persist: true}
 
   # The notebooks (jupytext .py sources) executed, with outputs, as .ipynb and
   # HTML; they read the results and figures below rather than recompute them.
@@ -1350,15 +1353,15 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - notebooks/executed/01_modelling.ipynb: {cache: false}
-      - notebooks/executed/01_modelling.html: {cache: false}
-      - notebooks/executed/02_identification.ipynb: {cache: false}
-      - notebooks/executed/02_identification.html: {cache: false}
-      - notebooks/executed/03_hinf_control.ipynb: {cache: false}
-      - notebooks/executed/03_hinf_control.html: {cache: false}
-      - notebooks/executed/04_mujoco_rig.ipynb: {cache: false}
-      - notebooks/executed/04_mujoco_rig.html: {cache: false}
-      - results/reads/notebooks.json: {cache: false}
+      - notebooks/executed/01_modelling.ipynb: {cache: false, persist: true}
+      - notebooks/executed/01_modelling.html: {cache: false, persist: true}
+      - notebooks/executed/02_identification.ipynb: {cache: false, persist: true}
+      - notebooks/executed/02_identification.html: {cache: false, persist: true}
+      - notebooks/executed/03_hinf_control.ipynb: {cache: false, persist: true}
+      - notebooks/executed/03_hinf_control.html: {cache: false, persist: true}
+      - notebooks/executed/04_mujoco_rig.ipynb: {cache: false, persist: true}
+      - notebooks/executed/04_mujoco_rig.html: {cache: false, persist: true}
+      - results/reads/notebooks.json: {cache: false, persist: true}
 
   fig_4_6_identifiability:
     cmd: python analysis/fig_4_6_identifiability.py
@@ -1374,8 +1377,8 @@ stages:
       - src/qcar/science/thesis.py
       - results/fig_4_6_sine_test_rig.json
     outs:
-      - figures/fig_4_6_identifiability.png: {cache: false}
-      - results/reads/fig_4_6_identifiability.json: {cache: false}
+      - figures/fig_4_6_identifiability.png: {cache: false, persist: true}
+      - results/reads/fig_4_6_identifiability.json: {cache: false, persist: true}
 
   n4sid_implementation_choice:
     cmd: python analysis/n4sid_implementation_choice.py
@@ -1410,9 +1413,9 @@ stages:
       - n4sid_implementation_choice
       - sensors
     outs:
-      - results/n4sid_implementation_choice.json: {cache: false}
-      - results/n4sid_implementation_choice.md: {cache: false}
-      - results/reads/n4sid_implementation_choice.json: {cache: false}
+      - results/n4sid_implementation_choice.json: {cache: false, persist: true}
+      - results/n4sid_implementation_choice.md: {cache: false, persist: true}
+      - results/reads/n4sid_implementation_choice.json: {cache: false, persist: true}
 
   # Statements of Chapters 2, 4, 5 and 6 checked from values, and Figs. 2.4, 2.5, 4.11.
   fig_2_4_amplitude_peaks:
@@ -1433,9 +1436,9 @@ stages:
     params:
       - fig_2_4_amplitude_peaks
     outs:
-      - figures/fig_2_4_amplitude_peaks.png: {cache: false}
-      - results/fig_2_4_amplitude_peaks.json: {cache: false}
-      - results/reads/fig_2_4_amplitude_peaks.json: {cache: false}
+      - figures/fig_2_4_amplitude_peaks.png: {cache: false, persist: true}
+      - results/fig_2_4_amplitude_peaks.json: {cache: false, persist: true}
+      - results/reads/fig_2_4_amplitude_peaks.json: {cache: false, persist: true}
 
   fig_2_5_suspension_peaks:
     cmd: python analysis/fig_2_5_suspension_peaks.py
@@ -1469,9 +1472,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - figures/fig_2_5_suspension_peaks.png: {cache: false}
-      - results/fig_2_5_suspension_peaks.json: {cache: false}
-      - results/reads/fig_2_5_suspension_peaks.json: {cache: false}
+      - figures/fig_2_5_suspension_peaks.png: {cache: false, persist: true}
+      - results/fig_2_5_suspension_peaks.json: {cache: false, persist: true}
+      - results/reads/fig_2_5_suspension_peaks.json: {cache: false, persist: true}
 
   fig_4_11_sine_sum_inputs:
     cmd: python analysis/fig_4_11_sine_sum_inputs.py
@@ -1502,9 +1505,9 @@ stages:
       - fig_4_11_sine_sum_inputs
       - identification
     outs:
-      - figures/fig_4_11_sine_sum_inputs.png: {cache: false}
-      - results/fig_4_11_sine_sum_inputs.json: {cache: false}
-      - results/reads/fig_4_11_sine_sum_inputs.json: {cache: false}
+      - figures/fig_4_11_sine_sum_inputs.png: {cache: false, persist: true}
+      - results/fig_4_11_sine_sum_inputs.json: {cache: false, persist: true}
+      - results/reads/fig_4_11_sine_sum_inputs.json: {cache: false, persist: true}
 
   tab_4_1_phase:
     cmd: python analysis/tab_4_1_phase.py
@@ -1537,8 +1540,8 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - results/tab_4_1_phase.json: {cache: false}
-      - results/reads/tab_4_1_phase.json: {cache: false}
+      - results/tab_4_1_phase.json: {cache: false, persist: true}
+      - results/reads/tab_4_1_phase.json: {cache: false, persist: true}
 
   eq_4_24_vs_4_28_dissipation:
     cmd: python analysis/eq_4_24_vs_4_28_dissipation.py
@@ -1605,8 +1608,8 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - results/eq_4_24_vs_4_28_dissipation.json: {cache: false}
-      - results/reads/eq_4_24_vs_4_28_dissipation.json: {cache: false}
+      - results/eq_4_24_vs_4_28_dissipation.json: {cache: false, persist: true}
+      - results/reads/eq_4_24_vs_4_28_dissipation.json: {cache: false, persist: true}
 
   eq_5_21_hinf_assumptions:
     cmd: python analysis/eq_5_21_hinf_assumptions.py
@@ -1668,8 +1671,8 @@ stages:
           - appendix_c.n4s4_filtered.D
           - appendix_c.n4s4_filtered.printed_format
     outs:
-      - results/eq_5_21_hinf_assumptions.json: {cache: false}
-      - results/reads/eq_5_21_hinf_assumptions.json: {cache: false}
+      - results/eq_5_21_hinf_assumptions.json: {cache: false, persist: true}
+      - results/reads/eq_5_21_hinf_assumptions.json: {cache: false, persist: true}
 
   app_b_controller_realisability:
     cmd: python analysis/app_b_controller_realisability.py
@@ -1737,8 +1740,8 @@ stages:
           - appendix_c.n4s4_filtered.D
           - appendix_c.n4s4_filtered.printed_format
     outs:
-      - results/app_b_controller_realisability.json: {cache: false}
-      - results/reads/app_b_controller_realisability.json: {cache: false}
+      - results/app_b_controller_realisability.json: {cache: false, persist: true}
+      - results/reads/app_b_controller_realisability.json: {cache: false, persist: true}
 
   tab_5_norm_reduction:
     cmd: python analysis/tab_5_norm_reduction.py
@@ -1792,8 +1795,8 @@ stages:
           - hinf_norms.tuned.closed_loop
           - hinf_norms.tuned.open_loop
     outs:
-      - results/tab_5_norm_reduction.json: {cache: false}
-      - results/reads/tab_5_norm_reduction.json: {cache: false}
+      - results/tab_5_norm_reduction.json: {cache: false, persist: true}
+      - results/reads/tab_5_norm_reduction.json: {cache: false, persist: true}
 
   # The claims ledger; its metrics (verdict counts, headline values) are for `dvc metrics show`/`diff`.
   claims:
@@ -1901,9 +1904,9 @@ stages:
           - transfer_functions.denominator.value
           - tuned_parameters.c_N_s_m
     outs:
-      - results/claims.json: {cache: false}
-      - results/claims.md: {cache: false}
-      - results/reads/claims.json: {cache: false}
+      - results/claims.json: {cache: false, persist: true}
+      - results/claims.md: {cache: false, persist: true}
+      - results/reads/claims.json: {cache: false, persist: true}
     metrics:
     - results/metrics.json: {cache: false}
 
@@ -2059,8 +2062,8 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - paper/replication.html: {cache: false}
-      - results/reads/paper.json: {cache: false}
+      - paper/replication.html: {cache: false, persist: true}
+      - results/reads/paper.json: {cache: false, persist: true}
 
 # The curves a reader sets against the thesis, for `dvc plots show` / `dvc plots diff`.
 plots:

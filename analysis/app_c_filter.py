@@ -69,7 +69,7 @@ def band_edge_ranges(nominal_Hz: list[float]) -> dict:
     key = "appendix_c.n4s4_filtered.A"
     mine = band_pass_edges_Hz(rs.at(np.zeros(rs.dim))[key])
     if not np.allclose(mine, nominal_Hz, rtol=1e-9, atol=0):
-        raise SystemExit(f"band-pass edges from the filter block {mine} differ from the stage's {nominal_Hz}")
+        raise results.StageError(f"band-pass edges from the filter block {mine} differ from the stage's {nominal_Hz}")
     ends = [precision.value_range(lambda m, i=i: band_pass_edges_Hz(m[key])[i], rs, seed=0) for i in (0, 1)]
     return {
         "range": [[r.lo for r in ends], [r.hi for r in ends]],

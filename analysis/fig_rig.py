@@ -44,13 +44,16 @@ Image.fromarray(np.ascontiguousarray(img)).save(out, format="PNG", optimize=Fals
 def main() -> None:
     p = results.params(NAME)
     out = paths.figure(NAME)
-    out.parent.mkdir(parents=True, exist_ok=True)
     scene = paths.ROOT / "mjcf" / "scene.xml"
     errors = []
     for backend in ("egl", "osmesa"):
         env = dict(os.environ, MUJOCO_GL=backend, PYOPENGL_PLATFORM=backend)
-        proc = subprocess.run([sys.executable, "-c", CHILD, str(scene), str(out), str(p["width_px"]),
-                               str(p["height_px"]), p["camera"]], env=env, capture_output=True, text=True, timeout=120)
+        with results.output_file(out) as tmp:
+            proc = subprocess.run([sys.executable, "-c", CHILD, str(scene), str(tmp), str(p["width_px"]),
+                                   str(p["height_px"]), p["camera"]], env=env, capture_output=True, text=True,
+                                  timeout=120)
+            if proc.returncode != 0:
+                tmp.unlink(missing_ok=True)
         if proc.returncode == 0:
             print(f"rendered {out.relative_to(paths.ROOT)} with MUJOCO_GL={backend}")
             return
@@ -58,7 +61,7 @@ def main() -> None:
     if out.exists():
         print("no headless OpenGL available (" + "; ".join(errors) + f"); keeping the committed {out.name}")
         return
-    raise SystemExit("no headless OpenGL available and no committed picture: " + "; ".join(errors))
+    raise results.StageError("no headless OpenGL available and no committed picture: " + "; ".join(errors))
 
 
 if __name__ == "__main__":

@@ -97,7 +97,7 @@ def _gamma_of_member(key: str, bounds: list[float]) -> Callable[[dict], float]:
                 return lmi.hinf_lmi(P, 1, 1, bound=b).achieved_norm
             except synthesis.SynthesisError as exc:
                 errors.append(f"bound {b:g}: {exc}")
-        raise SystemExit(f"{key}: no verified controller for a rounding-set member ({'; '.join(errors)})")
+        raise results.StageError(f"{key}: no verified controller for a rounding-set member ({'; '.join(errors)})")
     return fn
 
 
@@ -311,7 +311,7 @@ def main() -> None:
             best = r
         entry["singular_lmi"] = bounded
         if best is None:
-            raise SystemExit(f"{key}: no verified singular-problem controller")
+            raise results.StageError(f"{key}: no verified singular-problem controller")
         solved = [row for row in bounded if "achieved" in row]
         # The verified achieved norm is what a controller delivers; the LMI's γ is a certified bound above it.
         gamma_inf = min(row["achieved"] for row in solved)

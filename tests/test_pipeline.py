@@ -195,10 +195,10 @@ def test_matrix_and_foreach_stages_get_their_items_reads_and_keep_their_shape(tm
     assert figs["matrix"] == {"fig": ["a", "b"]} and figs["cmd"] == "python analysis/fig.py ${item.fig}"
     assert figs["deps"] == ["analysis/fig.py", "src/qcar/__init__.py", "src/qcar/m.py", "results/x.json"]
     assert figs["params"] == ["s", {reads.THESIS_FILE: ["k.a", "k.b"]}]
-    assert figs["outs"] == [{"figures/${item.fig}.png": {"cache": False}},
-                            {"results/reads/figs@${key}.json": {"cache": False}}]
+    assert figs["outs"] == [{"figures/${item.fig}.png": {"cache": False, "persist": True}},
+                            {"results/reads/figs@${key}.json": {"cache": False, "persist": True}}]
     each = yaml.safe_load(text)["stages"]["each"]
-    assert each["foreach"] == ["c", "d"] and each["do"]["outs"][0] == "figures/${item}.png"
+    assert each["foreach"] == ["c", "d"] and each["do"]["outs"][0] == {"figures/${item}.png": {"persist": True}}
     assert each["do"]["deps"] == ["analysis/fig.py", "src/qcar/__init__.py", "src/qcar/m.py"]
     (root / "dvc.yaml").write_text(text)
     assert pipeline.generate(root) == text

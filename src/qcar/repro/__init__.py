@@ -33,6 +33,8 @@ import os as _os
 if _os.environ.get("DVC_STAGE"):
     # Inside a DVC stage: record what it reads, for its declared params (qcar.repro.reads).  The
     # transcription keeps what was read before this import, so the order of a script's imports is free.
-    from qcar.repro import reads as _reads
+    from qcar.repro import reads as _reads, results as _results
 
+    # Outputs held first, so that they are put in place after the reads file is written at exit.
+    _results.hold_outputs(_os.environ["DVC_STAGE"])
     _reads.record_stage(_os.environ["DVC_STAGE"])

@@ -8,7 +8,8 @@ Examples
 --------
 >>> from qcar.repro import mjcfdoc
 >>> from qcar.sim import rig
->>> from qcar.science import models
+>>> from qcar.repro import results
+from qcar.science import models
 >>> text = mjcfdoc.readme(rig.RigConfig(params=models.QuarterCarParams.tuned()))
 >>> text.splitlines()[0]
 '# Quarter-car rig (MJCF)'
@@ -147,7 +148,4 @@ def write_readme(cfg: rig.RigConfig, folder: Path) -> Path:
     Path
         The file written.
     """
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / "README.md"
-    path.write_text(readme(cfg), encoding="utf-8")
-    return path
+    return results.write_bytes(folder / "README.md", readme(cfg).encode("utf-8"))

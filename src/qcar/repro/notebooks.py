@@ -36,7 +36,7 @@ import re
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from qcar.repro import paths
+from qcar.repro import paths, results
 
 if TYPE_CHECKING:   # the repro extra, imported where used (qcar.repro's rule)
     import nbformat
@@ -423,9 +423,8 @@ def write(nb: nbformat.NotebookNode, ipynb: Path, html_path: Path, *, title: str
     import nbformat
 
     page = to_html(nb, title=title, name=ipynb.stem)
-    ipynb.parent.mkdir(parents=True, exist_ok=True)
-    ipynb.write_text(nbformat.writes(nb) + "\n", encoding="utf-8")
-    html_path.write_text(page, encoding="utf-8")
+    results.write_bytes(ipynb, (nbformat.writes(nb) + "\n").encode("utf-8"))
+    results.write_bytes(html_path, page.encode("utf-8"))
 
 
 def claims_table(ids_or_prefixes: list[str]) -> str:

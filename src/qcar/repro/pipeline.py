@@ -24,6 +24,16 @@ Run from the repository root::
 The stage order, commands, outputs and comments of dvc.yaml are kept;
 ``foreach``/``matrix`` stages get the union of their items' reads.
 
+Every output is declared ``persist: true``: DVC then leaves it in place
+while the stage runs instead of deleting it first (which, with ``cache:
+false``, nothing could undo), and the stage's process puts its new outputs in
+place only when it ends successfully (:func:`qcar.repro.results.hold_outputs`).
+So a failed stage leaves the committed outputs as they were, and DVC records
+nothing for it: the next ``dvc repro`` runs it again.  DVC decides whether to
+run a stage from its deps, params and outs' hashes, not from ``persist``, so an
+unchanged pipeline still runs nothing and ``dvc repro --force`` still runs
+every stage and replaces its outputs.
+
 When an edit changes what a stage reads, ``dvc repro`` records the new reads;
 ``--write`` then declares them and ``dvc commit`` accepts the declaration
 without a second run (the outputs were made with exactly those reads).
@@ -347,7 +357,8 @@ def stage_outs(name: str, stage: dict[str, Any], records: bool = True) -> list[A
     -------
     list
         The outputs in their order, ``results/reads/<stage>.json`` (or
-        ``<stage>@${key}.json`` for a foreach/matrix stage) last.
+        ``<stage>@${key}.json`` for a foreach/matrix stage) last, each
+        declared ``persist: true``.
     """
     outs = list(_body(stage).get("outs", []) or [])
     key = f"{name}@${{key}}" if ("foreach" in stage or "matrix" in stage) else name
@@ -355,7 +366,15 @@ def stage_outs(name: str, stage: dict[str, Any], records: bool = True) -> list[A
     outs = [o for o in outs if records or _entry(o) != reads]
     if records and reads not in [_entry(o) for o in outs]:
         outs.append({reads: {"cache": False}})
-    return outs
+    return [_persistent(o) for o in outs]
+
+
+def _persistent(out: Any) -> dict[str, Any]:
+    """An ``outs:`` entry with ``persist: true`` (see the module docstring)."""
+    path = _entry(out)
+    flags = {} if isinstance(out, str) else dict(out[path] or {})
+    flags["persist"] = True
+    return {path: flags}
 
 
 # ---------------------------------------------------------------------------
@@ -583,6 +602,11 @@ def check(root: Path | None = None) -> list[str]:
             need = _as_set(want_body.get(key)) if key == "params" else {_entry(d) for d in want_body.get(key) or []}
             if have != need:
                 problems.append(f"{item.name}: {key} missing {sorted(need - have)}, extra {sorted(have - need)}")
+        deleted = [_entry(o) for o in have_body.get("outs") or []
+                   if isinstance(o, str) or not (o[_entry(o)] or {}).get("persist")]
+        if deleted:
+            problems.append(f"{item.name}: outs not declared persist: true (DVC would delete them before the stage "
+                            f"runs): {deleted}")
     return problems
 
 

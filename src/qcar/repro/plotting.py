@@ -11,6 +11,8 @@ from pathlib import Path
 import matplotlib
 import matplotlib.pyplot as plt
 
+from qcar.repro import results
+
 __all__ = ["STYLE", "COLORS", "use_pipeline_backend", "figure", "save"]
 
 STYLE = {
@@ -73,8 +75,7 @@ def save(fig, path: Path) -> Path:
     pathlib.Path
         ``path``.
     """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with plt.rc_context(STYLE):
-        fig.savefig(path, metadata={"Software": None}, bbox_inches="tight")
+    with plt.rc_context(STYLE), results.output_file(path) as tmp:
+        fig.savefig(tmp, metadata={"Software": None}, bbox_inches="tight")
     plt.close(fig)
     return path

@@ -10,8 +10,9 @@ into the stages' DVC ``params:``, so that changing one transcribed number
 reruns only the stages that read it.
 
 Processes a stage starts (the notebooks' kernels) inherit ``DVC_STAGE`` and
-add their reads to the same file: the first process of the stage removes a
-left-over file and merges its children's reads when it exits last.  The file
+add their reads to a side file, which the first process of the stage merges
+into its own when it exits last; the committed reads file is only replaced
+then, and only if the stage succeeded (:func:`qcar.repro.results.hold_outputs`).  The file
 holds sorted key lists only, so it is the same on every run that reads the
 same keys, and no result file changes.
 """
@@ -36,6 +37,8 @@ __all__ = ["STAGE_ENV", "THESIS_FILE", "PARAMS_FILE", "Reads", "normalise", "rec
 STAGE_ENV = "DVC_STAGE"
 # Set by a stage's first recording process, so the processes it starts merge into its file.
 _NESTED_ENV = "QCAR_READS_NESTED"
+# ... and the side file its processes add their reads to.
+_CHILDREN_ENV = "QCAR_READS_CHILDREN"
 
 #: The DVC params files, as dvc.yaml names them (repository-relative).
 THESIS_FILE = "src/qcar/data/thesis.yaml"
@@ -166,11 +169,18 @@ def read_file(path: Path) -> dict[str, list[str]]:
         return json.load(fh)
 
 
-def _write(stage: str, reads: Reads) -> None:
-    path = reads_path(stage)
-    if path.exists():    # reads of processes this stage started, written before this one's exit
-        reads.update(read_file(path))
-    results.write_json(path, reads.as_dict())
+def _write(stage: str, reads: Reads, children: Path, nested: bool) -> None:
+    if nested:
+        # A process the stage started: its reads go to the side file the stage's first process merges.
+        if children.exists():
+            reads.update(read_file(children))
+        children.parent.mkdir(parents=True, exist_ok=True)
+        children.write_text(json.dumps(reads.as_dict(), sort_keys=True), encoding="utf-8")
+        return
+    if children.exists():
+        reads.update(read_file(children))
+        children.unlink()
+    results.write_json(reads_path(stage), reads.as_dict())
 
 
 def record_stage(stage: str) -> None:
@@ -181,12 +191,16 @@ def record_stage(stage: str) -> None:
     stage : str
         The stage's DVC name, from ``DVC_STAGE``.
     """
-    nested = os.environ.get(_NESTED_ENV) == stage
+    nested = os.environ.get(_NESTED_ENV) == stage and bool(os.environ.get(_CHILDREN_ENV))
     if not nested:
+        # The committed reads file is left alone (a failed stage must not change it); this run's
+        # file is written from scratch, with the reads of the processes it starts from a side file.
         os.environ[_NESTED_ENV] = stage
-        reads_path(stage).unlink(missing_ok=True)
+        side = reads_path(stage).with_name(f".{stage}.{os.getpid()}.children.json")
+        os.environ[_CHILDREN_ENV] = str(side)
+    children = Path(os.environ[_CHILDREN_ENV])
     reads = Reads()
     reads.thesis.update(thesis.keys_read())     # what modules read at import, before this started
     thesis.READ_HOOKS.append(reads.thesis.add)
     results.PARAM_HOOKS.append(reads.params.add)
-    atexit.register(_write, stage, reads)
+    atexit.register(_write, stage, reads, children, nested)

@@ -4,23 +4,34 @@ Result files are JSON with sorted keys and floats rounded to 10 significant
 digits, so that last-bit differences between BLAS builds do not change the
 bytes DVC hashes.  Infinite values are written as the string ``"inf"`` (strict
 JSON has no infinity); NaN is refused, since a NaN result is a bug.
+
+Every output is written aside and renamed into place (:func:`output_file`);
+inside a DVC stage the renames wait for the stage's process to end without an
+error (:func:`hold_outputs`), so a failed stage leaves the committed outputs
+as they were.  ``params.yaml`` is read through :func:`params`, which checks
+the whole file against :data:`PARAMS_SCHEMA` first.
 """
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import json
 import math
+import os
+import sys
+from dataclasses import dataclass, field
 from pathlib import Path
-from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 import yaml
 
 from qcar.repro import paths
 
-__all__ = ["SIGNIFICANT_DIGITS", "PARAM_HOOKS", "PARAMS_SCHEMA", "ParamsError", "Spec", "as_float", "check_params",
-           "markdown_table", "note_param_read", "params", "read_json", "write_json", "write_text"]
+__all__ = ["SIGNIFICANT_DIGITS", "PARAM_HOOKS", "PARAMS_SCHEMA", "ONE_LINE_ERRORS", "ParamsError", "Spec", "StageError",
+           "as_float", "check_params", "current", "hold_outputs", "markdown_table", "note_param_read", "output_file",
+           "params", "read_json", "write_bytes", "write_json", "write_text"]
 
 SIGNIFICANT_DIGITS = 10
 
@@ -90,10 +101,8 @@ def write_json(path: Path, payload: dict[str, Any]) -> Path:
     TypeError
         If it holds a complex number (raised while cleaning the payload).
     """
-    path.parent.mkdir(parents=True, exist_ok=True)
     text = json.dumps(_clean(payload), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
-    path.write_text(text, encoding="utf-8")
-    return path
+    return write_bytes(path, text.encode("utf-8"))
 
 
 def read_json(path: Path) -> dict[str, Any]:
@@ -109,7 +118,7 @@ def read_json(path: Path) -> dict[str, Any]:
     dict
         Its content (infinities stay the strings ``"inf"``/``"-inf"``; see :func:`as_float`).
     """
-    with open(path, encoding="utf-8") as fh:
+    with open(current(path), encoding="utf-8") as fh:
         return json.load(fh)
 
 
@@ -128,9 +137,7 @@ def write_text(path: Path, text: str) -> Path:
     Path
         ``path``.
     """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text.rstrip("\n") + "\n", encoding="utf-8")
-    return path
+    return write_bytes(path, (text.rstrip("\n") + "\n").encode("utf-8"))
 
 
 def as_float(x: Any) -> float:
@@ -412,6 +419,157 @@ def params(section: str | None = None) -> dict[str, Any]:
     if section not in data:
         raise ParamsError(f"params.yaml has no section {section!r}; sections: {sorted(data)}")
     return data[section]
+
+
+# ---------------------------------------------------------------------------
+# writing outputs: atomically, and inside a pipeline stage only once it has succeeded
+
+
+class StageError(RuntimeError):
+    """A stage cannot produce its outputs (the one-line message says why); nothing is written."""
+
+
+#: Errors whose message is the whole story (bad input named by its field): a
+#: failed stage prints them as one line, without a traceback.
+ONE_LINE_ERRORS: tuple[type[BaseException], ...] = (ParamsError, StageError)
+
+
+@dataclass
+class _Pending:
+    stage: str | None = None
+    files: dict[Path, Path] = field(default_factory=dict)     # final path -> its new content, written aside
+    failed: bool = False
+    reported: bool = False
+
+
+_PENDING = _Pending()
+_KEPT = "nothing written: the outputs of its last successful run are in place"
+
+
+def _aside(path: Path) -> Path:
+    # Hidden, in the same folder (so the rename is atomic), the suffix kept (writers pick the format by it).
+    return path.with_name(f".{path.stem}.{os.getpid()}.partial{path.suffix}")
+
+
+@contextlib.contextmanager
+def output_file(path: Path) -> Iterator[Path]:
+    """A file name to write ``path``'s new content to, put in place atomically.
+
+    Outside a pipeline stage the file is renamed over ``path`` when the block
+    ends without an exception.  Inside one (after :func:`hold_outputs`) it is
+    kept aside until the stage's process ends successfully, so a stage that
+    fails leaves every output of its last successful run as it was.  On an
+    exception the file is removed.
+
+    Parameters
+    ----------
+    path : Path
+        The output (its folder is created).
+
+    Yields
+    ------
+    Path
+        Where to write the content (same folder and suffix as ``path``).
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = _aside(path)
+    try:
+        yield tmp
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    if _PENDING.stage is not None:
+        _PENDING.files[path] = tmp
+    else:
+        os.replace(tmp, path)
+
+
+def write_bytes(path: Path, data: bytes) -> Path:
+    """Write an output's bytes through :func:`output_file` (atomically; in a stage, at its successful end).
+
+    Parameters
+    ----------
+    path : Path
+        The file to write (its folder is created).
+    data : bytes
+        The content.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    with output_file(path) as tmp:
+        tmp.write_bytes(data)
+    return path
+
+
+def current(path: Path) -> Path:
+    """Where ``path``'s latest content is: its pending new version inside a stage, else ``path``.
+
+    Parameters
+    ----------
+    path : Path
+        An output.
+
+    Returns
+    -------
+    Path
+        The file to read.
+    """
+    return _PENDING.files.get(Path(path), Path(path))
+
+
+def hold_outputs(stage: str) -> None:
+    """Hold this process's outputs until it ends, then put them all in place, or none if it failed.
+
+    Called when :mod:`qcar.repro` is imported inside a DVC stage (before the
+    stage's reads are recorded, so that their file is held too).  DVC declares
+    the outputs ``persist: true`` (:mod:`qcar.repro.pipeline`), so it no longer
+    deletes them before the stage runs; with this, a failed stage changes none
+    of the committed outputs.  An exception that ends the process marks the
+    stage failed (errors of :data:`ONE_LINE_ERRORS` are printed as one line);
+    a stage that ends with ``SystemExit`` is not seen as failed, so stage code
+    raises :class:`StageError` instead.
+
+    Parameters
+    ----------
+    stage : str
+        The stage's DVC name.
+    """
+    if _PENDING.stage is not None:
+        return
+    _PENDING.stage = stage
+    previous = sys.excepthook
+
+    def hook(exc_type: type[BaseException], exc: BaseException, tb: Any) -> None:
+        _PENDING.failed = True
+        if issubclass(exc_type, ONE_LINE_ERRORS) or _is_recording_error(exc_type):
+            print(f"{stage}: {exc} ({_KEPT})", file=sys.stderr)
+            _PENDING.reported = True
+        else:
+            previous(exc_type, exc, tb)
+
+    sys.excepthook = hook
+    atexit.register(_settle)
+
+
+def _is_recording_error(exc_type: type[BaseException]) -> bool:
+    # qcar.sim.recording's error, by name: importing qcar.sim here would load it into every stage.
+    return any(c.__name__ == "RecordingError" and c.__module__ == "qcar.sim.recording" for c in exc_type.__mro__)
+
+
+def _settle() -> None:
+    files, _PENDING.files = dict(_PENDING.files), {}
+    if _PENDING.failed:
+        for tmp in files.values():
+            tmp.unlink(missing_ok=True)
+        if not _PENDING.reported:
+            print(f"{_PENDING.stage}: failed ({_KEPT})", file=sys.stderr)
+        return
+    for path, tmp in sorted(files.items()):
+        os.replace(tmp, path)
 
 
 def markdown_table(header: list[str], rows: list[list[Any]]) -> str:

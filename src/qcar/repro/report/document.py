@@ -16,7 +16,7 @@ import html
 import re
 from pathlib import Path
 
-from qcar.repro import paths
+from qcar.repro import paths, results
 from qcar.repro.report.blocks import block
 from qcar.repro.report.markup import escape as _e
 from qcar.repro.report.placeholders import BLOCK_KINDS, PLACEHOLDER, ReportError, fmt, resolve, split_placeholder
@@ -182,6 +182,4 @@ def build(template: Path = TEMPLATE, out: Path = HTML_OUT, src: Sources | None =
     except ValueError:
         name = str(template)
     page = render(template.read_text(encoding="utf-8"), name, src)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_bytes(page.encode("utf-8"))
-    return out
+    return results.write_bytes(out, page.encode("utf-8"))
