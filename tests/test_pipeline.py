@@ -203,3 +203,29 @@ def test_matrix_and_foreach_stages_get_their_items_reads_and_keep_their_shape(tm
     (root / "dvc.yaml").write_text(text)
     assert pipeline.generate(root) == text
     assert pipeline.check(root) == ["each: no recorded reads in results/reads/ (run the stage)"]
+
+
+def test_every_output_is_persistent_and_check_flags_one_that_is_not(tmp_path):
+    for name, stage in STAGES.items():
+        for out in stage.get("do", stage)["outs"]:
+            assert isinstance(out, dict) and next(iter(out.values())).get("persist") is True, (name, out)
+    root = _package(tmp_path, {
+        "src/qcar/__init__.py": "",
+        "analysis/s.py": "import qcar\n",
+        "dvc.yaml": """\
+            stages:
+              s:
+                cmd: python analysis/s.py
+                deps:
+                  - analysis/s.py
+                  - src/qcar/__init__.py
+                outs:
+                  - results/s.json: {cache: false}
+                  - results/reads/s.json: {cache: false, persist: true}
+            """,
+        "results/reads/s.json": json.dumps({"params.yaml": [], "src/qcar/data/thesis.yaml": []}),
+    })
+    assert pipeline.check(root) == ["s: outs not declared persist: true (DVC would delete them before the stage "
+                                    "runs): ['results/s.json']"]
+    (root / "dvc.yaml").write_text(pipeline.generate(root))
+    assert pipeline.check(root) == []
