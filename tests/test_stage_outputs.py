@@ -152,3 +152,28 @@ def test_outside_a_stage_a_write_is_atomic_and_an_error_inside_keeps_the_old_fil
             tmp.write_text("half", encoding="utf-8")
             raise RuntimeError("interrupted while writing")
     assert path.read_bytes() == old and sorted(p.name for p in path.parent.iterdir()) == ["r.json"]
+
+
+def test_a_damaged_rig_recording_stops_the_stage_naming_the_folder_and_keeps_its_outputs(tmp_path):
+    import json
+
+    root = _checkout(tmp_path)
+    for rel in ("figures/fig_3_1_nonparametric_frf.png",):
+        shutil.copy(ROOT / rel, root / rel)
+    folder = root / "data" / "recordings" / "sine_sum" / "run1"
+    folder.mkdir(parents=True)
+    columns = ["time_s", "road_displacement_m"]
+    (folder / "meta.json").write_text(json.dumps({
+        "format": "qcar-recording/1", "status": "complete", "columns": columns, "n_samples": 4,
+        "backend": {"backend": "hardware"},
+        "target": {"name": "lab rig", "emulated": False, "capabilities": [], "protocol_version": "1.1"},
+        "experiment": {"sample_rate_Hz": 1000.0, "n_samples": 4, "inputs": {"kind": "sine_sum"}}}), encoding="utf-8")
+    (folder / "samples.csv").write_text("time_s,road_displacement_m\n0.0,0.0\n0.001,0.1\n0.002,0.2\n", encoding="utf-8")
+    before = _snapshot(root)
+    proc = _run(root, "fig_3_1_nonparametric_frf", ROOT / "analysis" / "fig_3_1_nonparametric_frf.py")
+    assert proc.returncode == 1
+    assert proc.stderr.strip().splitlines() == [
+        "fig_3_1_nonparametric_frf: data/recordings/sine_sum/run1: samples.csv has 3 complete row(s), meta.json's "
+        "'n_samples' says 4 and the experiment has 4: the recording is truncated or damaged; repeat the run or move "
+        "it out (nothing written: the outputs of its last successful run are in place)"]
+    assert _snapshot(root) == before
