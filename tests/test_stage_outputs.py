@@ -177,3 +177,31 @@ def test_a_damaged_rig_recording_stops_the_stage_naming_the_folder_and_keeps_its
         "'n_samples' says 4 and the experiment has 4: the recording is truncated or damaged; repeat the run or move "
         "it out (nothing written: the outputs of its last successful run are in place)"]
     assert _snapshot(root) == before
+
+
+TWICE = """
+import sys
+from qcar.repro import paths, results
+
+target = paths.result("fig_4_6_sine_test_rig")
+results.write_text(target, "first")
+try:
+    with results.output_file(target) as tmp:
+        tmp.write_text("half of the second", encoding="utf-8")
+        raise OSError("disk full")
+except OSError:
+    pass
+results.write_text(paths.result("other", ".md"), "one")
+results.write_text(paths.result("other", ".md"), "two")
+"""
+
+
+def test_within_a_stage_the_last_complete_write_of_a_file_wins(tmp_path):
+    root = _checkout(tmp_path)
+    script = tmp_path / "stage.py"
+    script.write_text(textwrap.dedent(TWICE), encoding="utf-8")
+    proc = _run(root, "fig_4_6_sine_test_rig", script)
+    assert proc.returncode == 0, proc.stderr
+    assert (root / "results/fig_4_6_sine_test_rig.json").read_text(encoding="utf-8") == "first\n"
+    assert (root / "results/other.md").read_text(encoding="utf-8") == "two\n"
+    assert not [p for p in (root / "results").rglob(".*")]

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import itertools
 import json
 import math
 import os
@@ -446,9 +447,13 @@ _PENDING = _Pending()
 _KEPT = "nothing written: the outputs of its last successful run are in place"
 
 
+_WRITES = itertools.count()
+
+
 def _aside(path: Path) -> Path:
-    # Hidden, in the same folder (so the rename is atomic), the suffix kept (writers pick the format by it).
-    return path.with_name(f".{path.stem}.{os.getpid()}.partial{path.suffix}")
+    # Hidden, in the same folder (so the rename is atomic), the suffix kept (writers pick the format by
+    # it), one per write (a failed rewrite must not remove the pending content of an earlier write).
+    return path.with_name(f".{path.stem}.{os.getpid()}-{next(_WRITES)}.partial{path.suffix}")
 
 
 @contextlib.contextmanager
@@ -480,7 +485,10 @@ def output_file(path: Path) -> Iterator[Path]:
         tmp.unlink(missing_ok=True)
         raise
     if _PENDING.stage is not None:
+        earlier = _PENDING.files.get(path)
         _PENDING.files[path] = tmp
+        if earlier is not None:
+            earlier.unlink(missing_ok=True)
     else:
         os.replace(tmp, path)
 
