@@ -8,8 +8,8 @@ from html.parser import HTMLParser
 import pytest
 import yaml
 
-from qcar.repro import paths, results
-from qcar.repro.report import blocks, document, pdf, placeholders
+from qcar.repro import claims, paths, results
+from qcar.repro.report import blocks, document, figures, pdf, placeholders, tables
 from qcar.repro.report.placeholders import ReportError, fmt, resolve
 from qcar.repro.report.sources import Sources
 from qcar.science import thesis
@@ -18,50 +18,65 @@ TEMPLATE_TEXT = document.TEMPLATE.read_text(encoding="utf-8")
 
 
 class _Page(HTMLParser):
-    """Rows of every claim table (by table id), <img> sources, and figure names of a report page."""
+    """Claim blocks of every claim list (by list id), <img> sources, figure names and links of a report page."""
 
     def __init__(self) -> None:
         super().__init__()
-        self.tables: dict[str, list[tuple[str, str, list[str]]]] = {}
+        self.tables: dict[str, list[tuple[str, str, dict[str, str]]]] = {}
         self.imgs: list[str] = []
         self.figures: list[str] = []
+        self.figure_numbers: list[tuple[str, str]] = []
         self.panels: list[tuple[str, str]] = []
+        self.hrefs: list[str] = []
+        self.ids: list[str] = []
         self.external: list[str] = []
-        self._table: str | None = None
-        self._row: dict | None = None
-        self._cell: list[str] | None = None
+        self._list: str | None = None
+        self._depth = 0
+        self._claim: dict | None = None
+        self._field: list | None = None
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
-        if tag == "table" and "claims" in (a.get("class") or ""):
-            self._table = a["id"]
-            self.tables[self._table] = []
-        elif tag == "tr" and self._table and "data-claim" in a:
-            self._row = {"id": a["data-claim"], "verdict": a["data-verdict"], "cells": []}
-        elif tag == "td" and self._row is not None:
-            self._cell = []
-        elif tag == "img":
+        if "id" in a:
+            self.ids.append(a["id"])
+        if tag == "div" and "claims" in (a.get("class") or "").split():
+            self._list, self._depth = a["id"], 0
+            self.tables[self._list] = []
+        if tag == "div" and self._list:
+            self._depth += 1
+        if tag == "article" and self._list and "data-claim" in a:
+            self._claim = {"id": a["data-claim"], "verdict": a["data-verdict"], "anchor": a.get("id"), "fields": {}}
+        elif self._claim is not None and "data-field" in a:
+            self._field = [a["data-field"], []]
+        if tag == "img":
             self.imgs.append(a.get("src", ""))
         elif tag == "figure":
             self.figures.append(a.get("data-figure", ""))
-        elif tag == "a" and "data-panel" in a:
-            self.panels.append((a["data-panel"], a.get("href", "")))
-        if tag in ("script", "link", "iframe") or (tag in ("img", "source") and not a.get("src", "").startswith("data:")):
+            self.figure_numbers.append((a.get("data-figure", ""), a.get("data-numbers", "")))
+        elif tag == "a":
+            self.hrefs.append(a.get("href", ""))
+            if "data-panel" in a:
+                self.panels.append((a["data-panel"], a.get("href", "")))
+        if tag in ("link", "iframe") or (tag == "script" and "src" in a) or \
+                (tag in ("img", "source") and not a.get("src", "").startswith("data:")):
             self.external.append(f"<{tag} {a}>")
 
     def handle_data(self, data):
-        if self._cell is not None:
-            self._cell.append(data)
+        if self._field is not None:
+            self._field[1].append(data)
 
     def handle_endtag(self, tag):
-        if tag == "td" and self._cell is not None:
-            self._row["cells"].append("".join(self._cell))
-            self._cell = None
-        elif tag == "tr" and self._row is not None:
-            self.tables[self._table].append((self._row["id"], self._row["verdict"], self._row["cells"]))
-            self._row = None
-        elif tag == "table":
-            self._table = None
+        if self._field is not None and tag in ("span", "code", "p", "dd"):
+            self._claim["fields"][self._field[0]] = "".join(self._field[1])
+            self._field = None
+        elif tag == "article" and self._claim is not None:
+            c = self._claim
+            self.tables[self._list].append((c["id"], c["verdict"], c["fields"], c["anchor"]))
+            self._claim = None
+        elif tag == "div" and self._list:
+            self._depth -= 1
+            if self._depth == 0:
+                self._list = None
 
 
 def _parse(page: str) -> _Page:
@@ -79,12 +94,27 @@ def _check_claim_table(parsed: _Page, ledger: dict) -> None:
     for table, category in (("claim-table", "thesis"), ("check-table", "check")):
         rows = parsed.tables[table]
         wanted = [r for r in ledger["claims"] if r["category"] == category]
-        assert [(i, v) for i, v, _ in rows] == [(r["id"], r["verdict"]) for r in wanted]
-        for (cid, verdict, cells), r in zip(rows, wanted):
-            assert cells[0] == cid and cells[8] == verdict, cid   # the visible cells, not just the attributes
-            assert cells[2] == r["statement"], cid
+        # Grouped by chapter: the same claims, each once, in the ledger's order within a chapter.
+        assert sorted(i for i, *_ in rows) == sorted(r["id"] for r in wanted)
+        by_id = {r["id"]: r for r in wanted}
+        for cid, verdict, fields, anchor in rows:
+            r = by_id[cid]
+            assert verdict == r["verdict"] and anchor == f"claim-{cid}", cid
+            # The visible text, not just the attributes.
+            assert fields["id"] == cid and fields["verdict"] == r["verdict"], cid
+            assert fields["statement"] == r["statement"] and fields["source"] == r["source"], cid
+            assert fields["unit"] == r["unit"] and fields.get("note", "") == r["note"], cid
+            assert fields["thesis"] == claims._short(r["thesis_value"]), cid
+            assert fields["reproduced"] == claims._short(r["reproduced_value"]), cid
+            assert ("range" in fields) == (r.get("reproduced_range") is not None), cid
             if r.get("surrogate_value") is not None:
-                assert cells[4] == "None" and cells[6] != "-", cid   # surrogates in their own column
+                assert fields["reproduced"] == "None" and fields["surrogate"] == claims._short(r["surrogate_value"]), cid
+            else:
+                assert "surrogate" not in fields, cid
+        order = [i for i, *_ in rows]
+        for chapter in {tables.chapter_of(r["source"]) for r in wanted}:
+            members = [r["id"] for r in wanted if tables.chapter_of(r["source"]) == chapter]
+            assert [i for i in order if i in members] == members, chapter
 
 
 def test_claim_table_is_claims_json_row_for_row(page):
@@ -100,7 +130,8 @@ def test_committed_report_matches_claims_json():
 def test_hardware_table_lists_exactly_the_needs_hardware_claims(page):
     ledger = results.read_json(paths.CLAIMS_JSON)
     rows = _parse(page).tables["claims-needs_hardware"]
-    assert [i for i, _, _ in rows] == [r["id"] for r in ledger["claims"] if r["verdict"] == "needs_hardware"]
+    assert sorted(i for i, *_ in rows) == sorted(r["id"] for r in ledger["claims"] if r["verdict"] == "needs_hardware")
+    assert all(anchor is None for *_, anchor in rows), "the filtered lists link to the full list's anchors"
 
 
 def test_every_placeholder_of_the_template_resolves():
@@ -222,3 +253,108 @@ def test_captions_are_the_thesis_captions():
 def test_pdf_step_never_fails(tmp_path):
     msg = pdf.build_pdf(tmp_path / "missing.html", tmp_path / "x.pdf", timeout_s=30)
     assert msg.startswith(("PDF skipped", "PDF written"))
+
+
+def test_figures_are_in_the_thesis_order(page):
+    """Ordered by the first thesis figure each stands for (read off the name for figures of no thesis figure)."""
+    order = []
+    for name, numbers in _parse(page).figure_numbers:
+        first = numbers.split()[0] if numbers else figures.figure_numbers_from_name(name)[0]
+        order.append(tuple(int(x) for x in first.split(".")))
+    assert len(order) > 20 and order == sorted(order), order
+
+
+def test_every_link_resolves(page):
+    parsed = _parse(page)
+    ids = set(parsed.ids)
+    local = [h for h in parsed.hrefs if not h.startswith("#")]
+    assert not [h for h in local if "://" in h or h.startswith("//")], "links leave the checkout"
+    missing = [h for h in local if not (paths.PAPER / h.split("#")[0]).exists()]
+    assert local and not missing, f"links to files that do not exist: {missing}"
+    dangling = [h for h in parsed.hrefs if h.startswith("#") and h[1:] not in ids]
+    assert not dangling, f"links to anchors that do not exist: {dangling[:10]}"
+
+
+def test_claim_ids_and_paths_in_the_prose_are_links(page):
+    ledger = results.read_json(paths.CLAIMS_JSON)
+    ids = {r["id"] for r in ledger["claims"]}
+    named = set(re.findall(r"`([^`\s]+)`", TEMPLATE_TEXT)) & ids
+    assert len(named) > 10   # the errata cite the claims they rest on
+    hrefs = set(_parse(page).hrefs)
+    assert {f"#claim-{i}" for i in named} <= hrefs, sorted(named - {h[len("#claim-"):] for h in hrefs})
+    for path in ("results/tab_5_synthesis.md", "src/qcar/data/thesis.yaml", "mjcf/README.md"):
+        assert f'<a class="path" href="../{path}"><code>{path}</code></a>' in page, path
+    # The verdict words of the Summary link to the claim they are the verdict of.
+    cid = "hinf.mathematical.closed_loop_stable"
+    assert f'<a class="claimref" href="#claim-{cid}">{next(r["verdict"] for r in ledger["claims"] if r["id"] == cid)}</a>' in page
+
+
+def test_link_references_leaves_links_and_other_code_alone():
+    body = ('<p><code>a.b</code> <a href="x"><code>a.b</code></a> <code>results/x.md</code> '
+            '<code>results/*.json</code> <code>G(s) = 1</code> <code>paper/claims.yaml</code></p>')
+    out = document.link_references(body, {"a.b"})
+    assert out == ('<p><a class="claimref" href="#claim-a.b"><code>a.b</code></a> <a href="x"><code>a.b</code></a> '
+                   '<a class="path" href="../results/x.md"><code>results/x.md</code></a> <code>results/*.json</code> '
+                   '<code>G(s) = 1</code> <a class="path" href="claims.yaml"><code>paper/claims.yaml</code></a></p>')
+
+
+def test_claims_are_grouped_by_chapter_with_their_counts(page):
+    ledger = results.read_json(paths.CLAIMS_JSON)
+    thesis_rows = [r for r in ledger["claims"] if r["category"] == "thesis"]
+    start = page.index('<div class="claims" id="claim-table"')
+    block = page[start:page.index('<div class="claims" id="check-table"')]
+    sections = re.findall(r'<section class="chapter" id="claim-table-ch(\d+)"><h4>(.*?)</h4>'
+                          r'<p class="counts">(.*?)</p>(.*?)</section>', block)
+    assert [int(n) for n, *_ in sections] == sorted({tables.chapter_of(r["source"])[0] for r in thesis_rows})
+    for n, head, counts, body in sections:
+        rows = [r for r in thesis_rows if tables.chapter_of(r["source"])[0] == int(n)]
+        assert body.count("<article ") == len(rows) and f"({len(rows)} claim" in head, head
+        for v in claims.VERDICTS:
+            k = sum(r["verdict"] == v for r in rows)
+            assert (f">{k} {v}<" in counts) == bool(k), (head, v)
+    # The filter offers each verdict that occurs, with its count.
+    for v, k in ledger["counts"].items():
+        assert (f'data-show="{v}">{v} ({k})</button>' in block) == bool(k), v
+
+
+@pytest.mark.parametrize("source,chapter", [
+    ("§5.2.1, Appendix A", 5), ("Appendix B vs §4.3.2 and eq. 4.24", 4), ("Table 4.2, §4.4", 4),
+    ("eq. 4.46-4.49 vs Appendix B", 4), ("Appendix C", 7), ("Abstract; §5.2", 5),
+    ("replication check: two synthesis methods", 9), ("§2.1.3, eq. 2.13 (vs eq. 2.9-2.11)", 2)])
+def test_chapter_of_a_source(source, chapter):
+    assert tables.chapter_of(source)[0] == chapter
+
+
+def test_figure_captions_link_the_claims_they_bear_on(page):
+    ledger = results.read_json(paths.CLAIMS_JSON)
+    fig = page[page.index('<figure id="fig_4_6_sine_test"'):]
+    caption = fig[:fig.index("</figure>")]
+    wanted = [r["id"] for r in ledger["claims"]
+              if r["stage"] == "fig_4_6_sine_test" or "Fig. 4.6" in r["source"]]
+    assert wanted and re.findall(r'href="#claim-([^"]+)"', caption) == wanted
+    assert figures.cited_figures("§4.3.2, Fig. 4.3-4.4 and 4.8-4.9") == ["4.3", "4.4", "4.8", "4.9"]
+
+
+def test_versions_table_states_the_python_series_not_the_patch_release(page):
+    import platform
+
+    series = tables.python_series(platform.python_version())
+    assert re.fullmatch(r"\d+\.\d+\.x", series) and series.startswith(platform.python_version()[:3])
+    assert f"<td>Python</td><td>{series}</td>" in page
+    assert platform.python_version() not in re.search(r'<table class="versions">.*?</table>', page).group(0)
+    with pytest.raises(ValueError, match="python version"):
+        tables.python_series("unknown")
+
+
+def test_limitations_section_is_there(page):
+    section = page[page.index('<h2 id="limitations">'):page.index('<h2 id="how-to-reproduce">')]
+    for part in ("What the MuJoCo stand-in can say", "What it cannot say", "What needs the rig",
+                 "Which readings were chosen"):
+        assert part in section, part
+    assert f'<a href="#limitations">Limitations</a>' in page   # in the contents
+
+
+def test_page_carries_a_print_style_and_only_an_inline_script(page):
+    assert "@media print" in document.CSS and "@media print" in page
+    scripts = re.findall(r"<script([^>]*)>", page)
+    assert scripts == [""], scripts   # one inline script, no src

@@ -22,7 +22,8 @@ from pathlib import Path
 from qcar.repro.report.markup import escape as _e
 from qcar.repro.report.sources import Sources, caption
 
-__all__ = ["compact_png", "expand_figure_numbers", "figure_block", "figure_numbers_from_name", "panel_files"]
+__all__ = ["cited_figures", "compact_png", "expand_figure_numbers", "figure_block", "figure_claims", "figure_numbers_from_name",
+           "panel_files"]
 
 
 def expand_figure_numbers(spec: str) -> list[str]:
@@ -104,6 +105,55 @@ def compact_png(raw: bytes) -> bytes:
     return out.getvalue()
 
 
+def cited_figures(source: str) -> list[str]:
+    """The figure numbers a claim's source cites: ``"§4.3.2, Fig. 4.3-4.4 and 4.8-4.9"`` -> 4.3, 4.4, 4.8, 4.9.
+
+    Parameters
+    ----------
+    source : str
+        A claim's ``source`` field.
+
+    Returns
+    -------
+    list of str
+        The numbers, ranges expanded (a malformed range is skipped).
+
+    Examples
+    --------
+    >>> cited_figures("§4.3.2, Fig. 4.3-4.4 and 4.8-4.9"), cited_figures("§4.3.2, after Fig. 4.6; Table 4.1")
+    (['4.3', '4.4', '4.8', '4.9'], ['4.6'])
+    """
+    out: list[str] = []
+    for m in re.finditer(r"Figs?\.\s*(\d+\.\d+(?:\s*(?:[-–,]|and)\s*\d+\.\d+)*)", source):
+        for part in re.split(r"\s*(?:,|and)\s*", m.group(1)):
+            try:
+                out += expand_figure_numbers(part.replace("–", "-"))
+            except ValueError:
+                continue
+    return out
+
+
+def figure_claims(name: str, numbers: list[str], ledger: dict) -> list[dict]:
+    """The claims a figure bears on: computed by the stage of the same name, or citing one of its thesis figures.
+
+    Parameters
+    ----------
+    name : str
+        The figure's file stem.
+    numbers : list of str
+        The thesis figures it regenerates.
+    ledger : dict
+        The claims ledger (``results/claims.json``).
+
+    Returns
+    -------
+    list of dict
+        The ledger's rows, in its order.
+    """
+    wanted = set(numbers)
+    return [r for r in ledger["claims"] if r["stage"] == name or wanted & set(cited_figures(r["source"]))]
+
+
 def figure_block(name: str, numbers: list[str], src: Sources) -> str:
     """One figure as an embedded PNG with the thesis's captions of the figures it regenerates.
 
@@ -137,9 +187,13 @@ def figure_block(name: str, numbers: list[str], src: Sources) -> str:
     links = ("<p>Each figure on its own: " + " · ".join(
         f'<a class="panel" data-panel="{_e(stem)}" href="../figures/{_e(stem)}.png">Fig. {_e(n)}</a>'
         for n, stem in alone) + "</p>") if alone else ""
-    return (f'<figure id="{_e(name)}" data-figure="{_e(name)}">'
+    related = figure_claims(name, numbers, src.ledger())
+    claims_part = ("<p>Claims: " + ", ".join(
+        f'<a class="claimref" href="#claim-{_e(r["id"])}"><code>{_e(r["id"])}</code></a> '
+        f'<span class="badge v-{_e(r["verdict"])}">{_e(r["verdict"])}</span>' for r in related) + "</p>") if related else ""
+    return (f'<figure id="{_e(name)}" data-figure="{_e(name)}" data-numbers="{_e(" ".join(numbers))}">'
             f'<img alt="figures/{_e(name)}.png" src="data:image/png;base64,{data}">'
-            f"<figcaption><code>figures/{_e(name)}.png</code>{thesis_part}{links}</figcaption></figure>")
+            f"<figcaption><code>figures/{_e(name)}.png</code>{thesis_part}{links}{claims_part}</figcaption></figure>")
 
 
 def panel_files(name: str, numbers: list[str], figures_dir: Path) -> list[tuple[str, str]]:
