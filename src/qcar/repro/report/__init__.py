@@ -13,10 +13,10 @@ Modules, one concern each:
 ``sources``       what placeholders read: result files, the claims ledger, params.yaml, captions, versions
 ``placeholders``  the placeholder syntax, the inline kinds and their resolution, number formatting
 ``markup``        escaped HTML text and the table frame
-``tables``        the generated tables (claims ledger row for row, verdict counts, versions)
+``tables``        the generated tables (the claims ledger as blocks by chapter, verdict counts, versions)
 ``figures``       figures palette-compressed and embedded, with the thesis's captions
 ``blocks``        the block placeholders (``table:...``, ``figure:...``)
-``document``      template -> HTML page (Markdown, contents, CSS) and the file written
+``document``      template -> HTML page (Markdown, contents, links, CSS with a print style) and the file written
 ``pdf``           the optional PDF, when an HTML -> PDF toolchain exists
 
 The names the pipeline stage uses are re-exported here: :func:`build`,

@@ -71,7 +71,7 @@ nav.toc,.filter{display:none!important}
 article.claim[hidden],section.chapter[hidden]{display:block!important}
 article.claim,figure,tr,dl.values{break-inside:avoid}h2,h3,h4{break-after:avoid}
 a{color:inherit;text-decoration:none}
-figure img{max-height:22cm}
+figure img{max-height:22cm}dl.values{grid-template-columns:repeat(auto-fill,minmax(7.5rem,1fr))}
 }
 """.strip()
 

@@ -42,7 +42,8 @@ def pdf_toolchain() -> tuple[str, list[str]] | None:
         return ("wkhtmltopdf", ["wkhtmltopdf", "--quiet", "{html}", "{pdf}"])
     for browser in ("chromium", "chromium-browser", "google-chrome"):
         if shutil.which(browser):
-            return (browser, [browser, "--headless", "--disable-gpu", "--no-sandbox", "--print-to-pdf={pdf}", "{html}"])
+            return (browser, [browser, "--headless", "--disable-gpu", "--no-sandbox", "--no-pdf-header-footer",
+                             "--print-to-pdf={pdf}", "{html}"])
     return None
 
 
