@@ -205,10 +205,11 @@ def test_page_reads_at_width(browser, page, width_px):
     if shots:
         browser.screenshot(shots / f"{page.stem}_{width_px}.png")
         if page.name == "replication.html":
-            browser.screenshot(shots / f"{page.stem}_{width_px}_claims.png", "#claim-table")
-            browser.screenshot(shots / f"{page.stem}_{width_px}_errata.png", "#claims-not_reproduced-partially")
-            browser.screenshot(shots / f"{page.stem}_{width_px}_figure.png", "#fig_4_6_sine_test figcaption")
-            browser.screenshot(shots / f"{page.stem}_{width_px}_versions.png", "table.versions")
+            for part, selector in (("claims", "#claim-table"), ("errata", "#claims-not_reproduced-partially"),
+                                   ("hardware", "#claims-needs_hardware"), ("figure", "#fig_4_6_sine_test figcaption"),
+                                   ("norms", "#h-norms-of-the-published-designs-52"), ("limitations", "#limitations"),
+                                   ("versions", "table.versions")):
+                browser.screenshot(shots / f"{page.stem}_{width_px}_{part}.png", selector)
 
 
 def test_report_prints_unit_verdict_and_note(browser):
@@ -244,3 +245,18 @@ def test_verdict_filter_shows_only_that_verdict(browser):
     assert got["bar"]
     assert sorted(got["shown"]) == sorted(r["id"] for r in thesis if r["verdict"] == "needs_hardware")
     assert got["all"] == len(thesis)
+
+
+def test_the_checks_catch_a_bad_page(browser, tmp_path):
+    """The measurements themselves: a page with each fault is caught on each count."""
+    bad = tmp_path / "bad.html"
+    bad.write_text('<!DOCTYPE html><html><head><meta name="viewport" content="width=device-width"></head><body>'
+                   '<table><tr><td style="white-space:nowrap">' + "wide cell " * 200 + '</td></tr></table>'
+                   '<div class="wide" style="overflow-x:auto"><table><tr><td style="min-width:3000px">x</td></tr></table></div>'
+                   '<img alt="remote" src="http://example.com/a.png"><img alt="broken" src="nosuch.png">'
+                   '</body></html>', encoding="utf-8")
+    requested = browser.open(bad.as_uri(), WIDTHS_PX[0])
+    m = browser.evaluate(MEASURE)
+    assert any(u.startswith("http://example.com/") for u in requested + m["requests"]), (requested, m["requests"])
+    assert sorted(m["images"]) == ["broken", "remote"]
+    assert any("spans" in o for o in m["overflow"]) and any("scrolls sideways" in o for o in m["overflow"])
