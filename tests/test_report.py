@@ -104,11 +104,12 @@ def _check_claim_table(parsed: _Page, ledger: dict) -> None:
             assert fields["id"] == cid and fields["verdict"] == r["verdict"], cid
             assert fields["statement"] == r["statement"] and fields["source"] == r["source"], cid
             assert fields["unit"] == r["unit"] and fields.get("note", "") == r["note"], cid
-            assert fields["thesis"] == claims._short(r["thesis_value"]), cid
-            assert fields["reproduced"] == claims._short(r["reproduced_value"]), cid
+            for key in ("thesis", "reproduced"):
+                v = r[f"{key}_value"]
+                assert fields[key] == ("—" if v is None else claims._short(v)), cid
             assert ("range" in fields) == (r.get("reproduced_range") is not None), cid
             if r.get("surrogate_value") is not None:
-                assert fields["reproduced"] == "None" and fields["surrogate"] == claims._short(r["surrogate_value"]), cid
+                assert fields["reproduced"] == "—" and fields["surrogate"] == claims._short(r["surrogate_value"]), cid
             else:
                 assert "surrogate" not in fields, cid
         order = [i for i, *_ in rows]

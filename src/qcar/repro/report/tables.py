@@ -89,6 +89,10 @@ def _badges(counts: dict[str, int]) -> str:
     return " ".join(f'<span class="badge v-{_e(v)}">{n} {_e(v)}</span>' for v, n in counts.items())
 
 
+def _value(v: Any) -> str:
+    return "—" if v is None else claims._short(v)   # None: not computed here (a claim only the rig can decide)
+
+
 def claim_card(row: dict[str, Any], anchor: bool = True) -> str:
     """One claim as a block: verdict, id and source; the statement; the values; the note.
 
@@ -104,11 +108,12 @@ def claim_card(row: dict[str, Any], anchor: bool = True) -> str:
     -------
     str
         The HTML ``<article>``; every value is in an element with a
-        ``data-field`` attribute naming the ledger's field.
+        ``data-field`` attribute naming the ledger's field (a value that is
+        not computed, None, is shown as ``—``).
     """
     cid, v = row["id"], row["verdict"]
-    fields = [("thesis", "thesis", claims._short(row["thesis_value"])),
-              ("reproduced", "reproduced", claims._short(row["reproduced_value"]))]
+    fields = [("thesis", "thesis", _value(row["thesis_value"])),
+              ("reproduced", "reproduced", _value(row["reproduced_value"]))]
     if row.get("reproduced_range") is not None:
         fields.append(("range", "range the inputs allow", claims.range_text(row)))
     if row.get("surrogate_value") is not None:
