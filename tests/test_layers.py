@@ -47,8 +47,8 @@ CORE = ("science", "sim", "hardware", "cli")
 # Named here as well as read off pyproject's extra, so that the blocking test
 # cannot pass by blocking nothing if the extra were emptied or renamed.
 REPRO_IMPORTS = ("nbclient", "nbformat", "ipykernel", "markdown_it", "mdit_py_plugins", "pygments", "jupytext")
-# Imported only where present and skipped with a message otherwise (the PDF).
-OPTIONAL_IMPORTS = {"weasyprint"}
+# Imported only where present and skipped with a message otherwise (none at present).
+OPTIONAL_IMPORTS: set[str] = set()
 
 
 def layer_of(module: str) -> str | None:

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from qcar.repro import paths, results
-from qcar.repro.report import blocks, document, pdf, placeholders
+from qcar.repro.report import blocks, document, placeholders
 from qcar.repro.report.placeholders import ReportError, fmt, resolve
 from qcar.repro.report.sources import Sources
 from qcar.science import thesis
@@ -217,8 +217,3 @@ def test_captions_are_the_thesis_captions():
     for key, node in caps.items():
         number = key.removeprefix("fig_").replace("_", ".")
         assert re.search(rf"^Figure {re.escape(number)}:? {re.escape(node['value'])}\s*$", text, re.M), key
-
-
-def test_pdf_step_never_fails(tmp_path):
-    msg = pdf.build_pdf(tmp_path / "missing.html", tmp_path / "x.pdf", timeout_s=30)
-    assert msg.startswith(("PDF skipped", "PDF written"))

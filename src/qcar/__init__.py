@@ -97,7 +97,7 @@ repro.report.tables        the generated tables (claims ledger, verdict counts, 
 repro.report.figures       figures palette-compressed and embedded, with the thesis's captions
 repro.report.blocks        the block placeholders (tables and figures)
 repro.report.document      template -> self-contained HTML page, and the file written
-repro.report.pdf           the optional PDF
+repro.report.article       the same template as a PDF article (Typst), ``paper/replication.pdf``
 repro.mjcfdoc      the documentation of the MuJoCo rig's files (``mjcf/README.md``)
 repro.roadtests    the road-test stages (Figs. 5.4-5.27): runs to results and figures
 repro.panels       one thesis figure of Figs. 5.4-5.27 drawn from the data its stage saved

@@ -17,7 +17,7 @@ Modules, one concern each:
 ``figures``       figures palette-compressed and embedded, with the thesis's captions
 ``blocks``        the block placeholders (``table:...``, ``figure:...``)
 ``document``      template -> HTML page (Markdown, contents, CSS) and the file written
-``pdf``           the optional PDF, when an HTML -> PDF toolchain exists
+``article``       the same template as a PDF article, typeset by the ``typst`` wheel
 
 The names the pipeline stage uses are re-exported here: :func:`build`,
 :func:`render`, :func:`build_pdf`, :class:`Sources`, :class:`ReportError`,
@@ -26,9 +26,9 @@ The names the pipeline stage uses are re-exported here: :func:`build`,
 
 from __future__ import annotations
 
-from qcar.repro.report.pdf import PDF_OUT, build_pdf
 from qcar.repro.report.placeholders import ReportError
 from qcar.repro.report.document import HTML_OUT, TEMPLATE, build, render
+from qcar.repro.report.article import PDF_OUT, build_pdf
 from qcar.repro.report.sources import Sources
 
 __all__ = ["HTML_OUT", "PDF_OUT", "TEMPLATE", "ReportError", "Sources", "build", "build_pdf", "render"]

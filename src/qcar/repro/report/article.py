@@ -51,9 +51,12 @@ _VERDICT_COLOURS = {
     "needs_hardware": ("#e3ecf8", "#3867a8"), "not_attempted": ("#eeeeee", "#777777"),
 }
 
-# The tallest a figure may be, as a fraction of the text block's width (A4, the margins below):
-# an overview of six panels otherwise runs off the page.
-_MAX_FIGURE_HEIGHT_PER_WIDTH = 1.25
+# Figures are drawn at one dpi, so one scale for all (pixels per text width) keeps their lettering
+# the same size on every page; the widest fill the text block, and none is taller than this
+# fraction of its width (an overview of six panels would otherwise run off the page).
+_FIGURE_PX_PER_TEXT_WIDTH = 1550
+_MAX_FIGURE_WIDTH = 0.96
+_MAX_FIGURE_HEIGHT_PER_WIDTH = 1.2
 
 PREAMBLE = r"""
 #set document(title: __TITLE__, author: "qcar replication", date: none)
@@ -72,6 +75,7 @@ PREAMBLE = r"""
 #set table(stroke: 0.4pt + luma(190), inset: (x: 4pt, y: 3pt))
 #show table: set text(size: 8.5pt)
 #show table: set par(justify: false)
+#set figure(numbering: none)
 #show figure.caption: set text(size: 8.5pt)
 #show figure.caption: set par(justify: false)
 #show link: set text(fill: rgb("#1f4e8c"))
@@ -102,7 +106,7 @@ PREAMBLE = r"""
 """
 
 # Typst markup's special characters; each is written with a backslash so that template text stays text.
-_SPECIAL = re.compile(r"([\\*_#$@<>\[\]~`=+\-/'\"])")
+_SPECIAL = re.compile(r"([\\*_#$@<>\[\]~`=+\-/'\";])")
 
 
 def escape(text: str) -> str:
@@ -116,7 +120,7 @@ def escape(text: str) -> str:
     Returns
     -------
     str
-        Every character Typst's markup gives a meaning (``* _ # $ @ < > [ ] ~ ` = + - / ' " \\``)
+        Every character Typst's markup gives a meaning (``* _ # $ @ < > [ ] ~ ` = + - / ' " ; \\``)
         escaped with a backslash, and a leading ``N.`` (an enumeration in Typst) too.
     """
     out = _SPECIAL.sub(r"\\\1", text)
@@ -143,10 +147,11 @@ def _content(markup: str) -> str:
     return f"[{markup}]"
 
 
-def _code(text: str) -> str:
-    # Long file paths and keys would overrun the line: allow a break after / . _ (zero-width spaces).
-    shown = re.sub(r"([/._])", "\\1\u200b", text) if len(text) > 24 else text
-    return f"#raw({string(shown)})"
+def _code(text: str, breakable: bool = True) -> str:
+    # Long file paths and keys would overrun the line: allow a break after / . _ (zero-width spaces;
+    # not in headings, whose text is also the PDF's outline).
+    shown = re.sub(r"([/._])", "\\1\u200b", text) if breakable and len(text) > 24 else text
+    return f"#raw({string(shown)});"   # the ";" ends the expression: text after it stays text
 
 
 # ---------------------------------------------------------------------------
@@ -270,7 +275,7 @@ def figure(name: str, numbers: list[str], src: Sources) -> str:
     if not path.exists():
         raise KeyError(f"no figure {path.name} in {src.figures_dir}")
     w, h = _png_size(path)
-    width = min(1.0, _MAX_FIGURE_HEIGHT_PER_WIDTH * w / h)
+    width = min(_MAX_FIGURE_WIDTH, w / _FIGURE_PX_PER_TEXT_WIDTH, _MAX_FIGURE_HEIGHT_PER_WIDTH * w / h)
     rel = path.resolve().relative_to(paths.ROOT.resolve()).as_posix()
     caps = "".join(f" Thesis Fig. {escape(n)}: “{escape(caption(n))}”." for n in numbers)
     cap = _code(f"{rel}") + (caps if caps else " (no figure of the thesis corresponds).")
@@ -342,6 +347,7 @@ class _Writer:
         self.inline, self.blocks = inline, blocks
         self.title: str | None = None
         self.lead: str | None = None
+        self.in_heading = False
 
     def text(self, s: str) -> str:
         parts = _INLINE.split(s)   # odd items are placeholder indices
@@ -357,18 +363,18 @@ class _Writer:
             if t == "text":
                 out.append(self.text(c.content))
             elif t == "code_inline":
-                out.append(_code(self.plain(c.content)))
+                out.append(_code(self.plain(c.content), breakable=not self.in_heading))
             elif t in ("softbreak", "hardbreak"):
                 out.append(" " if t == "softbreak" else " \\\n")
             elif t == "em":
-                out.append(f"#emph[{self.inlines(c)}]")
+                out.append(f"#emph[{self.inlines(c)}];")
             elif t == "strong":
-                out.append(f"#strong[{self.inlines(c)}]")
+                out.append(f"#strong[{self.inlines(c)}];")
             elif t == "link":
                 href = c.attrs.get("href", "")
                 inner = self.inlines(c)
                 # Links into the repository mean nothing in a PDF on its own: the text stays, with the path.
-                out.append(f"#link({string(href)})[{inner}]" if re.match(r"https?:", href) else inner)
+                out.append(f"#link({string(href)})[{inner}];" if re.match(r"https?:", href) else inner)
             elif t == "image":
                 out.append(self.text(c.content))
             elif t == "html_inline":
@@ -384,7 +390,9 @@ class _Writer:
         t = node.type
         if t == "heading":
             level = int(node.tag[1])
+            self.in_heading = True
             inner = self.inlines(node.children[0])
+            self.in_heading = False
             if level == 1 and self.title is None:
                 self.title = self.plain(node.children[0].content)
                 return ""
@@ -516,19 +524,18 @@ def render_typst(template_text: str, template_name: str = "paper/replication.md"
     preamble = (PREAMBLE.replace("__TITLE__", string(title)).replace("__SHORT__", _content(escape(short)))
                 .replace("__COLOURS__", colours))
     facts = [
-        ("Replication of", writer.lead or ""),
         ("Claims", f"{ledger['total']} of the thesis, {ledger.get('total_checks', 0)} replication checks; "
                    f"{ledger['counts'].get('reproduced', 0)} reproduced, "
                    f"{ledger['counts'].get('not_reproduced', 0)} not reproduced"),
-        ("Made by", escape("analysis/paper.py (DVC stage paper) from paper/replication.md and results/, "
-                           f"typeset with typst {installed_version('typst')}")),
-        ("HTML edition", escape("paper/replication.html (the same text and numbers, the figures larger)")),
+        ("Typeset", escape(f"with typst {installed_version('typst')} from the template of paper/replication.html, "
+                           "the HTML edition (the same text and numbers)")),
     ]
     grid = ",\n  ".join(f"text(fill: luma(80), [{escape(k)}]), [{v}]" for k, v in facts)
     head = (f"#block(width: 100%, below: 1.2em, {{\n"
             f"  text(size: 8pt, fill: luma(90), tracking: 0.06em, upper[ReScience C-style replication])\n"
             f"  v(0.2em)\n  text(size: 17pt, weight: \"bold\", [{escape(title)}])\n  v(0.5em)\n"
             f"  line(length: 100%, stroke: 0.5pt)\n"
+            f"  block(above: 0.6em, below: 0.7em, [{writer.lead or ''}])\n"
             f"  grid(columns: (auto, 1fr), column-gutter: 10pt, row-gutter: 5pt, inset: (y: 1pt),\n"
             f"  {grid})\n  line(length: 100%, stroke: 0.5pt)\n}})\n")
     return preamble + "\n" + head + "\n" + body + "\n"
