@@ -1920,11 +1920,11 @@ stages:
       - src/qcar/repro/paths.py
       - src/qcar/repro/reads.py
       - src/qcar/repro/report/__init__.py
+      - src/qcar/repro/report/article.py
       - src/qcar/repro/report/blocks.py
       - src/qcar/repro/report/document.py
       - src/qcar/repro/report/figures.py
       - src/qcar/repro/report/markup.py
-      - src/qcar/repro/report/pdf.py
       - src/qcar/repro/report/placeholders.py
       - src/qcar/repro/report/sources.py
       - src/qcar/repro/report/tables.py
@@ -2060,6 +2060,7 @@ stages:
           - tuned_parameters.m_u_kg
     outs:
       - paper/replication.html: {cache: false}
+      - paper/replication.pdf: {cache: false}
       - results/reads/paper.json: {cache: false}
 
 # The curves a reader sets against the thesis, for `dvc plots show` / `dvc plots diff`.

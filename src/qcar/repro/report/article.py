@@ -40,7 +40,8 @@ from qcar.repro.report.tables import DISTRIBUTIONS
 
 from qcar.science import thesis
 
-__all__ = ["PDF_OUT", "PREAMBLE", "build_pdf", "compile_pdf", "escape", "render_typst", "string"]
+__all__ = ["PDF_OUT", "PREAMBLE", "block", "build_pdf", "claim_cards", "compile_pdf", "counts_table", "escape", "figure",
+           "render_typst", "string", "versions_table"]
 
 PDF_OUT = paths.PAPER / "replication.pdf"
 
