@@ -87,13 +87,15 @@ PREAMBLE = r"""
 #let field(name, body) = if body != none [#text(fill: luma(90), size: 7.5pt, name) #body]
 // One claim of the ledger: id and verdict, the sentence, the values side by side, the note below.
 #let claim(id: "", source: [], verdict: "", statement: [], thesis: [], reproduced: [], range: none,
-           surrogate: none, unit: none, note: none, full: true, anchor: none) = {
+           surrogate: none, unit: none, note: none, anchor: none, target: none) = {
   let body = block(width: 100%, breakable: false, inset: (left: 6pt, y: 3pt), above: 0.5em, below: 0.5em,
     stroke: (left: 2.2pt + rgb(verdict-colours.at(verdict).at(1))), {
     set par(justify: false, spacing: 0.45em)
     set text(size: 8.5pt)
     grid(columns: (1fr, auto), column-gutter: 6pt,
-      [#text(weight: "bold", raw(id)) #h(0.4em) #text(fill: luma(80), source)], badge(verdict))
+      [#let shown = text(weight: "bold", raw(id))
+       #if target != none { link(label(target), shown) } else { shown } #h(0.4em) #text(fill: luma(80), source)],
+      badge(verdict))
     statement
     linebreak()
     field("thesis", thesis); h(1em); field("reproduced", reproduced)
@@ -163,7 +165,11 @@ def _value(v: Any) -> str:
     return escape(claims._short(v))
 
 
-def _claim_card(row: dict[str, Any], full: bool) -> str:
+def _claim_link(cid: str, shown: str) -> str:
+    return f"#link(label({string('claim-' + cid)}), {shown});"
+
+
+def _claim_card(row: dict[str, Any], full: bool, linked: bool = False) -> str:
     surrogate = row.get("surrogate_value")
     rng = claims.range_text(row)
     args = [f"id: {string(row['id'])}", f"source: {_content(escape(row['source']))}",
@@ -176,13 +182,16 @@ def _claim_card(row: dict[str, Any], full: bool) -> str:
         args.append(f"surrogate: {_content(_value(surrogate))}")
     if row.get("unit") and row["unit"] != "-":
         args.append(f"unit: {_content(escape(row['unit']))}")
+    if linked:
+        args.append(f"target: {string('claim-' + row['id'])}")
     if full:
         args += [f"note: {_content(escape(row['note']))}" if row.get("note") else "note: none",
                  f"anchor: {string('claim-' + row['id'])}"]
     return "#claim(" + ", ".join(args) + ")"
 
 
-def claim_cards(ledger: dict[str, Any], only: tuple[str, ...] | None = None, category: str = "thesis") -> str:
+def claim_cards(ledger: dict[str, Any], only: tuple[str, ...] | None = None, category: str = "thesis",
+                linked: bool = False) -> str:
     """The claims of one category as cards, in the ledger's order.
 
     Parameters
@@ -195,6 +204,9 @@ def claim_cards(ledger: dict[str, Any], only: tuple[str, ...] | None = None, cat
         is the short form (the note is in the full list).
     category : str
         ``"thesis"`` or ``"check"``.
+    linked : bool
+        Whether a filtered list's ids link to the full list's cards (only
+        when the document has the full list).
 
     Returns
     -------
@@ -202,7 +214,7 @@ def claim_cards(ledger: dict[str, Any], only: tuple[str, ...] | None = None, cat
         Typst markup.
     """
     rows = [r for r in ledger["claims"] if r["category"] == category and (not only or r["verdict"] in only)]
-    return "\n".join(_claim_card(r, full=not only) for r in rows) + "\n"
+    return "\n".join(_claim_card(r, full=not only, linked=linked and bool(only)) for r in rows) + "\n"
 
 
 def counts_table(ledger: dict[str, Any]) -> str:
@@ -270,21 +282,24 @@ def figure(name: str, numbers: list[str], src: Sources) -> str:
     Raises
     ------
     KeyError
-        If the figure file does not exist or is not a PNG.
+        If the figure file does not exist, is not a PNG or lies outside the repository root.
     """
     path = src.figures_dir / f"{name}.png"
     if not path.exists():
         raise KeyError(f"no figure {path.name} in {src.figures_dir}")
     w, h = _png_size(path)
     width = min(_MAX_FIGURE_WIDTH, w / _FIGURE_PX_PER_TEXT_WIDTH, _MAX_FIGURE_HEIGHT_PER_WIDTH * w / h)
-    rel = path.resolve().relative_to(paths.ROOT.resolve()).as_posix()
+    try:
+        rel = path.resolve().relative_to(paths.ROOT.resolve()).as_posix()
+    except ValueError:
+        raise KeyError(f"figure {path} is not under the repository root {paths.ROOT} (Typst reads figures from there)") from None
     caps = "".join(f" Thesis Fig. {escape(n)}: “{escape(caption(n))}”." for n in numbers)
-    cap = _code(f"{rel}") + (caps if caps else " (no figure of the thesis corresponds).")
+    cap = _code(rel) + (" —" + caps if caps else " — no figure of the thesis corresponds.")
     return (f"#figure(image({string('/' + rel)}, width: {width * 100:.1f}%), placement: none,\n"
             f"  caption: [{cap}]) #label({string('fig-' + name)})\n")
 
 
-def block(key: str, src: Sources) -> str:
+def block(key: str, src: Sources, linked: bool = False) -> str:
     """The Typst markup of a block placeholder (the same keys as the HTML report's).
 
     Parameters
@@ -293,6 +308,8 @@ def block(key: str, src: Sources) -> str:
         The placeholder's key (``table:...`` or ``figure:...``).
     src : Sources
         Where the ledger and the figures are read from.
+    linked : bool
+        Whether filtered claim lists link their ids to the full list's cards.
 
     Returns
     -------
@@ -311,13 +328,13 @@ def block(key: str, src: Sources) -> str:
         if rest == "checks":
             return claim_cards(src.ledger(), category="check")
         if rest == "needs_hardware":
-            return claim_cards(src.ledger(), only=("needs_hardware",))
+            return claim_cards(src.ledger(), only=("needs_hardware",), linked=linked)
         if rest.startswith("claims:"):
             only = tuple(v.strip() for v in rest[len("claims:"):].split(","))
             bad = [v for v in only if v not in claims.VERDICTS]
             if bad:
                 raise KeyError(f"unknown verdict(s) {bad}; verdicts: {claims.VERDICTS}")
-            return claim_cards(src.ledger(), only=only)
+            return claim_cards(src.ledger(), only=only, linked=linked)
         if rest == "counts":
             return counts_table(src.ledger())
         if rest == "versions":
@@ -344,8 +361,8 @@ _BLOCK = re.compile(r"qcarblock(\d{4})x")
 class _Writer:
     """Markdown syntax tree -> Typst markup, with the resolved placeholders put back."""
 
-    def __init__(self, inline: list[str], blocks: list[str]):
-        self.inline, self.blocks = inline, blocks
+    def __init__(self, inline: list[str], blocks: list[str], anchored: set[str] = frozenset()):
+        self.inline, self.blocks, self.anchored = inline, blocks, anchored
         self.title: str | None = None
         self.lead: str | None = None
         self.in_heading = False
@@ -364,7 +381,11 @@ class _Writer:
             if t == "text":
                 out.append(self.text(c.content))
             elif t == "code_inline":
-                out.append(_code(self.plain(c.content), breakable=not self.in_heading))
+                code = self.plain(c.content)
+                shown = _code(code, breakable=not self.in_heading)
+                # A claim id in the text links to its card (where the document has the full list).
+                linkable = code in self.anchored and not self.in_heading
+                out.append(_claim_link(code, shown[1:-1]) if linkable else shown)
             elif t in ("softbreak", "hardbreak"):
                 out.append(" " if t == "softbreak" else " \\\n")
             elif t == "em":
@@ -440,7 +461,8 @@ class _Writer:
         return self.blocks_of(node)
 
 
-def _substitute(template_text: str, template_name: str, src: Sources) -> tuple[str, list[str], list[str]]:
+def _substitute(template_text: str, template_name: str, src: Sources,
+                linked: bool = False) -> tuple[str, list[str], list[str]]:
     """The template with each placeholder replaced by a marker, and the resolved values and blocks.
 
     Inline values are formatted as the HTML report formats them (:func:`fmt`);
@@ -465,7 +487,7 @@ def _substitute(template_text: str, template_name: str, src: Sources) -> tuple[s
                 line_end = len(template_text) if line_end < 0 else line_end
                 if template_text[line_start:m.start()].strip() or template_text[m.end():line_end].strip():
                     raise fail(line, key, "a block placeholder must stand alone on its line")
-                blocks.append(block(key, src))
+                blocks.append(block(key, src, linked))
                 out.append(f"\n\nqcarblock{len(blocks) - 1:04d}x\n\n")
             else:
                 value = resolve(key, src)
@@ -512,15 +534,19 @@ def render_typst(template_text: str, template_name: str = "paper/replication.md"
     from markdown_it.tree import SyntaxTreeNode
 
     src = src or Sources()
-    text, inline, blocks = _substitute(template_text, template_name, src)
+    ledger = src.ledger()
+    # The full lists carry the cards' labels; links may point only at cards the document has.
+    full = {cat for cat, key in (("thesis", "claims"), ("check", "checks"))
+            if re.search(r"\{\{\s*table:" + key + r"\s*\}\}", template_text)}
+    anchored = {r["id"] for r in ledger["claims"] if r["category"] in full}
+    text, inline, blocks = _substitute(template_text, template_name, src, linked="thesis" in full)
     md = MarkdownIt("commonmark", {"html": True, "typographer": False}).enable("table")
-    writer = _Writer(inline, blocks)
+    writer = _Writer(inline, blocks, anchored)
     body = writer.blocks_of(SyntaxTreeNode(md.parse(text)))
     if "qcarblock" in body:
         raise ReportError(f"{template_name}: a block placeholder ended up inside a paragraph or list")
     title = writer.title or "Replication report"
     short = re.sub(r"\s+via\s.*$", "", title)
-    ledger = src.ledger()
     colours = ", ".join(f"{v}: ({string(a)}, {string(b)})" for v, (a, b) in _VERDICT_COLOURS.items())
     preamble = (PREAMBLE.replace("__TITLE__", string(title)).replace("__SHORT__", _content(escape(short)))
                 .replace("__COLOURS__", colours))
