@@ -56,6 +56,17 @@ def test_two_builds_give_the_same_bytes_and_no_date_or_local_path(built):
         assert local not in built["text"]
 
 
+def test_only_the_fonts_inside_the_typst_wheel_are_used(built):
+    # PostScript names of the wheel's embedded families (Libertinus Serif, New Computer Modern, DejaVu Sans
+    # Mono): a system font here would make the PDF depend on the machine.
+    wheel = ("LibertinusSerif", "NewCM", "DejaVuSansMono")
+    used = set()
+    for page in built["reader"].pages:
+        fonts = page.get("/Resources", {}).get("/Font", {})
+        used |= {str(fonts[k].get("/BaseFont")).lstrip("/").split("+", 1)[-1] for k in fonts}
+    assert used and all(name.startswith(wheel) for name in used), sorted(used)
+
+
 def test_sections_are_the_templates_headings(built):
     template_h2 = [_plain(h) for h in re.findall(r"^## (.+)$", TEMPLATE.read_text(encoding="utf-8"), re.M)]
     outline = [_plain(o.title) for o in built["reader"].outline if not isinstance(o, list)]

@@ -180,7 +180,8 @@ def test_paper_stage_depends_on_everything_the_template_reads():
     keys = set(re.findall(r"params:([A-Za-z0-9_.]+?)\s*[|\]}]", TEMPLATE_TEXT))
     declared = [p for p in stage.get("params", []) if isinstance(p, str)]
     assert keys and all(any(k == d or k.startswith(d + ".") for d in declared) for k in keys), (keys, declared)
-    assert [list(o)[0] for o in stage["outs"]] == ["paper/replication.html", "results/reads/paper.json"]
+    assert [list(o)[0] for o in stage["outs"]] == ["paper/replication.html", "paper/replication.pdf",
+                                                  "results/reads/paper.json"]
 
 
 def test_template_types_no_numbers():
