@@ -546,16 +546,16 @@ def render_typst(template_text: str, template_name: str = "paper/replication.md"
     if "qcarblock" in body:
         raise ReportError(f"{template_name}: a block placeholder ended up inside a paragraph or list")
     title = writer.title or "Replication report"
-    short = re.sub(r"\s+via\s.*$", "", title)
     colours = ", ".join(f"{v}: ({string(a)}, {string(b)})" for v, (a, b) in _VERDICT_COLOURS.items())
-    preamble = (PREAMBLE.replace("__TITLE__", string(title)).replace("__SHORT__", _content(escape(short)))
+    preamble = (PREAMBLE.replace("__TITLE__", string(title)).replace("__SHORT__", _content(escape(title)))
                 .replace("__COLOURS__", colours))
+    said = {"needs_hardware": "need the rig", "not_reproduced": "not reproduced", "not_attempted": "not attempted"}
     facts = [
-        ("Claims", f"{ledger['total']} of the thesis, {ledger.get('total_checks', 0)} replication checks; "
-                   f"{ledger['counts'].get('reproduced', 0)} reproduced, "
-                   f"{ledger['counts'].get('not_reproduced', 0)} not reproduced"),
-        ("Typeset", escape(f"with typst {installed_version('typst')} from the template of paper/replication.html, "
-                           "the HTML edition (the same text and numbers)")),
+        ("Claims", f"{ledger['total']} of the thesis ("
+                   + ", ".join(f"{ledger['counts'][v]} {said.get(v, v)}" for v in claims.VERDICTS if ledger["counts"].get(v))
+                   + f") and {ledger.get('total_checks', 0)} replication checks"),
+        ("Typeset", escape(f"with typst {installed_version('typst')} from paper/replication.md, the template of the "
+                           "HTML edition paper/replication.html (the same text and numbers)")),
     ]
     grid = ",\n  ".join(f"text(fill: luma(80), [{escape(k)}]), [{v}]" for k, v in facts)
     head = (f"#block(width: 100%, below: 1.2em, {{\n"
