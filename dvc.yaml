@@ -2,10 +2,7 @@
 # the transcription data/thesis.yaml), so no library change can leave a stale
 # result.  Every output is `cache: false`: results and figures are small and committed
 # to git, so a reader sees them without running anything, and CI checks that
-# a forced rebuild reproduces them byte for byte.  Every output is also
-# `persist: true`: DVC does not delete it before the stage runs, and the stage
-# puts its new outputs in place only if it succeeds (qcar.repro.results), so a
-# failed stage leaves the committed outputs as they were.
+# a forced rebuild reproduces them byte for byte.
 stages:
   tab_5_hinf_norms:
     cmd: python analysis/tab_5_hinf_norms.py
@@ -1923,11 +1920,11 @@ stages:
       - src/qcar/repro/paths.py
       - src/qcar/repro/reads.py
       - src/qcar/repro/report/__init__.py
+      - src/qcar/repro/report/article.py
       - src/qcar/repro/report/blocks.py
       - src/qcar/repro/report/document.py
       - src/qcar/repro/report/figures.py
       - src/qcar/repro/report/markup.py
-      - src/qcar/repro/report/pdf.py
       - src/qcar/repro/report/placeholders.py
       - src/qcar/repro/report/sources.py
       - src/qcar/repro/report/tables.py
@@ -2063,6 +2060,7 @@ stages:
           - tuned_parameters.m_u_kg
     outs:
       - paper/replication.html: {cache: false, persist: true}
+      - paper/replication.pdf: {cache: false, persist: true}
       - results/reads/paper.json: {cache: false, persist: true}
 
 # The curves a reader sets against the thesis, for `dvc plots show` / `dvc plots diff`.

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from qcar.repro import claims, paths, results
-from qcar.repro.report import blocks, document, figures, pdf, placeholders, tables
+from qcar.repro.report import blocks, document, figures, placeholders, tables
 from qcar.repro.report.placeholders import ReportError, fmt, resolve
 from qcar.repro.report.sources import Sources
 from qcar.science import thesis
@@ -212,7 +212,8 @@ def test_paper_stage_depends_on_everything_the_template_reads():
     keys = set(re.findall(r"params:([A-Za-z0-9_.]+?)\s*[|\]}]", TEMPLATE_TEXT))
     declared = [p for p in stage.get("params", []) if isinstance(p, str)]
     assert keys and all(any(k == d or k.startswith(d + ".") for d in declared) for k in keys), (keys, declared)
-    assert [list(o)[0] for o in stage["outs"]] == ["paper/replication.html", "results/reads/paper.json"]
+    assert [list(o)[0] for o in stage["outs"]] == ["paper/replication.html", "paper/replication.pdf",
+                                                  "results/reads/paper.json"]
 
 
 def test_template_types_no_numbers():
@@ -249,11 +250,6 @@ def test_captions_are_the_thesis_captions():
     for key, node in caps.items():
         number = key.removeprefix("fig_").replace("_", ".")
         assert re.search(rf"^Figure {re.escape(number)}:? {re.escape(node['value'])}\s*$", text, re.M), key
-
-
-def test_pdf_step_never_fails(tmp_path):
-    msg = pdf.build_pdf(tmp_path / "missing.html", tmp_path / "x.pdf", timeout_s=30)
-    assert msg.startswith(("PDF skipped", "PDF written"))
 
 
 def test_figures_are_in_the_thesis_order(page):
