@@ -7,9 +7,12 @@ between two runs (timings, random cell ids, kernel versions) and refuses
 outputs that would (memory addresses in a repr); :func:`to_html` renders the
 executed notebook with markdown-it-py and Pygments (no nbconvert), with every
 formula converted to MathML at build time (:func:`latex_to_mathml`), so the page
-needs no script and no network.  Inside a notebook, :func:`setup` applies the project's
-figure style and returns whether the fast variant was asked for
-(``QCAR_NOTEBOOK_FAST=1``, used by the tests).
+needs no script and no network; a code cell tagged ``answers`` (the answers
+to a notebook's exercises) is rendered closed, in a ``<details>`` element.
+Inside a notebook, :func:`setup` applies the project's figure style and returns
+whether the fast variant was asked for (``QCAR_NOTEBOOK_FAST=1``, used by the
+tests), and :func:`check_table` sets the values the notebook computed next to
+the pipeline's and the thesis's, with the ledger's verdicts.
 
 Examples
 --------
@@ -41,10 +44,13 @@ from qcar.repro import paths
 if TYPE_CHECKING:   # the repro extra, imported where used (qcar.repro's rule)
     import nbformat
 
-__all__ = ["CSS", "FAST_ENV", "KERNEL", "NotebookMathError", "NotebookOutputError", "claims_table", "execute", "fast",
+__all__ = ["CSS", "FAST_ENV", "KERNEL", "NotebookMathError", "NotebookOutputError", "OUTPUT_WIDTH", "ANSWERS_TAG",
+           "check_table", "claims_table", "execute", "fast",
            "latex_to_mathml", "normalise", "read", "setup", "sources", "title", "to_html", "val", "write"]
 
 FAST_ENV = "QCAR_NOTEBOOK_FAST"
+# Characters of a code or output line that show without scrolling in an 800 px window.
+OUTPUT_WIDTH = 90
 KERNEL = "python3"
 # A repr with a memory address differs between runs: refuse it rather than strip it.
 _ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")
@@ -57,6 +63,12 @@ _OPERATOR_NAMES = re.compile(r"\\(arg)(?![A-Za-z])")
 _FUNCTION_NAME = re.compile(r"(?<!<msup>)(?<!<msub>)(?<!<msubsup>)"
                             r"(<mi>(?:sin|cos|tan|cot|sec|csc|sinh|cosh|tanh|ln|log|exp|dim|ker|deg|hom)</mi>)"
                             r"(?=<m(?:i|n|row|frac|sqrt|sub|sup|subsup)\b)")
+
+
+# Cell metadata that comes from the source, not from the run: kept by normalise.
+_KEPT_METADATA = ("tags", "jupyter")
+# The tag of a code cell holding the answers to exercises: rendered closed, in a <details> element.
+ANSWERS_TAG = "answers"
 
 
 class NotebookOutputError(ValueError):
@@ -107,7 +119,7 @@ def setup() -> bool:
     from qcar.repro import plotting
 
     matplotlib.rcParams.update(plotting.STYLE)
-    np.set_printoptions(precision=6, suppress=False, linewidth=100)
+    np.set_printoptions(precision=6, suppress=False, linewidth=OUTPUT_WIDTH)
     try:
         from IPython import get_ipython
         ip = get_ipython()
@@ -182,7 +194,10 @@ def execute(nb: nbformat.NotebookNode, *, fast_variant: bool, timeout_s: float =
 
 
 def normalise(nb: nbformat.NotebookNode, *, name: str) -> nbformat.NotebookNode:
-    """A copy without run-dependent fields: cell ids ``<name>-<i>``, no cell or kernel metadata.
+    """A copy without run-dependent fields: cell ids ``<name>-<i>``, no kernel metadata.
+
+    Of a cell's metadata only what the source sets is kept: its ``tags`` and
+    ``jupyter`` (collapsed input or output) entries.
 
     Consecutive outputs of one stream are merged (where the kernel splits them
     depends on timing).
@@ -214,7 +229,8 @@ def normalise(nb: nbformat.NotebookNode, *, name: str) -> nbformat.NotebookNode:
     })
     for i, cell in enumerate(nb.cells, start=1):
         cell.id = f"{name}-{i}"
-        cell.metadata = nbformat.from_dict({})
+        # tags and the collapsed state are part of the source (an answers cell stays hidden)
+        cell.metadata = nbformat.from_dict({k: cell.metadata[k] for k in _KEPT_METADATA if k in cell.metadata})
         if "outputs" in cell:
             cell.outputs = _coalesce_streams(cell.outputs)
         for out in cell.get("outputs", []):
@@ -339,6 +355,9 @@ th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; text-align: left; }
 math { font-family: "STIX Two Math", "Latin Modern Math", "Cambria Math", math; }
 div.math { overflow-x: auto; overflow-y: hidden; }
 div.output.markdown { overflow-x: auto; }
+td:first-child { overflow-wrap: anywhere; }
+details.answers { border: 1px solid #c9d6e8; border-radius: 4px; padding: 0.3rem 0.8rem; margin: 1rem 0; }
+details.answers summary { cursor: pointer; color: #4a7ab5; font-weight: bold; }
 """
 
 
@@ -384,8 +403,12 @@ def to_html(nb: nbformat.NotebookNode, *, title: str, name: str | None = None) -
             count = cell.get("execution_count")
             prompt = f"<div class=\"prompt\">In [{count if count is not None else ' '}]:</div>\n"
             body = "".join(_output_html(o, md, f"{where} (output)") for o in cell.get("outputs", []))
-            parts.append(f"<div class=\"cell code\">\n{prompt}<div class=\"input\">{highlight(src, PythonLexer(), fmt)}</div>\n"
-                         f"{body}</div>\n")
+            cell_html = (f"<div class=\"cell code\">\n{prompt}<div class=\"input\">"
+                         f"{highlight(src, PythonLexer(), fmt)}</div>\n{body}</div>\n")
+            if ANSWERS_TAG in cell.get("metadata", {}).get("tags", []):
+                cell_html = (f"<details class=\"answers\">\n<summary>Answers (click to open)</summary>\n"
+                             f"{cell_html}</details>\n")
+            parts.append(cell_html)
         else:
             parts.append(f"<pre class=\"raw\">{html.escape(src)}</pre>\n")
     return (
@@ -458,6 +481,94 @@ def claims_table(ids_or_prefixes: list[str]) -> str:
     return results.markdown_table(["claim", "source", "thesis", "reproduced", "range the inputs allow", "verdict"],
                                   [[r["id"], r["source"], short(r["thesis_value"]), reproduced(r), range_text(r),
                                     f"**{r['verdict']}**"] for r in rows])
+
+
+def _cell(v: Any, n: int = 3) -> str:
+    """A value short enough for a table cell: 4 significant digits, at most ``n`` entries of a list."""
+    if v is None:
+        return "–"
+    if isinstance(v, (list, tuple)) or getattr(v, "ndim", 0) > 0:
+        import numpy as np
+        flat = np.ravel(np.array(v, dtype=object))
+        body = ", ".join(_cell(x) for x in flat[:n])
+        return f"[{body}{f', … ({flat.size})' if flat.size > n else ''}]"
+    if isinstance(v, bool) or getattr(v, "dtype", None) == bool:
+        return str(bool(v))
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        return str(v)
+    return "∞" if x == float("inf") else f"{x:.4g}"
+
+
+def _same(a: Any, b: Any, rtol: float) -> bool:
+    """Whether a value computed in a notebook equals the pipeline's, numbers to ``rtol``."""
+    import numpy as np
+    try:
+        x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    except (TypeError, ValueError):
+        return a == b
+    return x.shape == y.shape and bool(np.allclose(x, y, rtol=rtol, atol=0.0, equal_nan=True))
+
+
+def _entries_differing(a: Any, b: Any, rtol: float) -> tuple[int, int] | None:
+    """How many entries of two equally long numeric lists (more than 3) differ, of how many."""
+    import numpy as np
+    try:
+        x, y = np.ravel(np.asarray(a, dtype=float)), np.ravel(np.asarray(b, dtype=float))
+    except (TypeError, ValueError):
+        return None
+    if x.size != y.size or x.size <= 3:
+        return None
+    return int(np.sum(~np.isclose(x, y, rtol=rtol, atol=rtol))), int(x.size)
+
+
+def check_table(here: dict[str, Any], *, rtol: float = 1e-6) -> str:
+    """The closing check of a notebook: each claim's value computed in the notebook next to the pipeline's and the thesis's.
+
+    Rows are the ledger rows of ``results/claims.json`` named in ``here``, in
+    that order; the verdict column is the ledger's (``analysis/claims.py``),
+    nothing is re-judged.  The "same" column says whether the notebook's value
+    equals the pipeline's (numbers to ``rtol``): it stops being "yes" when a
+    reader changes a parameter, which is the point of rerunning.
+
+    Parameters
+    ----------
+    here : dict
+        Claim id to the value the notebook computed (``None``: not recomputed
+        here, e.g. a long simulation the pipeline runs).
+    rtol : float
+        Relative tolerance of the comparison with the pipeline's value.
+
+    Returns
+    -------
+    str
+        A Markdown table (claim, thesis, pipeline, here, same, verdict).
+
+    Raises
+    ------
+    KeyError
+        If a claim id is not in the ledger (the message names it).
+    """
+    from qcar.repro import results
+
+    ledger = {r["id"]: r for r in results.read_json(paths.CLAIMS_JSON)["claims"]}
+    missing = [k for k in here if k not in ledger]
+    if missing:
+        raise KeyError(f"not a claim of {paths.CLAIMS_JSON.name}: {', '.join(missing)}")
+    rows = []
+    for cid, value in here.items():
+        r = ledger[cid]
+        piped = r["surrogate_value"] if r.get("surrogate_value") is not None else r["reproduced_value"]
+        same = "–" if value is None or piped is None else "yes" if _same(value, piped, rtol) else "**no**"
+        unit = "" if r["unit"] in ("-", "") else f" [{r['unit']}]"
+        thesis_cell = _cell(r["thesis_value"])
+        n_differ = _entries_differing(r["thesis_value"], piped, rtol)
+        if n_differ is not None:
+            thesis_cell += f"; {n_differ[0]} of {n_differ[1]} differ from the pipeline's"
+        rows.append([f"`{cid}`{unit}", thesis_cell, _cell(piped), _cell(value), same,
+                     f"**{r['verdict']}**"])
+    return results.markdown_table(["claim", "thesis", "pipeline", "here", "same", "verdict"], rows)
 
 
 def val(x: Any) -> Any:
