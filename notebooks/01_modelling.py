@@ -341,8 +341,8 @@ print("   relative error of √printed:", np.round(np.sqrt(pr_g) / eig_g - 1, 4)
 #
 # Each row is a claim of the ledger `paper/claims.yaml`: the thesis's value, the value the
 # pipeline reproduced (`results/claims.json`), the value computed in this notebook, whether
-# the last two agree, and the ledger's verdict (computed by `analysis/claims.py`, not
-# re-judged here).  A "no" after a changed parameter shows what the change moved.
+# the last two differ ("=": they agree), and the ledger's verdict (computed by `analysis/claims.py`, not
+# re-judged here).  After a changed parameter, the rows off "=" show what the change moved.
 
 # %%
 cfg = results.params("eq_2_13_to_4_40_formulas")

@@ -501,14 +501,23 @@ def _cell(v: Any, n: int = 3) -> str:
     return "∞" if x == float("inf") else f"{x:.4g}"
 
 
-def _same(a: Any, b: Any, rtol: float) -> bool:
-    """Whether a value computed in a notebook equals the pipeline's, numbers to ``rtol``."""
+def _difference(a: Any, b: Any, rtol: float) -> str:
+    """How a value computed in a notebook compares with the pipeline's: "=" within ``rtol``, else the
+    largest relative difference (or "≠" for values that are not numbers)."""
     import numpy as np
     try:
         x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     except (TypeError, ValueError):
-        return a == b
-    return x.shape == y.shape and bool(np.allclose(x, y, rtol=rtol, atol=0.0, equal_nan=True))
+        return "=" if a == b else "**≠**"
+    if x.shape != y.shape:
+        return "**≠** (shape)"
+    if np.allclose(x, y, rtol=rtol, atol=0.0, equal_nan=True):
+        return "="
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel = np.abs(x - y) / np.abs(y)
+    if x.dtype == bool or not np.all(np.isfinite(rel)):
+        return "**≠**"
+    return f"{np.max(rel):.2g}"
 
 
 def _entries_differing(a: Any, b: Any, rtol: float) -> tuple[int, int] | None:
@@ -528,9 +537,11 @@ def check_table(here: dict[str, Any], *, rtol: float = 1e-6) -> str:
 
     Rows are the ledger rows of ``results/claims.json`` named in ``here``, in
     that order; the verdict column is the ledger's (``analysis/claims.py``),
-    nothing is re-judged.  The "same" column says whether the notebook's value
-    equals the pipeline's (numbers to ``rtol``): it stops being "yes" when a
-    reader changes a parameter, which is the point of rerunning.
+    nothing is re-judged.  The last column compares the notebook's value with
+    the pipeline's: "=" (numbers to ``rtol``), else the largest relative
+    difference, or "≠".  It moves off "=" when a reader changes a parameter,
+    or where the notebook runs a shorter or noise-free version of the
+    pipeline's experiment.
 
     Parameters
     ----------
@@ -543,7 +554,7 @@ def check_table(here: dict[str, Any], *, rtol: float = 1e-6) -> str:
     Returns
     -------
     str
-        A Markdown table (claim, thesis, pipeline, here, same, verdict).
+        A Markdown table (claim, thesis, pipeline, here, here vs pipeline, verdict).
 
     Raises
     ------
@@ -560,15 +571,15 @@ def check_table(here: dict[str, Any], *, rtol: float = 1e-6) -> str:
     for cid, value in here.items():
         r = ledger[cid]
         piped = r["surrogate_value"] if r.get("surrogate_value") is not None else r["reproduced_value"]
-        same = "–" if value is None or piped is None else "yes" if _same(value, piped, rtol) else "**no**"
+        same = "–" if value is None or piped is None else _difference(value, piped, rtol)
         unit = "" if r["unit"] in ("-", "") else f" [{r['unit']}]"
         thesis_cell = _cell(r["thesis_value"])
         n_differ = _entries_differing(r["thesis_value"], piped, rtol)
         if n_differ is not None:
-            thesis_cell += f"; {n_differ[0]} of {n_differ[1]} differ from the pipeline's"
+            thesis_cell += f" ({n_differ[0]}/{n_differ[1]} entries ≠ pipeline)"
         rows.append([f"`{cid}`{unit}", thesis_cell, _cell(piped), _cell(value), same,
                      f"**{r['verdict']}**"])
-    return results.markdown_table(["claim", "thesis", "pipeline", "here", "same", "verdict"], rows)
+    return results.markdown_table(["claim", "thesis", "pipeline", "here", "here vs pipeline", "verdict"], rows)
 
 
 def val(x: Any) -> Any:
