@@ -253,7 +253,8 @@ U, Y = ident.decimate(U_raw, q), ident.decimate(Y_raw, q)
 mdl = ident.n4sid(U, Y, order=4, horizon=10, dt=q / fs, n_tones=ss["n_sines"])
 Gc = mdl.continuous(inputs=INPUTS, outputs=OUTPUTS)
 print("singular values (order 4 chosen):")
-print("   ", np.array2string(np.round(mdl.singular_values[:8], 4), precision=4))
+print("   ", np.array2string(np.round(mdl.singular_values[:8], 4), precision=4,
+                          max_line_width=80))
 print("identified poles:", np.round(np.sort_complex(np.linalg.eigvals(Gc.A)), 3))
 print("model poles     :", np.round(np.sort_complex(np.linalg.eigvals(G.A)), 3))
 

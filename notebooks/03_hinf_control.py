@@ -19,8 +19,9 @@
 # the body acceleration $z = \ddot x_s$ (MATLAB `hinfsyn(P, 1, 1)`), and prints the controllers in
 # Appendices A–C with the norms "reduced from … to …".  This notebook sets up the generalised plant,
 # checks the standard assumptions, recomputes the printed norms, closes the loop with the printed
-# controllers, and runs the γ-iteration by Riccati equations and by LMIs on the regularised problem.
-# The road tests of §5.2–5.3 are long simulations; they are read from the pipeline.
+# controllers, and runs the γ-iteration by Riccati equations and by LMIs on the regularised problem,
+# every number computed here.  The road tests of §5.2–5.3 are long simulations; their figure is the
+# pipeline's.  At the end the values computed here are set next to the pipeline's and the thesis's.
 
 # %%
 import math
@@ -35,8 +36,17 @@ from qcar.science import lmi, models, norms, plant, synthesis, thesis
 from qcar.repro import notebooks, paths, results
 
 FAST = notebooks.setup()
-hn = results.read_json(paths.result("tab_5_hinf_norms"))["values"]
-syn = results.read_json(paths.result("tab_5_synthesis"))["values"]
+
+# %% [markdown]
+# **Parameters.**  `DESIGN` is the model whose controller is designed in the γ-iteration below
+# (`"mathematical"` or `"tuned"`); `EPS` the regularising weight of that design;
+# `N_MEMBERS` how many matrices the rounding-set count draws.  Change one and rerun.
+
+# %%
+DESIGN = "tuned"
+EPS = results.params("tab_5_synthesis")["slicot_eps"]
+N_MEMBERS = 400
+print("designs:", list(models.DESIGNS), " DESIGN =", DESIGN, " EPS =", EPS)
 
 # %% [markdown]
 # ## 5.1 The H∞ norm
@@ -51,15 +61,20 @@ syn = results.read_json(paths.result("tab_5_synthesis"))["values"]
 # Open loop, road → body acceleration, for the three printed models:
 
 # %%
-rows = []
+rows, open_loop = [], {}
 for key, d in models.DESIGNS.items():
     G = d.evaluation_plant()
-    Gzw = G[list(G.output_labels).index(models.ACCELERATION), list(G.input_labels).index(models.ROAD)]
+    Gzw = G[list(G.output_labels).index(models.ACCELERATION),
+            list(G.input_labels).index(models.ROAD)]
     n = norms.hinf_norm(Gzw)
-    rows.append([d.label, thesis.value(f"hinf_norms.{key}.open_loop"), n.value, n.peak_frequency_rad_s])
-display(Markdown(results.markdown_table(["model", "thesis", "recomputed", "peak at [rad/s]"], rows)))
-for key in models.DESIGNS:
-    print(f"{key}: {hn[key]['open_loop']['note']}")
+    open_loop[key] = n.value
+    # an independent reading: the peak |G(jω)| on a dense grid bounds the norm from below
+    w_grid = np.geomspace(0.1, 1e4, 20000)
+    grid_peak = np.abs(np.asarray(Gzw(1j * w_grid))).max()
+    rows.append([d.label, thesis.value(f"hinf_norms.{key}.open_loop"), n.value, grid_peak,
+                 n.peak_frequency_rad_s])
+display(Markdown(results.markdown_table(
+    ["model", "thesis", "recomputed", "grid max", "peak at [rad/s]"], rows)))
 
 # %% [markdown]
 # ## 5.1.2 The generalised plant and the standard assumptions
@@ -89,15 +104,17 @@ for k, v in chk.items():
 # loop, so closing it on the unfiltered model gives the road → acceleration norm the thesis quotes.
 
 # %%
-rows = []
+rows, closed = [], {}
 for key, d in models.DESIGNS.items():
     CL = plant.close_loop(plant.generalized_plant(d.evaluation_plant()), d.controller())
     stable = norms.is_stable(CL)
     peak = norms.peak_gain(CL[0, 0]).value
+    closed[key] = peak, stable
     rows.append([d.label, thesis.value(f"hinf_norms.{key}.closed_loop"), peak,
                  "yes" if stable else "no", float(np.max(norms.poles(CL).real))])
 display(Markdown(results.markdown_table(
-    ["design", "thesis: closed loop", r"recomputed peak \|T_zw\|", "stable", "max Re λ"], rows)))
+    ["design", "thesis: closed loop", r"recomputed peak \|T_zw\|", "stable", "max Re λ"],
+    rows)))
 
 # %% [markdown]
 # ## What the printed digits stand for
@@ -113,17 +130,21 @@ from qcar.science import precision, printed
 
 rows = []
 for key, d in models.DESIGNS.items():
-    parts = ("plant", "filter", "controller") if key == "n4s4" else ("plant", "controller")
+    parts = (("plant", "filter", "controller") if key == "n4s4"
+             else ("plant", "controller"))
     rs = printed.rounding_set(key, parts)
 
     def abscissa(member, key=key):
         M = printed.members(key, member)
-        return printed.spectral_abscissa(printed.closed_loop(M.evaluation_plant, M.controller))
+        cl = printed.closed_loop(M.evaluation_plant, M.controller)
+        return printed.spectral_abscissa(cl)
 
-    share = precision.fraction(lambda m: abscissa(m) < 0, rs, n=400, seed=1)
-    rows.append([d.label, rs.dim, f"{abscissa(rs.at(np.zeros(rs.dim))):.4g}", f"{share:.0%}"])
+    share = precision.fraction(lambda m: abscissa(m) < 0, rs, n=N_MEMBERS, seed=1)
+    at_digits = abscissa(rs.at(np.zeros(rs.dim)))
+    rows.append([d.label, rs.dim, f"{at_digits:.4g}", f"{share:.0%}"])
 display(Markdown(results.markdown_table(
-    ["design", "free printed entries", "max Re λ at the printed digits", "stable share of 400 members"], rows)))
+    ["design", "free printed entries", "max Re λ, printed digits",
+     f"stable share of {N_MEMBERS}"], rows)))
 
 # %% [markdown]
 # The loops built from the printed digits of Appendices A and B are unstable, but a share of their
@@ -131,11 +152,8 @@ display(Markdown(results.markdown_table(
 # Such claims are *inconclusive* in the ledger, whose stage (`analysis/tab_5_hinf_norms.py`) also
 # bounds every norm over the whole set.  Where a loop is unstable, its frequency-response peak is an
 # $L_\infty$ number that bounds no signal, whatever its closeness to the printed value.
-#
-# *Exercise.* Change `n=400` to a few thousand and watch the shares settle; then vary only the
-# controller (`parts = ("controller",)`) to see which part of the appendix decides the question.
-# The frequency responses of the tuned design are drawn below, together with a controller designed
-# here.
+# The frequency responses of the `DESIGN` model are drawn below, together with a controller
+# designed here.
 
 # %% [markdown]
 # ## γ-iteration: Riccati and LMI
@@ -156,41 +174,52 @@ display(Markdown(results.markdown_table(
 # $y = y + \varepsilon v$ with a fictitious sensor noise $v$.
 
 # %%
-d = models.DESIGNS["tuned"]
+d = models.DESIGNS[DESIGN]
 P_t = plant.generalized_plant(d.plant())
-eps = results.params("tab_5_synthesis")["slicot_eps"]
-Pe = synthesis.regularize(P_t, 1, 1, eps, eps)
+Pe = synthesis.regularize(P_t, 1, 1, EPS, EPS)
 ric = synthesis.hinf_riccati(Pe, 1, 1)
 with warnings.catch_warnings():
-    warnings.simplefilter("ignore")        # the solver's accuracy warning: hinf_lmi verifies the controller itself
+    # the solver's accuracy warning: hinf_lmi verifies the controller itself
+    warnings.simplefilter("ignore")
     lm = lmi.hinf_lmi(Pe, 1, 1)
-print(f"ε = {eps:g}: Riccati γ = {ric.gamma:.6g} (achieved {ric.achieved_norm:.6g}), LMI γ = {lm.info['gamma_lmi']:.6g} "
-      f"(achieved {lm.achieved_norm:.6g})")
+print(f"ε = {EPS:g}: Riccati γ = {ric.gamma:.6g} (achieved {ric.achieved_norm:.6g})")
+print(f"{'':{len(f'ε = {EPS:g}: ')}}LMI     γ = {lm.info['gamma_lmi']:.6g}"
+      f" (achieved {lm.achieved_norm:.6g})")
+ric_lmi = abs(ric.gamma - lm.info["gamma_lmi"]) / ric.gamma
+print(f"relative difference of the two γ: {ric_lmi:.2g}")
 K = ric.K
 cl_ric = plant.close_loop(P_t, K)
+cl_printed = plant.close_loop(P_t, d.controller())
+printed_stable = norms.is_stable(cl_printed)
 print("closed loop with the Riccati controller stable:", norms.is_stable(cl_ric),
       "  ||T_zw||∞ =", round(norms.hinf_norm(cl_ric[0, 0]).value, 6))
 w = np.geomspace(0.1, 1000.0, 400 if FAST else 2000)
 fig, ax = plt.subplots()
-ax.loglog(w, np.abs(np.asarray(P_t[0, 0](1j * w))), "k", label="open loop (Appendix B)")
-ax.loglog(w, np.abs(np.asarray(plant.close_loop(P_t, d.controller())[0, 0](1j * w))), "tab:red",
-          label="printed controller (unstable loop: an L∞ curve)")
-ax.loglog(w, np.abs(np.asarray(cl_ric[0, 0](1j * w))), "tab:blue", label=f"Riccati design, ε = {eps:g} (stable)")
-ax.set(xlabel="ω [rad/s]", ylabel="|T_zw(jω)|  [(m/s²)/m]", title="Tuned model: road → body acceleration")
+ax.loglog(w, np.abs(np.asarray(P_t[0, 0](1j * w))), "k", label=f"open loop ({d.label})")
+ax.loglog(w, np.abs(np.asarray(cl_printed[0, 0](1j * w))), "tab:red",
+          label="printed controller"
+          + ("" if printed_stable else " (unstable loop: an L∞ curve)"))
+ax.loglog(w, np.abs(np.asarray(cl_ric[0, 0](1j * w))), "tab:blue",
+          label=f"Riccati design, ε = {EPS:g} (stable)")
+ax.set(xlabel="ω [rad/s]", ylabel="|T_zw(jω)|  [(m/s²)/m]",
+       title=f"{d.label}: road → body acceleration")
 ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# The pipeline runs this for every model and every ε, the singular problem by LMI with bounded
-# variables, and SLICOT's `SB10AD` (what `hinfsyn` calls) for comparison:
+# The same γ-iteration for the mathematical and the tuned model (regularised with the same ε;
+# the N4S4 design of §5.2.3 also asks for a pole region, which needs the LMI form).  The
+# pipeline does that one, solves the singular problem itself by LMI with bounded variables,
+# and runs SLICOT's `SB10AD`, what `hinfsyn` calls:
 
 # %%
-for key in ("mathematical", "tuned", "n4s4", "physical_section_4_3_2"):
-    s = syn[key]
-    print(f"{s['label']:34s} optimal γ = {notebooks.val(s['optimal_gamma']):.6g};  SB10AD on the printed plant: "
-          f"{s['slicot_as_printed']['status']}")
-print("Riccati vs LMI, largest relative difference over the regularised problems:",
-      round(notebooks.val(syn["riccati_lmi_max_rel_difference"]), 6))
+gamma_opt = {}
+for key in ("mathematical", "tuned"):     # the N4S4 design adds a pole region: LMI only
+    dd = models.DESIGNS[key]
+    Pk = synthesis.regularize(plant.generalized_plant(dd.plant()), 1, 1, EPS, EPS)
+    gamma_opt[key] = synthesis.hinf_riccati(Pk, 1, 1).gamma
+    print(f"{dd.label:34s} Riccati γ at ε = {EPS:g}: {gamma_opt[key]:.6g}"
+          f"   (thesis: {thesis.value(f'hinf_norms.{key}.closed_loop'):g})")
 
 # %% [markdown]
 # ## Road tests (§5.2–5.3)
@@ -204,11 +233,71 @@ print("Riccati vs LMI, largest relative difference over the regularised problems
 path = paths.figure("fig_5_10_to_5_15_tuned")
 if path.exists():
     display(Image(filename=str(path), width=720))
-print("the real-system stand-in (Figs. 5.22-5.27):", paths.figure("fig_5_22_to_5_27_real_system").relative_to(paths.ROOT))
+print("drawn by the pipeline; the real-system stand-in (Figs. 5.22-5.27):",
+      paths.figure("fig_5_22_to_5_27_real_system").relative_to(paths.ROOT))
 
 # %% [markdown]
-# ## What agrees with the thesis, and what does not
+# ## Exercises
+#
+# 1. Set `EPS` ten times smaller and rerun.  Does the optimal γ of the regularised problem approach
+#    the thesis's closed-loop norm, and from which side?
+# 2. The H∞ norm is at least the peak of $|G(j\omega)|$ on any frequency grid.  How coarse can the
+#    grid be before it misses the open-loop norm of the tuned model by more than 1 %?
+# 3. At which frequency does the tuned model's open-loop norm peak, and which mode of the model is
+#    that?
+# 4. Vary only the controller's printed digits (`parts = ("controller",)` in the rounding-set cell).
+#    Which part of the appendix decides whether the printed loop is stable?
+#
+# The answers are in the next cell, closed.
+
+# %% tags=["answers"] jupyter={"source_hidden": true}
+# 1. A smaller weight on u and on the fictitious noise costs less: γ decreases towards the
+#    singular problem's infimum, from above.
+for e in (EPS, EPS / 10):
+    Pk = synthesis.regularize(plant.generalized_plant(d.plant()), 1, 1, e, e)
+    print(f"1. ε = {e:g}: γ = {synthesis.hinf_riccati(Pk, 1, 1).gamma:.6g}")
+# 2. A lightly damped peak is narrow: a log grid needs many points per decade.
+G_t = models.DESIGNS["tuned"].evaluation_plant()
+G_zw = G_t[list(G_t.output_labels).index(models.ACCELERATION),
+           list(G_t.input_labels).index(models.ROAD)]
+for n_grid in (20, 50, 100, 200, 400):
+    peak = np.abs(np.asarray(G_zw(1j * np.geomspace(0.1, 1e3, n_grid)))).max()
+    print(f"2. {n_grid:4d} points over 4 decades: {peak:.5g}"
+          f" ({peak / open_loop['tuned'] - 1:+.1%})")
+# 3. The peak sits at the slow (body) mode.
+print("3. peak at", round(norms.hinf_norm(G_zw).peak_frequency_rad_s, 4), "rad/s; modes:",
+      [round(m_["wn_rad_s"], 4) for m_ in models.modes(G_t)])
+# 4. Varying the controller's digits alone already makes a share of the loops stable (and
+#    the full set's share is larger): the controller's printed digits alone cannot settle
+#    the question, and the plant's add to it.
+for key in ("mathematical", "tuned"):
+    rs_c = printed.rounding_set(key, ("controller",))
+
+    def stable_c(member, key=key):
+        M = printed.members(key, member)
+        cl = printed.closed_loop(M.evaluation_plant, M.controller)
+        return printed.spectral_abscissa(cl) < 0
+
+    print(f"4. {key}: stable share when only the controller varies:",
+          f"{precision.fraction(stable_c, rs_c, n=N_MEMBERS, seed=1):.0%}")
+
+# %% [markdown]
+# ## Check: this notebook, the pipeline and the thesis
+#
+# The thesis's value, the pipeline's (`results/claims.json`), the one computed here, how far
+# apart the last two are ("=": equal), and the ledger's verdict (`analysis/claims.py`).  The
+# γ-iteration here is the regularised Riccati one, the pipeline's optimal γ the singular LMI one,
+# hence their small difference.
 
 # %%
-display(Markdown(notebooks.claims_table(["hinf.", "synthesis.", "actuator.", "n4s4.", "road_profiles", "filter.",
-                                         "replication.riccati", "future_work"])))
+here = {}
+for key in ("mathematical", "tuned", "n4s4"):
+    here[f"hinf.{key}.open_loop"] = open_loop[key]
+    if key != "n4s4":
+        here[f"hinf.{key}.closed_loop_peak_gain"] = closed[key][0]
+    here[f"hinf.{key}.closed_loop_stable"] = closed[key][1]
+here["synthesis.mathematical.optimal_gamma"] = gamma_opt["mathematical"]
+here["synthesis.tuned.optimal_gamma"] = gamma_opt["tuned"]
+# the pipeline's agreement is the largest over all its regularised problems, not one
+here["replication.riccati_lmi_agreement"] = None
+display(Markdown(notebooks.check_table(here)))

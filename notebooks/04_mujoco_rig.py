@@ -20,9 +20,12 @@
 # rig wherever the thesis ran an experiment.  The MJCF text is *generated* from the same parameters
 # as the state-space model (`qcar.sim.rig.mjcf`), so the two cannot drift apart; this notebook shows the
 # model, its named accessors, checks its linearisation against `qcar.science.models.physical_model`, and runs
-# it for a few seconds next to the exact discretisation of the linear model.
+# it for a few seconds next to the exact discretisation of the linear model, computing each check
+# here; at the end its numbers are set next to the pipeline's.
 
 # %%
+import textwrap
+
 import matplotlib.pyplot as plt
 import mujoco
 import numpy as np
@@ -35,8 +38,20 @@ from qcar.science import models
 from qcar.repro import notebooks, paths, results
 
 FAST = notebooks.setup()
-cfg = rig.RigConfig.from_params(results.params("rig"))
-print("rig configuration:", cfg.describe())
+
+# %% [markdown]
+# **Parameters.**  The rig is built from the `rig` section of `params.yaml` and a physical
+# parameter set (the §4.3.2 one it names, unless `PARAMS` is changed); `H_LIN` is the
+# central-difference step of the linearisation.  Change one and rerun.
+
+# %%
+RIG = results.params("rig")
+PARAMS = rig.RigConfig.from_params(RIG).params
+# PARAMS = PARAMS.replace(k_t=2 * PARAMS.k_t)       # e.g. stiffer lower springs
+H_LIN = results.params("mjcf_quarter_car")["linearization_step"]
+cfg = rig.RigConfig.from_params(RIG, params=PARAMS)
+print(textwrap.fill("rig configuration: " + str(cfg.describe()),
+                    width=notebooks.OUTPUT_WIDTH, subsequent_indent="    "))
 
 # %% [markdown]
 # ## The MJCF
@@ -52,8 +67,9 @@ print("rig configuration:", cfg.describe())
 # %%
 text = rig.mjcf(cfg)
 print("\n".join(text.splitlines()[:40]))
-print(f"... ({len(text.splitlines())} lines; the committed mjcf/quarter_car.xml is this text:",
-      (paths.ROOT / "mjcf" / "quarter_car.xml").read_text() == text, ")")
+print(f"... ({len(text.splitlines())} lines)")
+print("the committed mjcf/quarter_car.xml is this text:",
+      (paths.ROOT / "mjcf" / "quarter_car.xml").read_text() == text)
 
 # %%
 fig_rig = paths.figure("fig_rig")
@@ -70,17 +86,21 @@ if fig_rig.exists():
 # %%
 r = rig.Rig(cfg)
 m = r.model
-print(f"nq = {m.nq}, nv = {m.nv}, nu = {m.nu}, ntendon = {m.ntendon}, nsensor = {m.nsensor}, timestep = {m.opt.timestep} s")
-print("joints   :", [m.joint(i).name for i in range(m.njnt)])
-print("tendons  :", [m.tendon(i).name for i in range(m.ntendon)])
-print("actuators:", [m.actuator(i).name for i in range(m.nu)])
-print("sensors  :", [m.sensor(i).name for i in range(m.nsensor)])
+print(f"nq = {m.nq}, nv = {m.nv}, nu = {m.nu}, ntendon = {m.ntendon},"
+      f" nsensor = {m.nsensor}, timestep = {m.opt.timestep} s")
+for kind, names in (("joints", [m.joint(i).name for i in range(m.njnt)]),
+                    ("tendons", [m.tendon(i).name for i in range(m.ntendon)]),
+                    ("actuators", [m.actuator(i).name for i in range(m.nu)]),
+                    ("sensors", [m.sensor(i).name for i in range(m.nsensor)])):
+    print(textwrap.fill(f"{kind:10s}: " + ", ".join(names), width=notebooks.OUTPUT_WIDTH,
+                        subsequent_indent=" " * 12))
 x_r = 0.01
 r.set_road(x_r)
 r.forward()
 p = cfg.params
-print(f"body acceleration {r.body_acceleration():.6g} m/s² (expected 0), unsprung {r.unsprung_acceleration():.6g} m/s² "
-      f"(k_t x_r / m_u = {p.k_t * x_r / p.m_u:.6g})")
+print(f"body acceleration {r.body_acceleration():.6g} m/s² (expected 0)")
+print(f"unsprung acceleration {r.unsprung_acceleration():.6g} m/s²"
+      f" (k_t x_r / m_u = {p.k_t * x_r / p.m_u:.6g})")
 
 # %% [markdown]
 # ## Linearisation against the state-space model
@@ -92,10 +112,12 @@ print(f"body acceleration {r.body_acceleration():.6g} m/s² (expected 0), unspru
 # accelerometer's direct term $F/m_s$:
 
 # %%
-lin = rig.linearize(cfg, step=results.params("mjcf_quarter_car")["linearization_step"])
+lin = rig.linearize(cfg, step=H_LIN)
 ref = models.physical_model(cfg.params)
-for name in "ABCD":
-    print(f"{name}: relative mismatch {rig.relative_mismatch(np.asarray(getattr(lin, name)), np.asarray(getattr(ref, name))):.2g}")
+mismatch = {n: rig.relative_mismatch(np.asarray(getattr(lin, n)),
+                                     np.asarray(getattr(ref, n))) for n in "ABCD"}
+for name, v in mismatch.items():
+    print(f"{name}: relative mismatch {v:.2g}")
 print("A from MuJoCo:\n", np.round(np.asarray(lin.A), 9))
 
 # %% [markdown]
@@ -109,35 +131,70 @@ print("A from MuJoCo:\n", np.round(np.asarray(lin.A), 9))
 # %%
 cp = results.params("mjcf_quarter_car")
 dur = 3.0 if FAST else cp["check_duration_s"]
-exp = catalog.sine_sum(duration_s=dur, sample_rate_Hz=cp["check_sample_rate_Hz"], seed=cp["check_seed"],
-                       n_sines=cp["check_n_sines"], band_rad_s=tuple(cp["check_band_rad_s"]),
-                       road_peak_m=cp["check_road_peak_m"], force_peak_N=cp["check_force_peak_N"])
-a = runner.run(exp, backends.LinearBackend.from_params(cfg.params, force_limit_N=cfg.force_limit_N))
+exp = catalog.sine_sum(duration_s=dur, sample_rate_Hz=cp["check_sample_rate_Hz"],
+                       seed=cp["check_seed"], n_sines=cp["check_n_sines"],
+                       band_rad_s=tuple(cp["check_band_rad_s"]),
+                       road_peak_m=cp["check_road_peak_m"],
+                       force_peak_N=cp["check_force_peak_N"])
+a = runner.run(exp, backends.LinearBackend.from_params(cfg.params,
+                                                     force_limit_N=cfg.force_limit_N))
 b = runner.run(exp, backends.MujocoBackend(cfg))
 fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
-for ax, sig, scale, label in ((axes[0], models.DEFLECTION, 100, "deflection x_s - x_u [cm]"),
-                              (axes[1], models.ACCELERATION, 1, "body acceleration [m/s²]")):
-    ax.plot(a.time_s, a.signals[sig] * scale, "k", lw=2.5, alpha=0.35, label="linear model (exact ZOH)")
+run_err = {}
+for ax, sig, scale, label in ((axes[0], models.DEFLECTION, 100, "x_s - x_u [cm]"),
+                              (axes[1], models.ACCELERATION, 1, "body acc. [m/s²]")):
+    ax.plot(a.time_s, a.signals[sig] * scale, "k", lw=2.5, alpha=0.35,
+            label="linear model (exact ZOH)")
     ax.plot(b.time_s, b.signals[sig] * scale, "tab:orange", lw=1, label="MuJoCo rig")
     ax.set_ylabel(label)
     err = np.max(np.abs(a.signals[sig] - b.signals[sig])) / np.max(np.abs(a.signals[sig]))
+    run_err[sig] = err
     ax.set_title(f"max relative difference {err:.1e}", fontsize=9)
 axes[0].legend(fontsize=8)
 axes[1].set_xlabel("time [s]")
 plt.show()
 
 # %% [markdown]
-# The pipeline's full-length check (`mjcf_quarter_car`) and its servo-road variant, in which the lower
-# motor is a position servo on its own joint as on the real rig:
+# The pipeline runs the same check for its full length, and a variant in which the lower motor is
+# a position servo on its own joint, as on the real rig (`mjcf_quarter_car`).
+
+# %% [markdown]
+# ## Exercises
+#
+# 1. The rig is linear about its equilibrium: set the road to 2 cm instead of 1 cm.  How does the
+#    unsprung mass's first acceleration change?
+# 2. Compare the poles of the MuJoCo linearisation with the modes of `models.physical_model`.
+# 3. Vary the linearisation step `H_LIN` over several decades.  Why does the mismatch grow for
+#    very small steps?
+#
+# The answers are in the next cell, closed.
+
+# %% tags=["answers"] jupyter={"source_hidden": true}
+# 1. It doubles: F = k_t x_r, and nothing else acts at the first instant.
+for x in (0.01, 0.02):
+    r.set_road(x)
+    r.forward()
+    print(f"1. x_r = {x * 100:g} cm: unsprung acceleration"
+          f" {r.unsprung_acceleration():.6g} m/s²")
+# 2. The same, to the linearisation's accuracy.
+lin_modes = models.modes(lin)
+for m_lin, m_ref in zip(lin_modes, models.modes(ref)):
+    print(f"2. MuJoCo: ω_n = {m_lin['wn_rad_s']:.8f} rad/s, ζ = {m_lin['zeta']:.8f};"
+          f"  model: ω_n = {m_ref['wn_rad_s']:.8f}, ζ = {m_ref['zeta']:.8f}")
+# 3. Central differences of a linear map have no truncation error; what is left is round-off,
+#    about 1e-16 |f| / h, which grows as h shrinks.
+for h in (1e-2, 1e-4, 1e-6, 1e-8):
+    lh = rig.linearize(cfg, step=h)
+    print(f"3. h = {h:g}: A mismatch {rig.relative_mismatch(np.asarray(lh.A), np.asarray(ref.A)):.2g}")
+
+# %% [markdown]
+# ## Check: this notebook, the pipeline and the thesis
+#
+# The pipeline's time-domain check runs longer than the run above, so its error differs; the
+# verdicts are the ledger's (`analysis/claims.py`).
 
 # %%
-mj = results.read_json(paths.result("mjcf_quarter_car"))["values"]
-print("linearisation, max relative mismatch:", notebooks.val(mj["linearization"]["max_mismatch"]))
-print("time domain, max relative error     :", notebooks.val(mj["time_domain"]["max_relative_error"]),
-      " (tolerance from the dynamics:", notebooks.val(mj["time_domain"]["tolerance_from_dynamics"]), ")")
-print("   ", mj["time_domain"]["max_relative_error"]["note"])
-print("servo road: tracking error peak", mj["servo_road"]["tracking_error_peak_m"], "m for a road peak of",
-      mj["servo_road"]["road_peak_m"], "m")
-
-# %%
-display(Markdown(notebooks.claims_table(["replication.mjcf"])))
+display(Markdown(notebooks.check_table({
+    "replication.mjcf_linearization": max(mismatch.values()),
+    "replication.mjcf_time_domain": max(run_err.values()),
+})))

@@ -505,6 +505,8 @@ def _difference(a: Any, b: Any, rtol: float) -> str:
     """How a value computed in a notebook compares with the pipeline's: "=" within ``rtol``, else the
     largest relative difference (or "≠" for values that are not numbers)."""
     import numpy as np
+    if np.asarray(a).dtype == bool or np.asarray(b).dtype == bool:   # a verdict, not a quantity
+        return "=" if np.array_equal(np.asarray(a), np.asarray(b)) else "**≠**"
     try:
         x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     except (TypeError, ValueError):
@@ -515,7 +517,7 @@ def _difference(a: Any, b: Any, rtol: float) -> str:
         return "="
     with np.errstate(divide="ignore", invalid="ignore"):
         rel = np.abs(x - y) / np.abs(y)
-    if x.dtype == bool or not np.all(np.isfinite(rel)):
+    if not np.all(np.isfinite(rel)):
         return "**≠**"
     return f"{np.max(rel):.2g}"
 
