@@ -181,11 +181,12 @@ lin_modes = models.modes(lin)
 for m_lin, m_ref in zip(lin_modes, models.modes(ref)):
     print(f"2. MuJoCo: ω_n = {m_lin['wn_rad_s']:.8f} rad/s, ζ = {m_lin['zeta']:.8f};"
           f"  model: ω_n = {m_ref['wn_rad_s']:.8f}, ζ = {m_ref['zeta']:.8f}")
-# 3. Central differences of a linear map have no truncation error; what is left is round-off,
-#    about 1e-16 |f| / h, which grows as h shrinks.
+# 3. Central differences of a linear map have no truncation error; what is left is
+#    round-off, about 1e-16 |f| / h, which grows as h shrinks.
 for h in (1e-2, 1e-4, 1e-6, 1e-8):
     lh = rig.linearize(cfg, step=h)
-    print(f"3. h = {h:g}: A mismatch {rig.relative_mismatch(np.asarray(lh.A), np.asarray(ref.A)):.2g}")
+    err_h = rig.relative_mismatch(np.asarray(lh.A), np.asarray(ref.A))
+    print(f"3. h = {h:g}: A mismatch {err_h:.2g}")
 
 # %% [markdown]
 # ## Check: this notebook, the pipeline and the thesis
