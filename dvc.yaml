@@ -1235,6 +1235,7 @@ stages:
       - src/qcar/repro/results.py
       - src/qcar/repro/standin.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
       - src/qcar/science/derivation.py
       - src/qcar/science/frf.py
       - src/qcar/science/ident.py
