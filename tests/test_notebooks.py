@@ -48,7 +48,8 @@ def model_definitions(code: str) -> list[str]:
         if isinstance(node, ast.Call):
             fn = node.func
             name = fn.attr if isinstance(fn, ast.Attribute) else fn.id if isinstance(fn, ast.Name) else ""
-            if name in SYSTEM_BUILDERS:
+            # without arguments it is a conversion of a model made elsewhere (IdentifiedModel.ss())
+            if name in SYSTEM_BUILDERS and (node.args or node.keywords):
                 found.append(f"line {node.lineno}: builds a system with {name}(...)")
             args = list(node.args) + [k.value for k in node.keywords]
             if name in PARAMETER_BUILDERS and any(_is_number(a) for a in args):
@@ -72,6 +73,8 @@ def test_the_guard_catches_a_model_typed_into_a_notebook():
     assert any("QuarterCarParams" in f for f in found), found
     assert any("matrix literal assigned" in f for f in found), found
     assert model_definitions("G = models.physical_model(models.QuarterCarParams.tuned())\nx = np.array([1.0, 2.0])\n") == []
+    assert model_definitions("sysd = ident.n4sid(u, y, order=4).ss()\n") == []
+    assert model_definitions("G = ct.ss(A, B, C, D)\n") != []
 
 
 def test_there_are_four_notebooks_and_the_stage_runs_and_writes_each():
