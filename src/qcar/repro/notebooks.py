@@ -356,8 +356,8 @@ math { font-family: "STIX Two Math", "Latin Modern Math", "Cambria Math", math; 
 div.math { overflow-x: auto; overflow-y: hidden; }
 div.output.markdown { overflow-x: auto; }
 td:first-child { overflow-wrap: anywhere; }
-details.answers { border: 1px solid #c9d6e8; border-radius: 4px; padding: 0.3rem 0.8rem; margin: 1rem 0; }
-details.answers summary { cursor: pointer; color: #4a7ab5; font-weight: bold; }
+details.answers { border-top: 1px solid #c9d6e8; border-bottom: 1px solid #c9d6e8; padding: 0.3rem 0; margin: 1rem 0; }
+details.answers summary { cursor: pointer; color: #4a7ab5; font-weight: bold; padding: 0 0.8rem; }
 """
 
 
