@@ -233,8 +233,8 @@ for key in ("mathematical", "tuned"):     # the N4S4 design adds a pole region: 
 path = paths.figure("fig_5_10_to_5_15_tuned")
 if path.exists():
     display(Image(filename=str(path), width=720))
-print("drawn by the pipeline; the real-system stand-in (Figs. 5.22-5.27):",
-      paths.figure("fig_5_22_to_5_27_real_system").relative_to(paths.ROOT))
+print("drawn by the pipeline; the real-system stand-in (Figs. 5.22-5.27) is")
+print("   ", paths.figure("fig_5_22_to_5_27_real_system").relative_to(paths.ROOT))
 
 # %% [markdown]
 # ## Exercises

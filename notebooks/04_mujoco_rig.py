@@ -66,7 +66,12 @@ print(textwrap.fill("rig configuration: " + str(cfg.describe()),
 
 # %%
 text = rig.mjcf(cfg)
-print("\n".join(text.splitlines()[:40]))
+for line in text.splitlines()[:40]:
+    # long elements wrapped for the page (XML allows a line break between attributes)
+    indent = " " * (len(line) - len(line.lstrip()) + 4)
+    print(textwrap.fill(line, width=notebooks.OUTPUT_WIDTH, subsequent_indent=indent,
+                        break_long_words=False, break_on_hyphens=False,
+                        drop_whitespace=True, replace_whitespace=False))
 print(f"... ({len(text.splitlines())} lines)")
 print("the committed mjcf/quarter_car.xml is this text:",
       (paths.ROOT / "mjcf" / "quarter_car.xml").read_text() == text)
@@ -179,8 +184,8 @@ for x in (0.01, 0.02):
 # 2. The same, to the linearisation's accuracy.
 lin_modes = models.modes(lin)
 for m_lin, m_ref in zip(lin_modes, models.modes(ref)):
-    print(f"2. MuJoCo: ω_n = {m_lin['wn_rad_s']:.8f} rad/s, ζ = {m_lin['zeta']:.8f};"
-          f"  model: ω_n = {m_ref['wn_rad_s']:.8f}, ζ = {m_ref['zeta']:.8f}")
+    print(f"2. MuJoCo ω_n = {m_lin['wn_rad_s']:.8f} rad/s, ζ = {m_lin['zeta']:.8f};"
+          f" model: ω_n = {m_ref['wn_rad_s']:.8f}, ζ = {m_ref['zeta']:.8f}")
 # 3. Central differences of a linear map have no truncation error; what is left is
 #    round-off, about 1e-16 |f| / h, which grows as h shrinks.
 for h in (1e-2, 1e-4, 1e-6, 1e-8):
