@@ -38,19 +38,23 @@ import argparse
 import dataclasses
 import datetime as _dt
 import json
+import os
+import signal
 import sys
+import threading
 from pathlib import Path
 from typing import Any, Sequence
 
 import yaml
 
 from qcar.sim import backends, catalog, experiment, recording, registry, rig, runner
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import models
 
 from qcar.repro import paths, results, standin
 
-__all__ = ["CliError", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
+__all__ = ["CliError", "RunStopped", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
            "main"]
 
 PARAMETERS = ("tuned", "fitted")
@@ -163,9 +167,91 @@ def _summary(recs: list[recording.Recording]) -> str:
     return "\n".join(lines)
 
 
+class RunStopped(SystemExit):
+    """A simulated run stopped early (Ctrl-C, SIGTERM, a diverging loop): its one-line message is printed.
+
+    A :class:`SystemExit` with the exit status (130 Ctrl-C, 143 SIGTERM, 3 a
+    limit), so ``python -m qcar`` ends with it and no traceback.
+
+    Parameters
+    ----------
+    code : int
+        The exit status.
+    message : str
+        What happened and what was kept.
+
+    Attributes
+    ----------
+    message : str
+        The message as printed (without the ``qcar: `` prefix).
+    """
+
+    def __init__(self, code: int, message: str) -> None:
+        super().__init__(code)
+        self.message = message
+
+
+class _Signalled(Exception):
+    """A stop requested by a signal, raised between chunks or blocks so the finished ones are kept."""
+
+
+_SIGNAL_TEXT = {"SIGINT": ("interrupted (Ctrl-C)", 130), "SIGTERM": ("terminated (SIGTERM)", 143)}
+
+
+class _StopOnSignal:
+    """SIGINT/SIGTERM set a flag that the runner's progress calls turn into :class:`_Signalled`.
+
+    Raising at the next block or chunk boundary, never inside a write, keeps
+    every finished sample; a second signal stops at once (KeyboardInterrupt).
+    """
+
+    def __init__(self) -> None:
+        self.received: str | None = None
+        self._previous: dict[int, Any] = {}
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        if self.received is not None:
+            raise KeyboardInterrupt
+        self.received = signal.Signals(signum).name
+
+    def check(self) -> None:
+        if self.received is not None:
+            raise _Signalled(self.received)
+
+    def __enter__(self) -> "_StopOnSignal":
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+
+
+def _check_out(out: Path) -> None:
+    """Refuse an ``--out`` that exists or cannot be created, before anything is simulated."""
+    if out.exists():
+        raise CliError(f"--out {out}: exists; recordings are never overwritten")
+    try:
+        out.mkdir(parents=True)
+    except OSError as exc:
+        raise CliError(f"--out {out}: cannot create this folder ({exc.strerror})") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        out.rmdir()
+        raise CliError(f"--out {out}: the folder is not writable")
+
+
 def run(name: str, backend_name: str, config: Path | None, out: Path | None, parameters: str,
         progress: bool = True) -> list[recording.Recording]:
-    """``run <experiment> --backend <simulated>``: build, run, and write the recordings.
+    """``run <experiment> --backend <simulated>``: build, run, and stream the runs to one recording.
+
+    ``--out`` is created first (so a bad path fails before anything runs);
+    the runs go to one series recording (:class:`qcar.sim.recording.SeriesWriter`),
+    ``<out>/<experiment>`` (the run's own name for an experiment of one run), chunk by
+    chunk as they finish.  Ctrl-C or SIGTERM stops at the next block or chunk,
+    a diverging loop or an aborting limit at its sample; what was computed is
+    kept, the recording marked "aborted" with the reason, and one line says so.
 
     Parameters
     ----------
@@ -190,23 +276,69 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
     Raises
     ------
     CliError
-        ``out`` exists (and, from the helpers, a bad ``--config``,
-        ``--parameters`` or backend name).
+        ``out`` exists or cannot be created (and, from the helpers, a bad
+        ``--config``, ``--parameters`` or backend name).
+    RunStopped
+        Ctrl-C (status 130), SIGTERM (143) or a limit or divergence (3); the
+        message, printed to stderr, says what was kept where.
     """
     settings = _settings(name, config)
     exps = build_experiments(name, settings)
+    if not exps:
+        raise CliError(f"{name}: the settings give no run to make")
     backend = make_backend(backend_name, parameters)
     if out is None:
         stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
         out = paths.ROOT / "recordings" / f"{name}-{backend_name}-{stamp}"
-    if out.exists():
-        raise CliError(f"--out {out}: exists; recordings are never overwritten")
-    recs = runner.run_many(exps, backend, progress=progress)
-    for exp, rec in zip(exps, recs):
-        w = recording.Writer(out / exp.name, list(rec.signals), dict(rec.meta, settings=settings, parameters=parameters))
-        w.append(rec.time_s, rec.signals)
-        w.close("complete")
-    print(f"{len(recs)} recording(s) in {out}")
+    if len({(tuple(e.record), e.sample_rate_Hz) for e in exps}) != 1:
+        raise CliError(f"{name}: its runs differ in recorded signals or sample rate; one recording cannot hold them")
+    columns = list(exps[0].record)
+    _check_out(out)
+    folder = out / (exps[0].name if len(exps) == 1 else name)
+    described = backend.describe()
+    writer = recording.SeriesWriter(folder, columns, {"backend": described, "settings": settings,
+                                                      "parameters": parameters, "experiment_name": name},
+                                    sample_rate_Hz=exps[0].sample_rate_Hz,
+                                    quantum=(getattr(backend, "sensors", None) or SensorModel()).quantum)
+    total = sum(e.n_samples for e in exps)
+    bar = runner.progress_bar(total, progress, f"{name}: {len(exps)} run(s) on {backend_name}")
+    stop = _StopOnSignal()
+
+    def tick(n: int) -> None:
+        bar.update(n)
+        stop.check()
+
+    def keep(recs: list[recording.Recording]) -> None:
+        runs = [recording.Recording(r.time_s, {c: r.signals[c] for c in columns},
+                                    {k: v for k, v in r.meta.items() if k != "backend"}) for r in recs]
+        writer.add_runs(runs, status="aborted" if recs and "aborted" in recs[-1].meta else "complete")
+
+    def stopped(code: int, what: str, reason: str) -> RunStopped:
+        writer.close("aborted", reason)
+        bar.close()
+        msg = (f"{what}; {writer.n_runs} of {len(exps)} run(s), {writer.n_samples} samples kept in {folder} "
+               "(recording marked aborted)")
+        print(f"qcar: {msg}", file=sys.stderr, flush=True)
+        return RunStopped(code, msg)
+
+    try:
+        with stop:
+            recs = runner.run_many(exps, backend, progress=tick, on_runs=keep)
+    except _Signalled as exc:
+        text, code = _SIGNAL_TEXT[str(exc)]
+        raise stopped(code, text, f"{text} after {writer.n_runs} run(s)") from None
+    except KeyboardInterrupt:
+        raise stopped(130, "interrupted (Ctrl-C twice)", "interrupted (Ctrl-C twice)") from None
+    except experiment.LimitExceeded as exc:
+        run_name = exps[min(writer.n_runs, len(exps)) - 1].name if writer.n_runs else exps[0].name
+        raise stopped(3, f"{backend_name} run {run_name} stopped: {exc}", f"LimitExceeded: {exc}") from None
+    except BaseException as exc:
+        writer.close("aborted", f"{type(exc).__name__}: {exc}")
+        raise
+    finally:
+        bar.close()
+    writer.close("complete")
+    print(f"{len(recs)} run(s) in the recording {folder}")
     print(_summary(recs))
     if name == "sine_test":
         tab = catalog.sine_test_table(recs)

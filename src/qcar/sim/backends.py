@@ -215,7 +215,26 @@ class BlockBackend(Backend):
 
 
 class BatchBackend(Backend):
-    """A backend that can also run several open-loop experiments of equal length and rate at once."""
+    """A backend that can also run several open-loop experiments of equal length and rate at once.
+
+    The runner (:func:`qcar.sim.runner.run_many`) hands a long batch over in
+    chunks of :meth:`chunk_runs` runs, so progress and recordings come chunk by chunk.
+    """
+
+    def chunk_runs(self, n_runs: int) -> int:
+        """Runs per chunk for a batch of ``n_runs``: about twenty chunks, at least 8 runs each.
+
+        Parameters
+        ----------
+        n_runs : int
+            Runs in the batch.
+
+        Returns
+        -------
+        int
+            Runs per chunk (at least 1).
+        """
+        return max(1, min(n_runs, max(8, -(-n_runs // 20))))
 
     @abc.abstractmethod
     def run_batch(self, experiments: Sequence[Experiment]) -> list[dict[str, np.ndarray]]:
@@ -564,6 +583,24 @@ class MujocoBackend(SimulatedSensors, BlockBackend, BatchBackend):
         self.rig = rig.Rig(cfg)
         self.sensors = sensors or SensorModel()
         self.nthread = nthread
+        self._datas: list[mujoco.MjData] = []
+
+    def chunk_runs(self, n_runs: int) -> int:
+        """Runs per chunk: whole rounds of the batch threads, about twenty chunks in all.
+
+        Parameters
+        ----------
+        n_runs : int
+            Runs in the batch.
+
+        Returns
+        -------
+        int
+            Runs per chunk, a multiple of the thread count (or all runs).
+        """
+        threads = self.nthread or max(1, parallel.cores())
+        per = max(threads, -(-n_runs // 20))
+        return max(1, min(n_runs, -(-per // threads) * threads))
 
     def describe(self) -> dict[str, Any]:
         """The rig configuration, MuJoCo version and sensors.
@@ -747,7 +784,9 @@ class MujocoBackend(SimulatedSensors, BlockBackend, BatchBackend):
         else:
             control[:, :, m.nu + 3 * ix.mocap_road + 2] = rig.Z_ROAD + np.repeat(road, nsub, axis=1)
         nthread = self.nthread or max(1, min(n_runs, parallel.cores()))
-        datas = [mujoco.MjData(m) for _ in range(nthread)]
+        if len(self._datas) != nthread:   # kept across the chunks of a long batch
+            self._datas = [mujoco.MjData(m) for _ in range(nthread)]
+        datas = self._datas
         _, sens = rollout.rollout(m, datas, np.tile(s0, (n_runs, 1)), control, control_spec=cspec)
         sens = sens[:, ::nsub]  # sensors at the first substep of each sample: t_k
         sig = rig.signals_from_sensordata(r, sens)

@@ -58,7 +58,8 @@ def _require_backend(backend: object, where: str) -> None:
 
 def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = None,
         progress: Callable[[int], None] | None = None, block: int = 1000,
-        keep_partial: bool = False) -> recording.Recording:
+        keep_partial: bool = False,
+        on_abort: Callable[[recording.Recording], None] | None = None) -> recording.Recording:
     """Run one experiment sample by sample (the path a real-time rig takes).
 
     Samples are kept in memory and, if ``writer`` is given, streamed to it in
@@ -86,6 +87,11 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
     keep_partial : bool
         On a :class:`~qcar.sim.experiment.LimitExceeded`, return the samples up
         to the stop (meta ``aborted`` gives the reason) instead of raising.
+    on_abort : callable, optional
+        Called with the samples up to the stop (meta ``aborted`` gives the
+        reason) when the run ends in an exception that is re-raised (Ctrl-C,
+        an exception from ``progress``, a limit without ``keep_partial``), so
+        a caller without a writer still keeps what was computed.
 
     Returns
     -------
@@ -158,6 +164,8 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
     except BaseException as exc:
         status, reason = "aborted", f"{type(exc).__name__}: {exc}"
         if not (keep_partial and isinstance(exc, LimitExceeded)):
+            if on_abort is not None:
+                on_abort(_partial(exp, backend, buf, commanded, have, reason))
             raise
     finally:
         if writer is not None:
@@ -165,15 +173,34 @@ def run(exp: Experiment, backend: Backend, writer: recording.Writer | None = Non
                 writer.append(exp.time_s[written:have], {c: buf[c][written:have] for c in writer.columns})
             writer.close(status, reason)
     if status == "aborted":
-        buf = {k: v[:have] for k, v in buf.items()}
-        rec = _finish(exp, backend, buf, _limit_counts(exp, buf, commanded[:have]))
-        rec.meta["aborted"] = reason
-        return rec
+        return _partial(exp, backend, buf, commanded, have, reason)
     return _finish(exp, backend, buf, _limit_counts(exp, buf, commanded))
 
 
-def run_many(experiments: Sequence[Experiment], backend: Backend, progress: bool = False) -> list[recording.Recording]:
+def _partial(exp: Experiment, backend: Backend, buf: dict[str, np.ndarray], commanded: np.ndarray, have: int,
+             reason: str | None) -> recording.Recording:
+    """The first ``have`` samples of a run that stopped, with the reason in meta ``aborted``."""
+    if not buf:   # stopped before its first sample: no signal arrays exist yet
+        buf = {name: np.zeros(0) for name in exp.record}
+    buf = {k: v[:have] for k, v in buf.items()}
+    rec = _finish(exp, backend, buf, _limit_counts(exp, buf, commanded[:have]))
+    rec.meta["aborted"] = reason
+    return rec
+
+
+def run_many(experiments: Sequence[Experiment], backend: Backend, progress: bool | Callable[[int], None] = False,
+             on_runs: Callable[[list[recording.Recording]], None] | None = None,
+             chunk_runs: int | None = None) -> list[recording.Recording]:
     """Run several experiments; open-loop batches take the batch path of a :class:`~qcar.sim.backends.BatchBackend`.
+
+    The batch path runs in chunks of ``chunk_runs`` runs
+    (:meth:`~qcar.sim.backends.BatchBackend.chunk_runs` if None); each chunk's
+    recordings go to ``on_runs`` and its samples to the progress as soon as
+    it is done, so a caller streams them to disk and a stop between chunks
+    keeps every finished one.  Other runs go one by one through :func:`run`,
+    each passed to ``on_runs`` when it ends; a run that stops with an
+    exception is passed with the samples it has (meta ``aborted`` says why)
+    before the exception is re-raised.
 
     Parameters
     ----------
@@ -181,8 +208,13 @@ def run_many(experiments: Sequence[Experiment], backend: Backend, progress: bool
         What to run.
     backend : Backend
         Where to run them.
-    progress : bool
-        Show a progress bar (tqdm).
+    progress : bool or callable
+        Show a progress bar (tqdm); or a callable given the number of samples
+        of each finished block or chunk (an exception from it stops the runs).
+    on_runs : callable, optional
+        Given each finished chunk's (or run's) list of recordings, in order.
+    chunk_runs : int, optional
+        Runs per batch chunk.
 
     Returns
     -------
@@ -192,19 +224,36 @@ def run_many(experiments: Sequence[Experiment], backend: Backend, progress: bool
     Raises
     ------
     ExperimentError
-        If ``backend`` is not a :class:`~qcar.sim.backends.Backend`.
+        If ``backend`` is not a :class:`~qcar.sim.backends.Backend`, or ``chunk_runs`` is not an integer >= 1.
     """
     _require_backend(backend, "run_many")
-    bar = progress_bar(sum(e.n_samples for e in experiments), progress, f"{len(experiments)} runs on {backend.name}")
+    if chunk_runs is not None and (isinstance(chunk_runs, bool) or not isinstance(chunk_runs, int) or chunk_runs < 1):
+        raise ExperimentError(f"run_many: chunk_runs must be an integer >= 1, got {chunk_runs!r}")
+    if callable(progress):
+        bar, tick = _NoBar(), progress
+    else:
+        bar = progress_bar(sum(e.n_samples for e in experiments), progress, f"{len(experiments)} runs on {backend.name}")
+        tick = bar.update
+    emit = on_runs or (lambda recs: None)
+    out: list[recording.Recording] = []
     try:
         batchable = isinstance(backend, BatchBackend) and all(e.controller is None for e in experiments) and \
             len({(e.n_samples, e.sample_rate_Hz) for e in experiments}) == 1
         if batchable:
-            sigs = backend.run_batch(experiments)
-            out = [_finish(e, backend, s, _limit_counts(e, s, e.force_N)) for e, s in zip(experiments, sigs)]
-            bar.update(sum(e.n_samples for e in experiments))
+            step = chunk_runs or backend.chunk_runs(len(experiments))
+            for a in range(0, len(experiments), step):
+                chunk = experiments[a:a + step]
+                sigs = backend.run_batch(chunk)
+                recs = [_finish(e, backend, s, _limit_counts(e, s, e.force_N)) for e, s in zip(chunk, sigs)]
+                out += recs
+                emit(recs)
+                tick(sum(e.n_samples for e in chunk))
             return out
-        return [run(e, backend, progress=bar.update) for e in experiments]
+        for e in experiments:
+            rec = run(e, backend, progress=tick, on_abort=lambda r: emit([r]))
+            out.append(rec)
+            emit([rec])
+        return out
     finally:
         bar.close()
 
