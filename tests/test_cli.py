@@ -24,7 +24,7 @@ def test_run_step_on_the_linear_backend_writes_a_complete_recording(tmp_path, ca
     assert rec.meta["status"] == "complete" and len(rec) == 1500
     assert rec.meta["settings"]["amplitude_m"] == 0.002 and rec.meta["backend"]["backend"] == "linear"
     assert np.median(rec.signals[models.ROAD][-500:]) == pytest.approx(0.002, abs=1e-5)   # sensor noise on
-    assert "1 recording(s)" in capsys.readouterr().out
+    assert "1 run(s) in the recording" in capsys.readouterr().out
 
 
 def test_closed_loop_road_test_on_mujoco(tmp_path):

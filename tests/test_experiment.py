@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import control as ct
 import numpy as np
@@ -306,7 +307,7 @@ def test_a_crashed_run_keeps_every_flushed_sample(tmp_path):
     # no close(): the process "dies" here
     rec = recording.read(tmp_path / "crash")
     assert rec.meta["status"] == "running" and len(rec) == 50 and rec.meta["n_samples"] == 50
-    w._fh.close()
+    os.close(w._fd)
 
 
 def test_ctrl_c_marks_the_recording_aborted(tmp_path):

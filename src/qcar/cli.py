@@ -45,6 +45,7 @@ import threading
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
 import yaml
 
 from qcar.sim import backends, catalog, experiment, recording, registry, rig, runner
@@ -322,7 +323,8 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
         return RunStopped(code, msg)
 
     try:
-        with stop:
+        # A diverging loop overflows before its command turns non-finite; the runner reports that in one line.
+        with stop, np.errstate(over="ignore", invalid="ignore"):
             recs = runner.run_many(exps, backend, progress=tick, on_runs=keep)
     except _Signalled as exc:
         text, code = _SIGNAL_TEXT[str(exc)]

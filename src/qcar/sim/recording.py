@@ -617,15 +617,15 @@ def _check_time(where: Path, t: np.ndarray, rate: Any) -> None:
         steps = np.diff(t)
         bad = np.flatnonzero(~(steps > 0))
         if bad.size:
-            k = int(bad[0]) + 1
-            raise RecordingError(f"{where}: column {TIME!r} is not increasing at row {k + 1} "
-                                 f"({t[k - 1]!r} then {t[k]!r})")
+            k = int(bad[0]) + 1     # data index; the file's row k + 2 (the header is row 1)
+            raise RecordingError(f"{where}: column {TIME!r} is not increasing at row {k + 2} "
+                                 f"({float(t[k - 1])!r} then {float(t[k])!r})")
         if isinstance(rate, (int, float)) and rate > 0:
             dt = 1.0 / rate
             off = np.flatnonzero(np.abs(steps - dt) > _RATE_TOLERANCE * dt)
             if off.size:
                 k = int(off[0]) + 1
-                raise RecordingError(f"{where}: column {TIME!r} steps by {steps[k - 1]:.6g} s at row {k + 1}, "
+                raise RecordingError(f"{where}: column {TIME!r} steps by {steps[k - 1]:.6g} s at row {k + 2}, "
                                      f"but meta.json's sample_rate_Hz {rate} gives {dt:.6g} s")
 
 
