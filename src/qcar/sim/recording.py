@@ -33,7 +33,7 @@ any other as float64: the values read back are the ones written, bit for bit.
 Each array is stored as byte planes (``uint8``, shape (itemsize, n): byte i
 of every value in row i), which deflate compresses far better than
 interleaved bytes; ``planes.T.copy().view(dtype).ravel()`` undoes it
-(:func:`read_runs` does).  The 240-run sine test takes about 27 MB this way,
+(:func:`read_runs` does).  The 240-run sine test takes about 28 MB this way,
 against 257 MB of 17-digit CSV in 240 folders (``benchmarks/recording.py``).
 
 Both writers stream: ``meta.json`` is written before the first sample and
