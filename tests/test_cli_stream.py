@@ -51,7 +51,7 @@ def test_a_signal_after_the_first_chunk_keeps_every_finished_run(tmp_path, sig, 
     assert len(lines) == 1 and "Traceback" not in err, err
     assert lines[0].startswith(f"qcar: {text}; ") and lines[0].endswith(f"kept in {folder} (recording marked aborted)")
     meta = json.loads((folder / "meta.json").read_text())
-    assert meta["status"] == "aborted" and meta["reason"].startswith(text)
+    assert meta["status"] == "aborted" and meta["reason"] == f"{text} after {meta['n_runs']} run(s)"
     runs = recording.read_runs(folder)
     assert 1 <= len(runs) == meta["n_runs"] < 240 and f"{len(runs)} of 240 run(s)" in lines[0]
     assert not list(folder.glob("*.tmp"))
@@ -81,8 +81,29 @@ def test_a_diverging_loop_keeps_its_samples_and_names_the_backend(tmp_path):
     assert "the loop diverged" in lines[0] and lines[0].endswith(f"kept in {folder} (recording marked aborted)")
     rec = recording.read(folder)
     k = int(lines[0].split("stopped: sample ")[1].split(":")[0])
-    assert rec.meta["status"] == "aborted" and "diverged" in rec.meta["reason"] and rec.meta["run_status"] == "aborted"
-    assert len(rec) == k and f"{k} samples kept" in lines[0] and np.all(np.isfinite(rec.signals["actuator_force_N"]))
+    assert rec.meta["status"] == "aborted" and "diverged" in rec.meta["reason"]
+    assert len(rec) == rec.meta["n_samples"] == k and f"{k} samples kept" in lines[0]
+    assert np.all(np.isfinite(rec.signals["actuator_force_N"])) and rec.meta["force_peak_commanded_N"] > 137.0
+
+
+def test_ctrl_c_during_a_single_run_keeps_its_blocks(tmp_path):
+    cfg = tmp_path / "long.yaml"
+    cfg.write_text("duration_s: 600.0\n")      # long enough to be interrupted mid-run
+    folder = tmp_path / "r" / "step"
+    proc = subprocess.Popen([sys.executable, "-m", "qcar", "run", "step", "--backend", "mujoco", "--config", str(cfg),
+                             "--out", str(tmp_path / "r"), "--no-progress"], env=_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    t0 = time.monotonic()
+    while not (folder / "samples.csv").exists() or (folder / "samples.csv").stat().st_size < 200_000:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - t0 < 300
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 130 and len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    rec = recording.read(folder)                 # refuses a truncated or cut-short file
+    assert rec.meta["status"] == "aborted" and rec.meta["reason"] == "SignalReceived: interrupted (Ctrl-C)"
+    assert 0 < len(rec) < 600_000 and len(rec) % 1000 == 0 and f"{len(rec)} samples kept in {folder}" in err
 
 
 def test_an_out_under_a_file_is_refused_before_anything_runs(tmp_path, capsys, monkeypatch):

@@ -55,7 +55,7 @@ from qcar.science import models
 
 from qcar.repro import paths, results, standin
 
-__all__ = ["CliError", "RunStopped", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
+__all__ = ["CliError", "RunStopped", "SignalReceived", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
            "main"]
 
 PARAMETERS = ("tuned", "fitted")
@@ -192,15 +192,30 @@ class RunStopped(SystemExit):
         self.message = message
 
 
-class _Signalled(Exception):
-    """A stop requested by a signal, raised between chunks or blocks so the finished ones are kept."""
+class SignalReceived(Exception):
+    """A stop requested by a signal, raised between chunks or blocks so the finished ones are kept.
+
+    Parameters
+    ----------
+    signame : str
+        ``"SIGINT"`` or ``"SIGTERM"``.
+
+    Attributes
+    ----------
+    code : int
+        The exit status (130, 143); the exception's text says what happened ("interrupted (Ctrl-C)").
+    """
+
+    def __init__(self, signame: str) -> None:
+        text, self.code = _SIGNAL_TEXT[signame]
+        super().__init__(text)
 
 
 _SIGNAL_TEXT = {"SIGINT": ("interrupted (Ctrl-C)", 130), "SIGTERM": ("terminated (SIGTERM)", 143)}
 
 
 class _StopOnSignal:
-    """SIGINT/SIGTERM set a flag that the runner's progress calls turn into :class:`_Signalled`.
+    """SIGINT/SIGTERM set a flag that the runner's progress calls turn into :class:`SignalReceived`.
 
     Raising at the next block or chunk boundary, never inside a write, keeps
     every finished sample; a second signal stops at once (KeyboardInterrupt).
@@ -217,7 +232,7 @@ class _StopOnSignal:
 
     def check(self) -> None:
         if self.received is not None:
-            raise _Signalled(self.received)
+            raise SignalReceived(self.received)
 
     def __enter__(self) -> "_StopOnSignal":
         if threading.current_thread() is threading.main_thread():
@@ -296,50 +311,71 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
     columns = list(exps[0].record)
     _check_out(out)
     folder = out / (exps[0].name if len(exps) == 1 else name)
-    described = backend.describe()
-    writer = recording.SeriesWriter(folder, columns, {"backend": described, "settings": settings,
-                                                      "parameters": parameters, "experiment_name": name},
-                                    sample_rate_Hz=exps[0].sample_rate_Hz,
-                                    quantum=(getattr(backend, "sensors", None) or SensorModel()).quantum)
-    total = sum(e.n_samples for e in exps)
-    bar = runner.progress_bar(total, progress, f"{name}: {len(exps)} run(s) on {backend_name}")
+    common = {"backend": backend.describe(), "settings": settings, "parameters": parameters}
+    single = len(exps) == 1
+    if single:
+        # One run: the single-run format of the hardware path, streamed block by block as the rig's is.
+        writer: recording.Writer | recording.SeriesWriter = recording.Writer(
+            folder, columns, dict(common, experiment=exps[0].describe()))
+    else:
+        writer = recording.SeriesWriter(folder, columns, dict(common, experiment_name=name),
+                                        sample_rate_Hz=exps[0].sample_rate_Hz,
+                                        quantum=(getattr(backend, "sensors", None) or SensorModel()).quantum)
+    bar = runner.progress_bar(sum(e.n_samples for e in exps), progress, f"{name}: {len(exps)} run(s) on {backend_name}")
     stop = _StopOnSignal()
+    partial: list[recording.Recording] = []
 
     def tick(n: int) -> None:
         bar.update(n)
         stop.check()
 
     def keep(recs: list[recording.Recording]) -> None:
+        if single:
+            partial[:] = recs    # the samples are on disk already; the run's summary goes to meta.json at the end
+            return
         runs = [recording.Recording(r.time_s, {c: r.signals[c] for c in columns},
                                     {k: v for k, v in r.meta.items() if k != "backend"}) for r in recs]
         writer.add_runs(runs, status="aborted" if recs and "aborted" in recs[-1].meta else "complete")
 
+    def summary_fields() -> dict[str, Any]:
+        if not (single and partial):
+            return {}
+        return {k: v for k, v in partial[0].meta.items() if k not in ("experiment", "backend", "aborted")}
+
     def stopped(code: int, what: str, reason: str) -> RunStopped:
-        writer.close("aborted", reason)
+        writer.close("aborted", reason, **summary_fields())
         bar.close()
-        msg = (f"{what}; {writer.n_runs} of {len(exps)} run(s), {writer.n_samples} samples kept in {folder} "
-               "(recording marked aborted)")
+        kept = f"{writer.n_samples} samples" if single else \
+            f"{writer.n_runs} of {len(exps)} run(s), {writer.n_samples} samples"
+        msg = f"{what}; {kept} kept in {folder} (recording marked aborted)"
         print(f"qcar: {msg}", file=sys.stderr, flush=True)
         return RunStopped(code, msg)
+
+    def run_all() -> list[recording.Recording]:
+        if single:
+            rec = runner.run(exps[0], backend, writer=writer, progress=tick, on_abort=lambda r: keep([r]))
+            keep([rec])
+            return [rec]
+        return runner.run_many(exps, backend, progress=tick, on_runs=keep)
 
     try:
         # A diverging loop overflows before its command turns non-finite; the runner reports that in one line.
         with stop, np.errstate(over="ignore", invalid="ignore"):
-            recs = runner.run_many(exps, backend, progress=tick, on_runs=keep)
-    except _Signalled as exc:
-        text, code = _SIGNAL_TEXT[str(exc)]
-        raise stopped(code, text, f"{text} after {writer.n_runs} run(s)") from None
+            recs = run_all()
+    except SignalReceived as exc:
+        done = "" if single else f" after {writer.n_runs} run(s)"
+        raise stopped(exc.code, str(exc), f"{exc}{done}") from None
     except KeyboardInterrupt:
         raise stopped(130, "interrupted (Ctrl-C twice)", "interrupted (Ctrl-C twice)") from None
     except experiment.LimitExceeded as exc:
-        run_name = exps[min(writer.n_runs, len(exps)) - 1].name if writer.n_runs else exps[0].name
-        raise stopped(3, f"{backend_name} run {run_name} stopped: {exc}", f"LimitExceeded: {exc}") from None
+        at = len(partial) - 1 if single else writer.n_runs - 1
+        raise stopped(3, f"{backend_name} run {exps[max(at, 0)].name} stopped: {exc}", f"LimitExceeded: {exc}") from None
     except BaseException as exc:
         writer.close("aborted", f"{type(exc).__name__}: {exc}")
         raise
     finally:
         bar.close()
-    writer.close("complete")
+    writer.close("complete", **summary_fields())
     print(f"{len(recs)} run(s) in the recording {folder}")
     print(_summary(recs))
     if name == "sine_test":
