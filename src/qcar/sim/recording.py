@@ -5,8 +5,9 @@ seed, software versions, ``status`` "running" | "complete" | "aborted" and
 ``reason``).  :func:`read` and :func:`read_runs` read both; ``meta.json``'s
 ``format`` says which one a folder holds.
 
-``qcar-recording/1`` (:data:`FORMAT`; :class:`Writer`): one run, the real-time
-and hardware path::
+``qcar-recording/1`` (:data:`FORMAT`; :class:`Writer`): one run (the
+real-time and hardware path, and ``python -m qcar run`` for an experiment of
+one run)::
 
     <name>/
       meta.json     ..., columns ["time_s", <signal>, ...], n_samples
@@ -15,7 +16,8 @@ and hardware path::
                     every number in its shortest round-trip decimal form
 
 ``qcar-recording/2`` (:data:`SERIES_FORMAT`; :class:`SeriesWriter`): every run
-of one experiment (the 240 runs of the sine test) in one folder, columnar::
+of one experiment (the 240 runs of the simulated sine test) in one folder,
+columnar, units in the schema::
 
     <name>/
       meta.json         ..., sample_rate_Hz, n_runs, n_samples, columns (name,
