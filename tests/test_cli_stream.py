@@ -131,3 +131,19 @@ def test_the_batch_progress_moves_chunk_by_chunk(tmp_path):
     runner.run_many(exps, cli.make_backend("linear", "tuned"), progress=ticks.append, on_runs=chunks.append,
                     chunk_runs=8)
     assert ticks == [8 * 9000, 8 * 9000, 8 * 9000, 6 * 9000] and [len(c) for c in chunks] == [8, 8, 8, 6]
+
+
+def test_mujoco_chunks_are_whole_thread_rounds_and_never_change_the_samples():
+    from qcar.sim import backends, experiment, signals
+
+    backend = cli.make_backend("mujoco", "tuned")
+    backend.nthread = 2
+    assert [backend.chunk_runs(n) for n in (1, 3, 240, 1000)] == [1, 2, 12, 50]
+    t = signals.time_vector(0.3, 1000.0)
+    exps = [experiment.Experiment(f"s{i}", 1000.0, road_m=signals.sine(t, 0.004, 5.0 + 7.0 * i), seed=i)
+            for i in range(3)]
+    whole = runner.run_many(exps, backend, chunk_runs=3)
+    one_by_one = runner.run_many(exps, backend, chunk_runs=1)
+    for a, b in zip(whole, one_by_one):
+        for c in a.signals:
+            np.testing.assert_array_equal(a.signals[c], b.signals[c])

@@ -308,7 +308,9 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
         out = paths.ROOT / "recordings" / f"{name}-{backend_name}-{stamp}"
     if len({(tuple(e.record), e.sample_rate_Hz) for e in exps}) != 1:
         raise CliError(f"{name}: its runs differ in recorded signals or sample rate; one recording cannot hold them")
-    columns = list(exps[0].record)
+    from qcar.hardware.backend import SIGNALS   # the rig's column order, so a simulated and a rig run line up
+
+    columns = [c for c in SIGNALS if c in exps[0].record] + [c for c in exps[0].record if c not in SIGNALS]
     _check_out(out)
     folder = out / (exps[0].name if len(exps) == 1 else name)
     common = {"backend": backend.describe(), "settings": settings, "parameters": parameters}
