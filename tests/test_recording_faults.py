@@ -9,6 +9,7 @@ import os
 import subprocess
 import sys
 import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -206,3 +207,27 @@ def test_file_size_limit_in_a_subprocess_ends_the_recording_cleanly(tmp_path):
     rec = recording.read(tmp_path / "r")
     assert meta["status"] == "aborted" and 0 < len(rec) == meta["n_samples"] < 5000
     assert not list((tmp_path / "r").glob("*.tmp"))
+
+
+def test_full_disk_on_the_hardware_writer_keeps_the_backends_account(tmp_path, monkeypatch):
+    from qcar.hardware.backend import _HardwareWriter
+
+    w = _HardwareWriter(tmp_path / "hw", COLS[:1], {"experiment": {"sample_rate_Hz": RATE}}, flush_every=10,
+                        describe=lambda: {"backend": "hardware", "shutdown": {"reason": "host abort"}})
+    t = np.arange(100) / RATE
+    w.append(t[:50], {COLS[0]: t[:50]})
+    deadline = time.monotonic() + 60
+    while w.n_samples < 50:                   # the writer thread has the first block on disk
+        assert time.monotonic() < deadline
+        time.sleep(0.001)
+    _full_after(monkeypatch, 0)
+    w.append(t[50:], {COLS[0]: t[50:]})
+    w.close("complete")                       # the loop's close only remembers; finalize writes
+    with pytest.raises(recording.RecordingError, match="disk full"):
+        w.finalize()
+    monkeypatch.undo()
+    meta = json.loads((tmp_path / "hw" / "meta.json").read_text())
+    rec = recording.read(tmp_path / "hw")
+    assert meta["status"] == "aborted" and meta["reason"].startswith("disk full")
+    assert meta["backend"]["shutdown"] == {"reason": "host abort"}       # the end-of-run account still lands
+    assert len(rec) == meta["n_samples"] == 50 and not list((tmp_path / "hw").glob("*.tmp"))
