@@ -194,7 +194,8 @@ def run_many(experiments: Sequence[Experiment], backend: Backend, progress: bool
     """Run several experiments; open-loop batches take the batch path of a :class:`~qcar.sim.backends.BatchBackend`.
 
     The batch path runs in chunks of ``chunk_runs`` runs
-    (:meth:`~qcar.sim.backends.BatchBackend.chunk_runs` if None); each chunk's
+    (:meth:`~qcar.sim.backends.BatchBackend.chunk_runs` if None and there is
+    a progress bar, callable or ``on_runs``; one batch otherwise); each chunk's
     recordings go to ``on_runs`` and its samples to the progress as soon as
     it is done, so a caller streams them to disk and a stop between chunks
     keeps every finished one.  Other runs go one by one through :func:`run`,
@@ -240,7 +241,9 @@ def run_many(experiments: Sequence[Experiment], backend: Backend, progress: bool
         batchable = isinstance(backend, BatchBackend) and all(e.controller is None for e in experiments) and \
             len({(e.n_samples, e.sample_rate_Hz) for e in experiments}) == 1
         if batchable:
-            step = chunk_runs or backend.chunk_runs(len(experiments))
+            # Chunks only when someone watches: a caller with neither progress nor on_runs gets the one batch
+            # it always had (the linear batch's last bits depend on its shape).
+            step = chunk_runs or (backend.chunk_runs(len(experiments)) if (progress or on_runs) else len(experiments))
             for a in range(0, len(experiments), step):
                 chunk = experiments[a:a + step]
                 sigs = backend.run_batch(chunk)
