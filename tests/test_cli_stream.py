@@ -147,3 +147,21 @@ def test_mujoco_chunks_are_whole_thread_rounds_and_never_change_the_samples():
     for a, b in zip(whole, one_by_one):
         for c in a.signals:
             np.testing.assert_array_equal(a.signals[c], b.signals[c])
+
+
+def test_ctrl_c_during_the_set_up_stops_before_the_first_sample(tmp_path, monkeypatch, capsys):
+    real = cli.make_backend
+
+    def make_and_press_ctrl_c(*a, **k):
+        backend = real(*a, **k)
+        os.kill(os.getpid(), signal.SIGINT)     # acted on at the start of the run, not as a traceback here
+        return backend
+    monkeypatch.setattr(cli, "make_backend", make_and_press_ctrl_c)
+    with pytest.raises(cli.RunStopped) as stop:
+        cli.main(["run", "step", "--backend", "linear", "--out", str(tmp_path / "r"), "--no-progress"])
+    assert stop.value.code == 130
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"qcar: interrupted (Ctrl-C); 0 samples kept in {tmp_path / 'r' / 'step'} (recording marked aborted)"]
+    rec = recording.read(tmp_path / "r" / "step")
+    assert rec.meta["status"] == "aborted" and len(rec) == 0
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler      # the handler is put back

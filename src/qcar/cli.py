@@ -298,6 +298,17 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
         Ctrl-C (status 130), SIGTERM (143) or a limit or divergence (3); the
         message, printed to stderr, says what was kept where.
     """
+    with _StopOnSignal() as stop:
+        try:
+            return _run_simulated(name, backend_name, config, out, parameters, progress, stop)
+        except KeyboardInterrupt:   # a second Ctrl-C before the run started (the first is acted on at the start)
+            msg = "interrupted (Ctrl-C twice) before the first sample; nothing was simulated"
+            print(f"qcar: {msg}", file=sys.stderr, flush=True)
+            raise RunStopped(130, msg) from None
+
+
+def _run_simulated(name: str, backend_name: str, config: Path | None, out: Path | None, parameters: str,
+                   progress: bool, stop: _StopOnSignal) -> list[recording.Recording]:
     settings = _settings(name, config)
     exps = build_experiments(name, settings)
     if not exps:
@@ -324,7 +335,6 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
                                         sample_rate_Hz=exps[0].sample_rate_Hz,
                                         quantum=(getattr(backend, "sensors", None) or SensorModel()).quantum)
     bar = runner.progress_bar(sum(e.n_samples for e in exps), progress, f"{name}: {len(exps)} run(s) on {backend_name}")
-    stop = _StopOnSignal()
     partial: list[recording.Recording] = []
 
     def tick(n: int) -> None:
@@ -362,7 +372,8 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
 
     try:
         # A diverging loop overflows before its command turns non-finite; the runner reports that in one line.
-        with stop, np.errstate(over="ignore", invalid="ignore"):
+        with np.errstate(over="ignore", invalid="ignore"):
+            stop.check()    # a signal during the set-up stops here, with an empty recording marked aborted
             recs = run_all()
     except SignalReceived as exc:
         done = "" if single else f" after {writer.n_runs} run(s)"
