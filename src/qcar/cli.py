@@ -38,19 +38,24 @@ import argparse
 import dataclasses
 import datetime as _dt
 import json
+import os
+import signal
 import sys
+import threading
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
 import yaml
 
 from qcar.sim import backends, catalog, experiment, recording, registry, rig, runner
+from qcar.sim.sensors import SensorModel
 
 from qcar.science import models
 
 from qcar.repro import paths, results, standin
 
-__all__ = ["CliError", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
+__all__ = ["CliError", "RunStopped", "SignalReceived", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
            "main"]
 
 PARAMETERS = ("tuned", "fitted")
@@ -163,9 +168,106 @@ def _summary(recs: list[recording.Recording]) -> str:
     return "\n".join(lines)
 
 
+class RunStopped(SystemExit):
+    """A simulated run stopped early (Ctrl-C, SIGTERM, a diverging loop): its one-line message is printed.
+
+    A :class:`SystemExit` with the exit status (130 Ctrl-C, 143 SIGTERM, 3 a
+    limit), so ``python -m qcar`` ends with it and no traceback.
+
+    Parameters
+    ----------
+    code : int
+        The exit status.
+    message : str
+        What happened and what was kept.
+
+    Attributes
+    ----------
+    message : str
+        The message as printed (without the ``qcar: `` prefix).
+    """
+
+    def __init__(self, code: int, message: str) -> None:
+        super().__init__(code)
+        self.message = message
+
+
+class SignalReceived(Exception):
+    """A stop requested by a signal, raised between chunks or blocks so the finished ones are kept.
+
+    Parameters
+    ----------
+    signame : str
+        ``"SIGINT"`` or ``"SIGTERM"``.
+
+    Attributes
+    ----------
+    code : int
+        The exit status (130, 143); the exception's text says what happened ("interrupted (Ctrl-C)").
+    """
+
+    def __init__(self, signame: str) -> None:
+        text, self.code = _SIGNAL_TEXT[signame]
+        super().__init__(text)
+
+
+_SIGNAL_TEXT = {"SIGINT": ("interrupted (Ctrl-C)", 130), "SIGTERM": ("terminated (SIGTERM)", 143)}
+
+
+class _StopOnSignal:
+    """SIGINT/SIGTERM set a flag that the runner's progress calls turn into :class:`SignalReceived`.
+
+    Raising at the next block or chunk boundary, never inside a write, keeps
+    every finished sample; a second signal stops at once (KeyboardInterrupt).
+    """
+
+    def __init__(self) -> None:
+        self.received: str | None = None
+        self._previous: dict[int, Any] = {}
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        if self.received is not None:
+            raise KeyboardInterrupt
+        self.received = signal.Signals(signum).name
+
+    def check(self) -> None:
+        if self.received is not None:
+            raise SignalReceived(self.received)
+
+    def __enter__(self) -> "_StopOnSignal":
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+
+
+def _check_out(out: Path) -> None:
+    """Refuse an ``--out`` that exists or cannot be created, before anything is simulated."""
+    if out.exists():
+        raise CliError(f"--out {out}: exists; recordings are never overwritten")
+    try:
+        out.mkdir(parents=True)
+    except OSError as exc:
+        raise CliError(f"--out {out}: cannot create this folder ({exc.strerror})") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        out.rmdir()
+        raise CliError(f"--out {out}: the folder is not writable")
+
+
 def run(name: str, backend_name: str, config: Path | None, out: Path | None, parameters: str,
         progress: bool = True) -> list[recording.Recording]:
-    """``run <experiment> --backend <simulated>``: build, run, and write the recordings.
+    """``run <experiment> --backend <simulated>``: build, run, and stream the runs to one recording.
+
+    ``--out`` is created first (so a bad path fails before anything runs);
+    the runs go to one series recording (:class:`qcar.sim.recording.SeriesWriter`),
+    ``<out>/<experiment>`` (the run's own name for an experiment of one run), chunk by
+    chunk as they finish.  Ctrl-C or SIGTERM stops at the next block or chunk,
+    a diverging loop or an aborting limit at its sample; what was computed is
+    kept, the recording marked "aborted" with the reason, and one line says so.
 
     Parameters
     ----------
@@ -190,23 +292,104 @@ def run(name: str, backend_name: str, config: Path | None, out: Path | None, par
     Raises
     ------
     CliError
-        ``out`` exists (and, from the helpers, a bad ``--config``,
-        ``--parameters`` or backend name).
+        ``out`` exists or cannot be created (and, from the helpers, a bad
+        ``--config``, ``--parameters`` or backend name).
+    RunStopped
+        Ctrl-C (status 130), SIGTERM (143) or a limit or divergence (3); the
+        message, printed to stderr, says what was kept where.
     """
+    with _StopOnSignal() as stop:
+        try:
+            return _run_simulated(name, backend_name, config, out, parameters, progress, stop)
+        except KeyboardInterrupt:   # a second Ctrl-C before the run started (the first is acted on at the start)
+            msg = "interrupted (Ctrl-C twice) before the first sample; nothing was simulated"
+            print(f"qcar: {msg}", file=sys.stderr, flush=True)
+            raise RunStopped(130, msg) from None
+
+
+def _run_simulated(name: str, backend_name: str, config: Path | None, out: Path | None, parameters: str,
+                   progress: bool, stop: _StopOnSignal) -> list[recording.Recording]:
     settings = _settings(name, config)
     exps = build_experiments(name, settings)
+    if not exps:
+        raise CliError(f"{name}: the settings give no run to make")
     backend = make_backend(backend_name, parameters)
     if out is None:
         stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
         out = paths.ROOT / "recordings" / f"{name}-{backend_name}-{stamp}"
-    if out.exists():
-        raise CliError(f"--out {out}: exists; recordings are never overwritten")
-    recs = runner.run_many(exps, backend, progress=progress)
-    for exp, rec in zip(exps, recs):
-        w = recording.Writer(out / exp.name, list(rec.signals), dict(rec.meta, settings=settings, parameters=parameters))
-        w.append(rec.time_s, rec.signals)
-        w.close("complete")
-    print(f"{len(recs)} recording(s) in {out}")
+    if len({(tuple(e.record), e.sample_rate_Hz) for e in exps}) != 1:
+        raise CliError(f"{name}: its runs differ in recorded signals or sample rate; one recording cannot hold them")
+    from qcar.hardware.backend import SIGNALS   # the rig's column order, so a simulated and a rig run line up
+
+    columns = [c for c in SIGNALS if c in exps[0].record] + [c for c in exps[0].record if c not in SIGNALS]
+    _check_out(out)
+    folder = out / (exps[0].name if len(exps) == 1 else name)
+    common = {"backend": backend.describe(), "settings": settings, "parameters": parameters}
+    single = len(exps) == 1
+    if single:
+        # One run: the single-run format of the hardware path, streamed block by block as the rig's is.
+        writer: recording.Writer | recording.SeriesWriter = recording.Writer(
+            folder, columns, dict(common, experiment=exps[0].describe()))
+    else:
+        writer = recording.SeriesWriter(folder, columns, dict(common, experiment_name=name),
+                                        sample_rate_Hz=exps[0].sample_rate_Hz,
+                                        quantum=(getattr(backend, "sensors", None) or SensorModel()).quantum)
+    bar = runner.progress_bar(sum(e.n_samples for e in exps), progress, f"{name}: {len(exps)} run(s) on {backend_name}")
+    partial: list[recording.Recording] = []
+
+    def tick(n: int) -> None:
+        bar.update(n)
+        stop.check()
+
+    def keep(recs: list[recording.Recording]) -> None:
+        if single:
+            partial[:] = recs    # the samples are on disk already; the run's summary goes to meta.json at the end
+            return
+        runs = [recording.Recording(r.time_s, {c: r.signals[c] for c in columns},
+                                    {k: v for k, v in r.meta.items() if k != "backend"}) for r in recs]
+        writer.add_runs(runs, status="aborted" if recs and "aborted" in recs[-1].meta else "complete")
+
+    def summary_fields() -> dict[str, Any]:
+        if not (single and partial):
+            return {}
+        return {k: v for k, v in partial[0].meta.items() if k not in ("experiment", "backend", "aborted")}
+
+    def stopped(code: int, what: str, reason: str) -> RunStopped:
+        writer.close("aborted", reason, **summary_fields())
+        bar.close()
+        kept = f"{writer.n_samples} samples" if single else \
+            f"{writer.n_runs} of {len(exps)} run(s), {writer.n_samples} samples"
+        msg = f"{what}; {kept} kept in {folder} (recording marked aborted)"
+        print(f"qcar: {msg}", file=sys.stderr, flush=True)
+        return RunStopped(code, msg)
+
+    def run_all() -> list[recording.Recording]:
+        if single:
+            rec = runner.run(exps[0], backend, writer=writer, progress=tick, on_abort=lambda r: keep([r]))
+            keep([rec])
+            return [rec]
+        return runner.run_many(exps, backend, progress=tick, on_runs=keep)
+
+    try:
+        # A diverging loop overflows before its command turns non-finite; the runner reports that in one line.
+        with np.errstate(over="ignore", invalid="ignore"):
+            stop.check()    # a signal during the set-up stops here, with an empty recording marked aborted
+            recs = run_all()
+    except SignalReceived as exc:
+        done = "" if single else f" after {writer.n_runs} run(s)"
+        raise stopped(exc.code, str(exc), f"{exc}{done}") from None
+    except KeyboardInterrupt:
+        raise stopped(130, "interrupted (Ctrl-C twice)", "interrupted (Ctrl-C twice)") from None
+    except experiment.LimitExceeded as exc:
+        at = len(partial) - 1 if single else writer.n_runs - 1
+        raise stopped(3, f"{backend_name} run {exps[max(at, 0)].name} stopped: {exc}", f"LimitExceeded: {exc}") from None
+    except BaseException as exc:
+        writer.close("aborted", f"{type(exc).__name__}: {exc}")
+        raise
+    finally:
+        bar.close()
+    writer.close("complete", **summary_fields())
+    print(f"{len(recs)} run(s) in the recording {folder}")
     print(_summary(recs))
     if name == "sine_test":
         tab = catalog.sine_test_table(recs)
