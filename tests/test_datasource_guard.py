@@ -64,9 +64,8 @@ def test_a_good_hand_made_recording_is_used(tmp_path):
 def test_a_truncated_samples_file_is_refused_against_meta_and_experiment(tmp_path):
     write(tmp_path / "sine_sum" / "run1", rows=_rows()[:23])
     msg = refused(tmp_path)
-    assert msg == (f"{tmp_path}/sine_sum/run1: samples.csv has 23 complete row(s), meta.json's 'n_samples' says "
-                   f"{N} and the experiment has {N}: the recording is truncated or damaged; repeat the run or move "
-                   "it out")
+    assert msg == (f"{tmp_path}/sine_sum/run1: samples.csv: 23 rows, but meta.json (status 'complete') counts {N} "
+                   "samples; the file is truncated or was changed; repeat the run or move it out")
 
 
 def test_a_number_cut_short_in_the_last_row_is_refused(tmp_path):
@@ -80,8 +79,8 @@ def test_a_number_cut_short_in_the_last_row_is_refused(tmp_path):
 def test_a_time_column_at_half_the_rate_is_refused(tmp_path):
     write(tmp_path / "sine_sum" / "run1", rows=_rows(rate_Hz=RATE_HZ / 2))
     msg = refused(tmp_path)
-    assert msg == (f"{tmp_path}/sine_sum/run1: column 'time_s' is at 50 Hz (rows 2 to 3 of samples.csv step 0.02 s) "
-                   "where the experiment's 100 Hz needs 0.01 s; repeat the run or move it out")
+    assert msg == (f"{tmp_path}/sine_sum/run1: samples.csv: column 'time_s' steps by 0.02 s at row 3, but "
+                   "meta.json's sample_rate_Hz 100.0 gives 0.01 s; repeat the run or move it out")
 
 
 def test_a_non_monotonic_time_column_is_refused(tmp_path):
@@ -89,18 +88,18 @@ def test_a_non_monotonic_time_column_is_refused(tmp_path):
     rows[10], rows[11] = rows[11], rows[10]
     write(tmp_path / "sine_sum" / "run1", rows=rows)
     msg = refused(tmp_path)
-    assert msg == (f"{tmp_path}/sine_sum/run1: column 'time_s' is not increasing (rows 12 to 13 of samples.csv step "
-                   "-0.01 s) where the experiment's 100 Hz needs 0.01 s; repeat the run or move it out")
+    assert msg == (f"{tmp_path}/sine_sum/run1: samples.csv: column 'time_s' is not increasing at row 13 (0.11 then "
+                   "0.1); repeat the run or move it out")
     rows = _rows()
     rows[11] = rows[10]
     (tmp_path / "b").mkdir()
     write(tmp_path / "b" / "sine_sum" / "run1", rows=rows)
-    assert "column 'time_s' is not increasing (rows 12 to 13 of samples.csv step 0 s)" in refused(tmp_path / "b")
+    assert "samples.csv: column 'time_s' is not increasing at row 13 (0.1 then 0.1)" in refused(tmp_path / "b")
     rows = _rows()
     rows[20] = rows[20].replace(rows[20].split(",")[0], "0.2004", 1)
     (tmp_path / "c").mkdir()
     write(tmp_path / "c" / "sine_sum" / "run1", rows=rows)
-    assert "column 'time_s' is unevenly spaced (rows 21 to 22 of samples.csv step 0.0104 s)" in refused(tmp_path / "c")
+    assert "samples.csv: column 'time_s' steps by 0.0104 s at row 22" in refused(tmp_path / "c")
 
 
 @pytest.mark.parametrize("damage", ["corrupt meta", "text cell", "empty samples"])
@@ -164,7 +163,7 @@ def test_a_recording_without_a_target_record_is_refused(tmp_path):
 def test_a_good_recording_next_to_a_damaged_one_does_not_hide_it(tmp_path):
     write(tmp_path / "sine_sum" / "a_good")
     write(tmp_path / "sine_sum" / "b_bad", rows=_rows()[:-1])
-    assert "b_bad: samples.csv has 49 complete row(s)" in refused(tmp_path)
+    assert "b_bad: samples.csv: 49 rows, but meta.json (status 'complete') counts 50 samples" in refused(tmp_path)
 
 
 def test_refusing_changes_nothing_in_the_folder(tmp_path):

@@ -128,9 +128,13 @@ def _read(folder: Path) -> recording.Recording:
     try:
         return recording.read(folder)
     except recording.RecordingError as exc:
+        # The reader names the file; say it here as "<folder>: <file>: <fault>", with what to do about it.
         text = str(exc)
-        raise recording.RecordingError(text if name in text or str(folder) in text
-                                       else f"{name}: {text}") from exc
+        for prefix in (f"{folder}/", f"{name}/", f"{folder}: ", f"{name}: "):
+            if text.startswith(prefix):
+                text = text[len(prefix):]
+                break
+        raise recording.RecordingError(f"{name}: {text}; repeat the run or move it out") from exc
     except (ValueError, KeyError, TypeError, StopIteration, OSError) as exc:
         # An unreadable meta.json or samples.csv (bad JSON, a text cell, an empty file) of a format
         # check that predates this one: still a damaged recording, named as such.
