@@ -5,7 +5,12 @@ returns experiments that run unchanged on any backend; each experiment's
 ``params.yaml`` section has exactly one constructor taking the section
 (:func:`sine_test_from`, :func:`step_test_from`, :func:`sine_sum_from`,
 :func:`road_test_from`), which the pipeline stages and the command line
-(through :data:`qcar.sim.registry.EXPERIMENTS`) both use.  Thesis numbers (the 48 frequencies, five repeats, 9 s, 20 sines,
+(through :data:`qcar.sim.registry.EXPERIMENTS`) both use.  Those constructors
+check every setting they read before building anything and raise
+:class:`SettingsError` naming the key and what was expected (a text for a
+number, a negative seed, a sample rate whose runs would not fit in memory, a
+step after the end of the run, an empty frequency list); the keys each reads
+are in :data:`SETTINGS`.  Thesis numbers (the 48 frequencies, five repeats, 9 s, 20 sines,
 4-5 cm) come from the transcription; the rest (amplitudes, sample rate,
 seeds) are this replication's choices and live in ``params.yaml``.
 
@@ -19,19 +24,148 @@ Examples
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+import math
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from qcar.sim import experiment, signals
 from qcar.sim.controller import DiscreteController
 
-from qcar.science import thesis
+from qcar.science import models, thesis
 from qcar.sim.experiment import Experiment, Limits
 
-__all__ = ["sine_test", "sine_test_from", "ratio_2norm", "sine_test_table", "steady_state_table", "step",
+__all__ = ["SettingsError", "SETTINGS", "MAX_SERIES_SAMPLES", "series_duration_s", "linear_dry_run", "sine_test", "sine_test_from", "ratio_2norm", "sine_test_table", "steady_state_table", "step",
            "step_test_from", "sine_sum", "sine_sum_from", "road_profiles", "road_profiles_from", "road_test",
            "road_test_from"]
+
+#: The settings each section constructor reads (optional ones included), by constructor name.
+SETTINGS: dict[str, tuple[str, ...]] = {
+    "sine_test_from": ("amplitude_m", "sample_rate_Hz", "seed", "frequencies_rad_s"),
+    "step_test_from": ("amplitude_m", "start_s", "duration_s", "sample_rate_Hz", "seed", "hold_s", "rise_s"),
+    "sine_sum_from": ("duration_s", "sample_rate_Hz", "seed", "n_sines", "band_rad_s", "road_peak_m", "force_peak_N"),
+    "road_test_from": ("duration_s", "sample_rate_Hz", "seeds", "band_rad_s", "peak_m"),
+}
+
+#: Most samples a series of runs may have in all (:data:`qcar.sim.signals.MAX_SAMPLES`): the batch backends
+#: hold the whole series' six float64 signals in memory.
+MAX_SERIES_SAMPLES = signals.MAX_SAMPLES
+
+
+class SettingsError(experiment.ExperimentError):
+    """A setting of an experiment is missing or out of range.
+
+    Parameters
+    ----------
+    key : str
+        The setting's name (``params.yaml`` / ``--config`` key).
+    expected : str
+        What was expected and what was given.
+    also : tuple of str
+        Other settings the check involves (a step time against the run's duration).
+
+    Attributes
+    ----------
+    keys : tuple of str
+        ``key`` then ``also``, so that a caller can say where each came from.
+    """
+
+    def __init__(self, key: str, expected: str, also: tuple[str, ...] = ()) -> None:
+        super().__init__(f"{key}: {expected}")
+        self.keys = (key, *also)
+
+
+def _shown(v: Any) -> str:
+    # PyYAML reads 1e9 (no dot) as text: say so, it is the commonest surprise.
+    if isinstance(v, str):
+        try:
+            float(v)
+        except ValueError:
+            return repr(v)
+        return f"the text {v!r} (YAML reads a number without a dot, like 1e9, as text: write 1.0e9)"
+    return repr(v)
+
+
+def _get(s: Mapping[str, Any], key: str) -> Any:
+    if key not in s:
+        raise SettingsError(key, "missing (expected in the settings)")
+    return s[key]
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+
+
+def _number(s: Mapping[str, Any], key: str, *, minimum: float = 0.0, strict: bool = True, unit: str = "") -> float:
+    v = _get(s, key)
+    bound = f"{'>' if strict else '>='} {minimum:g}"
+    if not _is_number(v) or not math.isfinite(v) or (v <= minimum if strict else v < minimum):
+        raise SettingsError(key, f"expected a finite number {bound}{' ' + unit if unit else ''}, got {_shown(v)}")
+    return float(v)
+
+
+def _seed(key: str, v: Any) -> int:
+    if not isinstance(v, (int, np.integer)) or isinstance(v, (bool, np.bool_)) or v < 0:
+        raise SettingsError(key, f"expected an integer >= 0 (a seed of numpy.random.default_rng), got {_shown(v)}")
+    return int(v)
+
+
+def _count(s: Mapping[str, Any], key: str) -> int:
+    v = _get(s, key)
+    if not isinstance(v, (int, np.integer)) or isinstance(v, (bool, np.bool_)) or v < 1:
+        raise SettingsError(key, f"expected an integer >= 1, got {_shown(v)}")
+    return int(v)
+
+
+def _band_setting(s: Mapping[str, Any], key: str) -> None:
+    v = _get(s, key)
+    if (not isinstance(v, (list, tuple)) or len(v) != 2 or not all(_is_number(b) and math.isfinite(b) for b in v)
+            or not 0 < v[0] < v[1]):
+        raise SettingsError(key, f"expected [low, high] with 0 < low < high [rad/s], got {_shown(v)}")
+
+
+def _sample_budget(sample_rate_Hz: float, duration_s: float, n_runs: int, timed: bool = True) -> None:
+    also = ("duration_s",) if timed else ()
+    n = sample_rate_Hz * duration_s
+    if round(n) < 1:
+        raise SettingsError("sample_rate_Hz", f"{sample_rate_Hz:g} Hz for {duration_s:g} s gives no sample", also)
+    if n * n_runs > MAX_SERIES_SAMPLES:
+        raise SettingsError("sample_rate_Hz", f"{sample_rate_Hz:g} Hz for {n_runs} run(s) of {duration_s:g} s is "
+                                              f"{n * n_runs:.3g} samples, above the bound of {MAX_SERIES_SAMPLES:.3g} "
+                                              f"(about {MAX_SERIES_SAMPLES * 48 / 1e9:.2g} GB in memory); "
+                                              "lower the sample rate or the duration", also)
+
+
+def series_duration_s(experiments: Sequence[Experiment], per_run_s: float = 0.0) -> float:
+    """How long a series of experiments takes on a real-time backend: the runs' lengths plus ``per_run_s`` each.
+
+    Parameters
+    ----------
+    experiments : sequence of Experiment
+        The series, as built by the section constructors.
+    per_run_s : float
+        Time each run adds to its own length [s] (on a rig: handshake, ramp-out, stop), >= 0.
+
+    Returns
+    -------
+    float
+        The series' duration [s].
+
+    Raises
+    ------
+    SettingsError
+        If ``per_run_s`` is not a finite number >= 0.
+
+    Examples
+    --------
+    >>> from qcar.sim import catalog
+    >>> runs = catalog.sine_test(amplitude_m=0.005, sample_rate_Hz=1000.0, seed=1)
+    >>> catalog.series_duration_s(runs) / 60       # 48 frequencies x 5 repeats x 9 s
+    36.0
+    """
+    extra = _number({"per_run_s": per_run_s}, "per_run_s", strict=False, unit="s")
+    return float(sum(e.duration_s + extra for e in experiments))
+
 
 def _sine_test_design() -> tuple[list[float], int, float]:
     freqs = [float(w) for w in thesis.value("sine_test.table_4_1")["frequency_rad_s"]]
@@ -302,7 +436,21 @@ def sine_sum_from(settings: Mapping[str, Any], seed: int | None = None, limits: 
     -------
     Experiment
         The sine-sum experiment.
+
+    Raises
+    ------
+    SettingsError
+        If a setting is missing or out of range.
     """
+    duration = _number(settings, "duration_s", unit="s")
+    fs = _number(settings, "sample_rate_Hz", unit="Hz")
+    if seed is None:
+        _seed("seed", _get(settings, "seed"))
+    _count(settings, "n_sines")
+    _band_setting(settings, "band_rad_s")
+    _number(settings, "road_peak_m", unit="m")
+    _number(settings, "force_peak_N", unit="N")
+    _sample_budget(fs, duration, 1)
     return sine_sum(duration_s=settings["duration_s"], sample_rate_Hz=settings["sample_rate_Hz"],
                     seed=int(settings["seed"] if seed is None else seed),
                     n_sines=settings["n_sines"], band_rad_s=tuple(settings["band_rad_s"]),
@@ -322,7 +470,30 @@ def sine_test_from(section: Mapping[str, Any]) -> list[Experiment]:
     -------
     list of Experiment
         The runs, frequency by frequency, repeats together.
+
+    Raises
+    ------
+    SettingsError
+        If a setting is missing or out of range: amplitude, sample rate
+        (including a series too long to hold, and frequencies at or above
+        the Nyquist frequency π·fs), seed, an empty or non-positive
+        frequency list.
     """
+    _number(section, "amplitude_m", unit="m")
+    fs = _number(section, "sample_rate_Hz", unit="Hz")
+    _seed("seed", _get(section, "seed"))
+    freqs, repeats, duration = _sine_test_design()
+    given = section.get("frequencies_rad_s")
+    if given is not None:
+        if (not isinstance(given, (list, tuple)) or not given
+                or not all(_is_number(w) and math.isfinite(w) and w > 0 for w in given)):
+            raise SettingsError("frequencies_rad_s", "expected a non-empty list of frequencies > 0 [rad/s] "
+                                                     f"(omit it for the {len(freqs)} of Table 4.1), got {_shown(given)}")
+        freqs = [float(w) for w in given]
+    if max(freqs) >= math.pi * fs:
+        raise SettingsError("frequencies_rad_s", f"{max(freqs):g} rad/s is at or above the Nyquist frequency "
+                                                 f"π × {fs:g} Hz = {math.pi * fs:.4g} rad/s", ("sample_rate_Hz",))
+    _sample_budget(fs, duration, repeats * len(freqs), timed=False)
     return sine_test(amplitude_m=section["amplitude_m"], sample_rate_Hz=section["sample_rate_Hz"],
                      seed=section["seed"], frequencies_rad_s=section.get("frequencies_rad_s"))
 
@@ -340,7 +511,28 @@ def step_test_from(section: Mapping[str, Any]) -> Experiment:
     -------
     Experiment
         The step experiment.
+
+    Raises
+    ------
+    SettingsError
+        If a setting is missing or out of range, including a step (and its
+        rise) that does not start and finish before the run ends.
     """
+    a = _get(section, "amplitude_m")
+    if not _is_number(a) or not math.isfinite(a) or a == 0:
+        raise SettingsError("amplitude_m", f"expected a finite number != 0 [m], got {_shown(a)}")
+    t0 = _number(section, "start_s", strict=False, unit="s")
+    duration = _number(section, "duration_s", unit="s")
+    fs = _number(section, "sample_rate_Hz", unit="Hz")
+    _seed("seed", _get(section, "seed"))
+    if section.get("hold_s") is not None:
+        _number(section, "hold_s", unit="s")
+    rise = _number({"rise_s": section.get("rise_s", 0.0)}, "rise_s", strict=False, unit="s")
+    if t0 + rise >= duration:
+        raise SettingsError("start_s", f"the step at {t0:g} s (rise {rise:g} s) must be over before the run ends at "
+                                       f"duration_s = {duration:g} s; expected start_s + rise_s < duration_s",
+                            ("duration_s", "rise_s"))
+    _sample_budget(fs, duration, 1)
     return step(amplitude_m=section["amplitude_m"], start_s=section["start_s"], duration_s=section["duration_s"],
                 sample_rate_Hz=section["sample_rate_Hz"], hold_s=section.get("hold_s"), seed=section["seed"],
                 rise_s=section.get("rise_s", 0.0))
@@ -358,7 +550,22 @@ def road_profiles_from(section: Mapping[str, Any]) -> list[tuple[np.ndarray, dic
     -------
     list of (array, dict)
         Each profile [m] and how it was drawn.
+
+    Raises
+    ------
+    SettingsError
+        If a setting is missing or out of range (``seeds`` must be two seeds).
     """
+    duration = _number(section, "duration_s", unit="s")
+    fs = _number(section, "sample_rate_Hz", unit="Hz")
+    seeds = _get(section, "seeds")
+    if not isinstance(seeds, (list, tuple)) or len(seeds) != 2:
+        raise SettingsError("seeds", f"expected two seeds [profile 1, profile 2], got {_shown(seeds)}")
+    for v in seeds:
+        _seed("seeds", v)
+    _band_setting(section, "band_rad_s")
+    _number(section, "peak_m", unit="m")
+    _sample_budget(fs, duration, 1)
     return road_profiles(duration_s=section["duration_s"], sample_rate_Hz=section["sample_rate_Hz"],
                          seeds=tuple(section["seeds"]), band_rad_s=tuple(section["band_rad_s"]), peak_m=section["peak_m"])
 
@@ -385,11 +592,11 @@ def road_test_from(section: Mapping[str, Any], *, profile: int = 1, controller: 
 
     Raises
     ------
-    ExperimentError
-        If ``profile`` is not 1 or 2.
+    SettingsError
+        If ``profile`` is not 1 or 2 (and, from :func:`road_profiles_from`, a bad setting).
     """
-    if profile not in (1, 2):
-        raise experiment.ExperimentError(f"road_test: 'profile' must be 1 or 2, got {profile!r}")
+    if isinstance(profile, bool) or profile not in (1, 2):
+        raise SettingsError("profile", f"expected 1 or 2 (which road profile), got {_shown(profile)}")
     road, info = road_profiles_from(section)[profile - 1]
     return road_test(road, sample_rate_Hz=section["sample_rate_Hz"], controller=controller,
                      name=f"road_test_profile{profile}_{controller_name}",
@@ -425,3 +632,69 @@ def road_test(road_m: np.ndarray, *, sample_rate_Hz: float, controller: Discrete
     return Experiment(name=name, sample_rate_Hz=float(sample_rate_Hz), road_m=road_m, controller=controller,
                       seed=int(seed), limits=limits,
                       meta=dict(meta or {}, kind="road_test", closed_loop=controller is not None, source="§5.2-5.3"))
+
+
+def _predict(experiments: Sequence[Experiment], lin: Any, runner: Any) -> list[tuple[str, float, float, str | None]]:
+    distinct: dict[tuple[bytes, bytes, int], Experiment] = {}
+    for e in experiments:
+        distinct.setdefault((e.road_m.tobytes(), np.asarray(e.force_N).tobytes(), id(e.controller)), e)
+    seen: list[tuple[str, float, float, str | None]] = []
+    groups: dict[tuple[int, float], list[Experiment]] = {}
+    for e in distinct.values():
+        if e.controller is None:      # open loop: one batch per length and rate
+            groups.setdefault((e.n_samples, float(e.sample_rate_Hz)), []).append(e)
+        else:
+            rec = runner.run(e, lin, keep_partial=True)
+            seen.append((e.name, rec.meta.get("deflection_peak_m", 0.0), rec.meta["force_peak_commanded_N"],
+                         rec.meta.get("aborted")))
+    for group in groups.values():
+        for e, sig in zip(group, lin.run_batch(group)):
+            seen.append((e.name, float(np.max(np.abs(sig[models.DEFLECTION]))), float(np.max(np.abs(e.force_N))), None))
+    return seen
+
+
+def linear_dry_run(experiments: Sequence[Experiment], params: Any, *, stroke_m: float,
+                   force_limit_N: float) -> dict[str, Any]:
+    """Predict a series on the noiseless linear model and say which runs would leave the rig's travel or force.
+
+    A simulated run does not stop at the stroke (the MuJoCo rig rests on its
+    end stops, the linear model has none), so a road or force that drives
+    the rig past it would otherwise go unnoticed; this is the simulated counterpart of the hardware dry run
+    (:func:`qcar.hardware.safety.dry_run`), which refuses instead of warning.
+    Runs with the same inputs and controller (the sine test's repeats differ
+    only in sensor noise) are predicted once.
+
+    Parameters
+    ----------
+    experiments : sequence of Experiment
+        The series.
+    params : QuarterCarParams
+        Physical parameters of the linear model.
+    stroke_m : float
+        The rig's ± travel |x_s - x_u| [m].
+    force_limit_N : float
+        The upper motor's force limit [N] (the prediction itself is not clamped).
+
+    Returns
+    -------
+    dict
+        ``deflection_peak_m`` and ``force_peak_N`` (largest over the series),
+        ``runs`` (how many distinct runs were predicted) and ``warnings``
+        (one line per limit exceeded, naming the worst run; empty if none).
+    """
+    from qcar.sim import backends, runner
+
+    lin = backends.LinearBackend.from_params(params, force_limit_N=math.inf)
+    with np.errstate(all="ignore"):      # a diverging loop is reported in the warnings, not by numpy
+        seen = _predict(experiments, lin, runner)
+    worst_d = max(seen, key=lambda v: v[1])
+    worst_f = max(seen, key=lambda v: v[2])
+    warnings = [f"{name}: the linear prediction stopped ({why})" for name, _, _, why in seen if why]
+    if worst_d[1] > stroke_m:
+        warnings.append(f"predicted peak |deflection| {worst_d[1]:.4g} m ({worst_d[0]}) exceeds the rig's "
+                        f"±{stroke_m:g} m stroke (the MuJoCo rig will hit its end stops; the linear model runs on past them)")
+    if worst_f[2] > force_limit_N:
+        warnings.append(f"predicted peak force {worst_f[2]:.4g} N ({worst_f[0]}) exceeds the force limit "
+                        f"{force_limit_N:g} N; the commands will be clamped")
+    return {"deflection_peak_m": float(worst_d[1]), "force_peak_N": float(worst_f[2]), "runs": len(seen),
+            "warnings": warnings}

@@ -11,7 +11,11 @@ these registries; nothing else lists them.
   none, open loop);
 * :data:`BACKENDS`: name -> a factory of the backend from the rig's physical
   parameters, and whether it is simulated (the hardware backend is not built
-  here: it runs through :mod:`qcar.hardware`).
+  here: it runs through :mod:`qcar.hardware`);
+* :data:`PARAMETERS`: name -> the rig's physical parameters a simulated run
+  uses (the command line's ``--parameters``): the tuned values, the
+  mathematical model's, or the fit to Table 4.1 (resolved by the caller,
+  which reads pipeline results).
 
 Examples
 --------
@@ -41,8 +45,8 @@ from qcar.sim.controller import DiscreteController
 from qcar.sim.experiment import Experiment, ExperimentError
 from qcar.sim.sensors import SensorModel
 
-__all__ = ["RegistryError", "Registry", "ExperimentEntry", "ControllerEntry", "BackendEntry",
-           "EXPERIMENTS", "CONTROLLERS", "BACKENDS"]
+__all__ = ["RegistryError", "Registry", "ExperimentEntry", "ControllerEntry", "BackendEntry", "ParametersEntry",
+           "EXPERIMENTS", "CONTROLLERS", "BACKENDS", "PARAMETERS"]
 
 E = TypeVar("E")
 
@@ -130,6 +134,9 @@ class ExperimentEntry:
     extra_settings : mapping
         Settings that are not in the section, with their defaults (e.g. which
         road profile and controller a road test runs).
+    settings : tuple of str
+        The section's keys ``build`` reads (:data:`qcar.sim.catalog.SETTINGS`);
+        the section's other keys belong to other consumers (a fit, a stage).
     """
 
     name: str
@@ -137,6 +144,17 @@ class ExperimentEntry:
     description: str
     build: Callable[[Mapping[str, Any]], list[Experiment]]
     extra_settings: Mapping[str, Any] = field(default_factory=dict)
+    settings: tuple[str, ...] = ()
+
+    def accepted(self) -> list[str]:
+        """Every setting the experiment takes: the section's keys ``build`` reads, then the extra ones.
+
+        Returns
+        -------
+        list of str
+            The names.
+        """
+        return [*self.settings, *self.extra_settings]
 
 
 @dataclass(frozen=True)
@@ -197,23 +215,68 @@ class BackendEntry:
     make: Callable[[models.QuarterCarParams, rig.RigConfig, SensorModel], Backend] | None = None
 
 
+@dataclass(frozen=True)
+class ParametersEntry:
+    """A registered set of the rig's physical parameters.
+
+    Parameters
+    ----------
+    name : str
+        Name on the command line (``--parameters``).
+    description : str
+        One line, for ``list``, the help and the docs.
+    make : callable or None
+        ``make() -> QuarterCarParams``; None when only the caller can resolve
+        them (the fit is a pipeline result, read by :mod:`qcar.repro.standin`).
+    """
+
+    name: str
+    description: str
+    make: Callable[[], models.QuarterCarParams] | None
+
+
+def appendix_a_params() -> models.QuarterCarParams:
+    """The physical parameters of Appendix A's mathematical model, read off its printed A, B_w and B_u.
+
+    Eq. 4.24's structure: row 3 of A is ``[-k_s, k_s, -c, c] / m_s`` and
+    B_u's row 3 is ``1 / m_s``; row 4 of A ends ``[c, -c] / m_u`` and B_w's
+    row 4 is ``k_t / m_u``.  Only those entries are used (A's 333.3 and
+    -2333.3 are rounded; they agree to their printed digits, see the tests).
+    Appendix A's B_u prints ``-0`` where eq. 4.24 has ``-1 / m_u``: the
+    physical model built from these parameters has the force's reaction on the
+    unsprung mass, the printed model does not.
+
+    Returns
+    -------
+    QuarterCarParams
+        m_s, m_u [kg], k_s, k_t [N/m], c [N s/m].
+    """
+    P = models.appendix_a()
+    A, Bw, Bu = P.A, P.B[:, 0], P.B[:, 1]
+    m_s = 1.0 / float(Bu[2])
+    c = -float(A[2, 2]) * m_s
+    m_u = -c / float(A[3, 3])
+    return models.QuarterCarParams(m_s=m_s, m_u=m_u, k_s=-float(A[2, 0]) * m_s, k_t=float(Bw[3]) * m_u, c=c)
+
+
 def _road_test(settings: Mapping[str, Any]) -> list[Experiment]:
     profile, name = settings["profile"], settings["controller"]
-    if name not in CONTROLLERS:
-        raise ExperimentError(f"road_test: 'controller' must be one of {CONTROLLERS.names()}, got {name!r}")
+    if not isinstance(name, str) or name not in CONTROLLERS:
+        raise catalog.SettingsError("controller", f"expected one of {CONTROLLERS.names()}, got {name!r}")
     ctrl = CONTROLLERS[name].discrete(settings["sample_rate_Hz"])
     return [catalog.road_test_from(settings, profile=profile, controller=ctrl, controller_name=name)]
 
 
 EXPERIMENTS: Registry[ExperimentEntry] = Registry("experiment", [
     ExperimentEntry("sine_test", "sine_test", "§4.3.2: a road sine at each Table 4.1 frequency, five repeats of 9 s",
-                    catalog.sine_test_from),
+                    catalog.sine_test_from, settings=catalog.SETTINGS["sine_test_from"]),
     ExperimentEntry("step", "step_test", "§4.3.1, Fig. 4.5: the passive rig under a road step",
-                    lambda s: [catalog.step_test_from(s)]),
+                    lambda s: [catalog.step_test_from(s)], settings=catalog.SETTINGS["step_test_from"]),
     ExperimentEntry("sine_sum", "sine_sum", "§4.4, Fig. 4.11: random sums of sines on both motors",
-                    lambda s: [catalog.sine_sum_from(s)]),
+                    lambda s: [catalog.sine_sum_from(s)], settings=catalog.SETTINGS["sine_sum_from"]),
     ExperimentEntry("road_test", "road_test", "§5.2-5.3: a road profile, open loop or with a controller",
-                    _road_test, extra_settings={"profile": 1, "controller": "none"}),
+                    _road_test, extra_settings={"profile": 1, "controller": "none"},
+                    settings=catalog.SETTINGS["road_test_from"]),
 ])
 
 CONTROLLERS: Registry[ControllerEntry] = Registry("controller", [
@@ -232,4 +295,13 @@ BACKENDS: Registry[BackendEntry] = Registry("backend", [
     BackendEntry("mujoco_servo_road", "the MuJoCo rig, the lower motor as a PD position servo", True,
                  lambda p, cfg, sensors: MujocoBackend(cfg.with_road("servo"), sensors=sensors)),
     BackendEntry("hardware", "a real-time rig through the hardware adapter (--rig-config)", False),
+])
+
+PARAMETERS: Registry[ParametersEntry] = Registry("parameters", [
+    ParametersEntry("tuned", "§4.3.2's tuned values, the thesis's simulation model (the report finds them "
+                             "not physical: they would sag metres under gravity)", models.QuarterCarParams.tuned),
+    ParametersEntry("mathematical", "Appendix A's mathematical model, read off its printed matrices (the plant "
+                                    "the Appendix A controller was designed for)", appendix_a_params),
+    ParametersEntry("fitted", "the Table 4.1 fit of the fig_4_6_sine_test_rig stage (the closest stand-in for "
+                              "the real rig)", None),
 ])

@@ -25,12 +25,17 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["SignalError", "time_vector", "sine", "step", "sine_sum", "scale_to_peak", "road_profile",
+__all__ = ["SignalError", "MAX_SAMPLES", "time_vector", "sine", "step", "sine_sum", "scale_to_peak", "road_profile",
            "ISO_8608_GD_N0_M3", "ISO_8608_N0_CYCLES_M", "ISO_8608_BAND_CYCLES_M", "iso_8608"]
 
 
 class SignalError(ValueError):
     """A signal parameter is out of range (the message names it)."""
+
+
+#: Most samples a time vector may have: a run keeps six float64 signals of this length (about 1.9 GB),
+#: so a mistyped sample rate is refused here instead of failing in numpy with a MemoryError.
+MAX_SAMPLES = 40_000_000
 
 
 def _positive(name: str, v: float) -> float:
@@ -68,11 +73,14 @@ def time_vector(duration_s: float, sample_rate_Hz: float) -> np.ndarray:
     ------
     SignalError
         If ``duration_s`` or ``sample_rate_Hz`` is not a finite number > 0, or
-        their product rounds to no sample.
+        their product rounds to no sample or to more than :data:`MAX_SAMPLES`.
     """
     n = int(round(_positive("duration_s", duration_s) * _positive("sample_rate_Hz", sample_rate_Hz)))
     if n < 1:
         raise SignalError(f"duration_s * sample_rate_Hz must give at least one sample, got {n}")
+    if n > MAX_SAMPLES:
+        raise SignalError(f"duration_s * sample_rate_Hz = {n:.3g} samples, above the bound of {MAX_SAMPLES:.3g} "
+                          "(about 1.9 GB for a run's six signals); lower the sample rate or the duration")
     return np.arange(n) / float(sample_rate_Hz)
 
 
