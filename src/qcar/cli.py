@@ -13,12 +13,23 @@ Usage::
 
 Experiments, backends and road-test controllers are those of the registries
 of :mod:`qcar.sim.registry` (``python -m qcar list`` prints them).  The
-experiment's settings default to its ``params.yaml`` section (named in its
-registry entry); ``--config`` is a YAML mapping that overrides some of them
-(unknown keys are refused).  ``--parameters`` picks the rig's physical
-parameters: ``tuned`` (§4.3.2) or ``fitted`` (the Table 4.1 fit of the
-``fig_4_6_sine_test_rig`` stage).  Every run is written as a recording
-(:mod:`qcar.sim.recording`) under ``--out``, which must not exist yet.
+experiment's settings default to the keys of its ``params.yaml`` section
+that its constructor reads (named in its registry entry); ``--config`` is a
+YAML mapping that overrides some of them.  Every value is checked before
+anything runs, and a bad one is one line naming the key and what was expected
+(exit status 2): an unknown key (the accepted ones are listed), a text for a
+number, a negative seed, a sample rate whose runs would not fit in memory,
+an empty frequency list, a step that starts after the run ends.
+``--parameters`` picks the rig's physical parameters from
+:data:`qcar.sim.registry.PARAMETERS`: ``tuned`` (§4.3.2, the default; the
+report finds them not physical), ``mathematical`` (Appendix A's model, the
+plant of its controller) or ``fitted`` (the Table 4.1 fit of the
+``fig_4_6_sine_test_rig`` stage).  A simulated series is first predicted on
+the linear model with those parameters, and a warning names a run that would
+exceed the rig's stroke or force limit (``--dry-run-only`` stops there).
+Every run is written as a recording (:mod:`qcar.sim.recording`) under
+``--out``, which must not exist yet.  Output cut short by its reader
+(``| head``) ends the command quietly.
 
 ``--backend hardware`` runs on a rig through :mod:`qcar.hardware` (the rig
 configuration ``--rig-config`` gives its address, sample rate and safety
@@ -38,6 +49,7 @@ import argparse
 import dataclasses
 import datetime as _dt
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any, Sequence
@@ -50,10 +62,10 @@ from qcar.science import models
 
 from qcar.repro import paths, results, standin
 
-__all__ = ["CliError", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
+__all__ = ["CliError", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate", "run_help",
            "main"]
 
-PARAMETERS = ("tuned", "fitted")
+PARAMETERS = tuple(registry.PARAMETERS.names())
 
 
 class CliError(ValueError):
@@ -61,20 +73,32 @@ class CliError(ValueError):
 
 
 def _settings(name: str, config: Path | None) -> dict[str, Any]:
+    # The experiment's settings: its params.yaml keys that the constructor reads, the extra ones, then --config.
+    # They are checked here by building the experiments once, so that a bad value is reported against where
+    # it came from (--config or params.yaml) before anything runs.
     entry = registry.EXPERIMENTS[name]
-    section = dict(results.params(entry.section))
+    accepted = entry.accepted()
+    defaults = results.params(entry.section)
+    section = {k: defaults[k] for k in entry.settings if k in defaults}
     section.update(entry.extra_settings)
+    override: dict[str, Any] = {}
     if config is not None:
         try:
             override = yaml.safe_load(Path(config).read_text(encoding="utf-8")) or {}
         except (OSError, yaml.YAMLError) as exc:
-            raise CliError(f"--config {config}: cannot read YAML ({exc})") from None
+            msg = " ".join(str(exc).split())
+            raise CliError(f"--config {config}: cannot read YAML ({msg})") from None
         if not isinstance(override, dict):
             raise CliError(f"--config {config}: expected a mapping of settings, got {type(override).__name__}")
-        unknown = sorted(set(override) - set(section))
+        unknown = sorted(map(str, set(override) - set(accepted)))
         if unknown:
-            raise CliError(f"--config {config}: unknown key(s) {unknown} for {name}; known: {sorted(section)}")
+            raise CliError(f"--config {config}: unknown key(s) {unknown} for {name}; accepted: {accepted}")
         section.update(override)
+    try:
+        entry.build(section)
+    except catalog.SettingsError as exc:
+        where = f"--config {config}" if any(k in override for k in exc.keys) else f"params.yaml {entry.section}"
+        raise CliError(f"{where}: {exc}") from None
     return section
 
 
@@ -92,17 +116,26 @@ def build_experiments(name: str, s: dict[str, Any]) -> list[experiment.Experimen
     -------
     list of Experiment
         The experiments to run.
+
+    Raises
+    ------
+    CliError
+        If a setting is missing or out of range (the message names it).
     """
-    return registry.EXPERIMENTS[name].build(s)
+    try:
+        return registry.EXPERIMENTS[name].build(s)
+    except catalog.SettingsError as exc:
+        raise CliError(f"{name} settings: {exc}") from None
 
 
 def nominal_params(parameters: str) -> models.QuarterCarParams:
-    """The physical parameters named ``parameters``: ``tuned`` (§4.3.2) or ``fitted`` (the Table 4.1 fit).
+    """The physical parameters registered as ``parameters`` in :data:`qcar.sim.registry.PARAMETERS`.
 
     Parameters
     ----------
     parameters : str
-        ``"tuned"`` or ``"fitted"``.
+        ``"tuned"`` (§4.3.2), ``"mathematical"`` (Appendix A) or ``"fitted"``
+        (the Table 4.1 fit, read from its stage's results).
 
     Returns
     -------
@@ -112,16 +145,17 @@ def nominal_params(parameters: str) -> models.QuarterCarParams:
     Raises
     ------
     CliError
-        If the name is neither, or the fit's results file is missing.
+        If the name is not registered, or the fit's results file is missing.
     """
-    if parameters == "tuned":
-        return models.QuarterCarParams.tuned()
-    if parameters == "fitted":
-        try:
-            return standin.fitted_params()
-        except FileNotFoundError as exc:
-            raise CliError(f"--parameters fitted: {exc}") from None
-    raise CliError(f"--parameters must be one of {list(PARAMETERS)}, got {parameters!r}")
+    if parameters not in registry.PARAMETERS:
+        raise CliError(f"--parameters must be one of {list(PARAMETERS)}, got {parameters!r}")
+    make = registry.PARAMETERS[parameters].make
+    if make is not None:
+        return make()
+    try:
+        return standin.fitted_params()
+    except FileNotFoundError as exc:
+        raise CliError(f"--parameters {parameters}: {exc}") from None
 
 
 def make_backend(name: str, parameters: str) -> backends.Backend:
@@ -132,7 +166,7 @@ def make_backend(name: str, parameters: str) -> backends.Backend:
     name : str
         The backend's registered name.
     parameters : str
-        ``"tuned"`` or ``"fitted"`` (see :func:`nominal_params`).
+        A name of :data:`qcar.sim.registry.PARAMETERS` (see :func:`nominal_params`).
 
     Returns
     -------
@@ -390,15 +424,59 @@ def emulate(rig_config: Path, speed: float | None, faults: Path | None, port: in
     return 0
 
 
-def _listing() -> str:
+def _duration(seconds: float) -> str:
+    return f"{seconds / 60:.3g} min" if seconds >= 60 else f"{seconds:.3g} s"
+
+
+def _listing(durations: bool = False) -> str:
     lines = ["experiments:"]
-    lines += [f"  {e.name}: {e.description} (settings: params.yaml {e.section})" for e in registry.EXPERIMENTS.values()]
+    for e in registry.EXPERIMENTS.values():
+        where = f"settings: params.yaml {e.section}"
+        if durations:   # built from the settings, so the length a lab plans for is the one that runs
+            exps = build_experiments(e.name, _settings(e.name, None))
+            where += f"; {len(exps)} run(s), {_duration(catalog.series_duration_s(exps))} in all"
+        lines.append(f"  {e.name}: {e.description} ({where})")
     lines.append("backends:")
     lines += [f"  {b.name}: {b.description}"
               for b in registry.BACKENDS.values()]
     lines.append("road_test controllers:")
     lines += [f"  {c.name}: {c.description}" for c in registry.CONTROLLERS.values()]
+    lines.append("parameters (--parameters):")
+    lines += [f"  {p.name}: {p.description}" for p in registry.PARAMETERS.values()]
     return "\n".join(lines)
+
+
+def _simulated_dry_run(name: str, config: Path | None, parameters: str) -> list[str]:
+    """Predict the series on the linear model with ``parameters``; print what it predicts, return the warnings."""
+    exps = build_experiments(name, _settings(name, config))
+    params = nominal_params(parameters)
+    cfg = standin.rig_config(params)
+    report = catalog.linear_dry_run(exps, params, stroke_m=cfg.stroke_m, force_limit_N=cfg.force_limit_N)
+    print(f"dry run on the linear model ({parameters} parameters): {len(exps)} run(s), "
+          f"{_duration(catalog.series_duration_s(exps))} of samples; predicted peak |deflection| "
+          f"{report['deflection_peak_m']:.4g} m (stroke ±{cfg.stroke_m:g} m), peak force "
+          f"{report['force_peak_N']:.4g} N (limit {cfg.force_limit_N:g} N)", file=sys.stderr)
+    for w in report["warnings"]:
+        print(f"qcar: warning: {w}", file=sys.stderr)
+    return report["warnings"]
+
+
+class _HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
+    """The listing in the epilog kept as written, and every option's default shown (unless it is none or a flag)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default in (None, False):
+            return action.help
+        return super()._get_help_string(action)
+
+
+def _quiet_broken_pipe() -> None:
+    # The reader (| head) has gone: point stdout at /dev/null so that the interpreter's final flush is quiet.
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -415,28 +493,48 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         The exit status: 0 done, 2 bad input or a refused dry run, 3 a
-        hardware run stopped (link, rig fault, safety limit), 130 an emergency stop.
+        hardware run stopped (link, rig fault, safety limit), 130 an emergency
+        stop, 141 the output's reader went away (``| head``).
 
     Raises
     ------
     CliError
         On bad options (caught here and reported with status 2).
     """
+    try:
+        status = _main(argv)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _quiet_broken_pipe()
+        return 141      # as a shell reports a command stopped by SIGPIPE
+    return status
+
+
+def _main(argv: Sequence[str] | None) -> int:
     ap = argparse.ArgumentParser(prog="qcar", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_listing())
     sub = ap.add_subparsers(dest="command", required=True)
-    sub.add_parser("list", help="list experiments, backends and road-test controllers")
-    r = sub.add_parser("run", help="run an experiment on a backend and record it",
-                       formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_listing())
-    r.add_argument("experiment", choices=registry.EXPERIMENTS.names())
-    r.add_argument("--backend", default="mujoco", choices=registry.BACKENDS.names())
-    r.add_argument("--config", type=Path, help="YAML overriding the experiment's params.yaml settings")
-    r.add_argument("--out", type=Path, help="recording folder (must not exist)")
-    r.add_argument("--parameters", default="tuned", choices=PARAMETERS)
-    r.add_argument("--no-progress", action="store_true")
-    r.add_argument("--rig-config", type=Path, help="hardware: the rig configuration (see src/qcar/hardware/rig.example.yaml)")
-    r.add_argument("--dry-run-only", action="store_true", help="hardware: checks and dry run only, nothing sent")
-    r.add_argument("--controller-file", type=Path, help="hardware road_test: a validated controller file (YAML/npz)")
+    sub.add_parser("list", help="list experiments (with their runs and duration), backends, controllers, parameters")
+    run_doc = run_help()
+    r = sub.add_parser("run", help="run an experiment on a backend and record it", description=run_doc,
+                       formatter_class=_HelpFormatter, epilog=_listing())
+    r.add_argument("experiment", choices=registry.EXPERIMENTS.names(), help="what to run (see the list below)")
+    r.add_argument("--backend", default="mujoco", choices=registry.BACKENDS.names(), help="where to run it")
+    r.add_argument("--config", type=Path, default=None,
+                   help="YAML mapping overriding some of the experiment's settings (the accepted keys are the ones its "
+                        "params.yaml section's constructor reads; an unknown key is refused with the list)")
+    r.add_argument("--out", type=Path, default=None,
+                   help="recording folder, must not exist (default: recordings/<experiment>-<backend>-<UTC time>)")
+    r.add_argument("--parameters", default="tuned", choices=PARAMETERS,
+                   help="the rig's physical parameters for a simulated backend: "
+                        + "; ".join(f"{p.name}: {p.description}" for p in registry.PARAMETERS.values()))
+    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.add_argument("--rig-config", type=Path, default=None,
+                   help="hardware: the rig configuration (see src/qcar/hardware/rig.example.yaml)")
+    r.add_argument("--dry-run-only", action="store_true",
+                   help="checks and the dry run on the linear model only: nothing is simulated or sent to a rig")
+    r.add_argument("--controller-file", type=Path, default=None,
+                   help="hardware road_test: a validated controller file (YAML/npz)")
     e = sub.add_parser("emulate", help="serve the rig protocol on loopback with the MuJoCo rig behind it")
     e.add_argument("--rig-config", type=Path, required=True)
     e.add_argument("--speed", type=float, help="override emulator.speed (1 real time, 0 lockstep)")
@@ -453,7 +551,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     c.add_argument("--json", type=Path, help="also write the report to this JSON file")
     args = ap.parse_args(argv)
     if args.command == "list":
-        print(_listing())
+        try:
+            print(_listing(durations=True))
+        except (CliError, registry.RegistryError, experiment.ExperimentError) as exc:
+            print(f"qcar: error: {exc}", file=sys.stderr)
+            return 2
         return 0
     from qcar.hardware import backend as hw_backend, config as hw_config, controllers, faults, safety, transport
 
@@ -479,8 +581,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             for opt in ("rig_config", "controller_file"):
                 if getattr(args, opt) is not None:
                     raise CliError(f"--{opt.replace('_', '-')} is for --backend hardware only")
+            _simulated_dry_run(args.experiment, args.config, args.parameters)
             if args.dry_run_only:
-                raise CliError("--dry-run-only is for --backend hardware only")
+                return 0
             run(args.experiment, args.backend, args.config, args.out, args.parameters, progress=not args.no_progress)
     except bad_input as exc:
         print(f"qcar: error: {exc}", file=sys.stderr)
@@ -497,6 +600,26 @@ def main(argv: Sequence[str] | None = None) -> int:
               file=sys.stderr)
         return 130
     return 0
+
+
+def run_help() -> str:
+    """The description of ``run --help``: what the command does, with the defaults it runs on.
+
+    Returns
+    -------
+    str
+        Paragraphs of plain text.
+    """
+    default = registry.PARAMETERS["tuned"]
+    return ("Run an experiment on a backend and write it as recordings under --out (never overwritten).\n\n"
+            "The settings are those of the experiment's params.yaml section, with --config overriding some; every "
+            "value is checked first, and a bad one is one line naming the key (exit status 2).  A simulated series "
+            "is first predicted on the linear model (printed; a warning names a run past the rig's stroke or force "
+            "limit); --dry-run-only stops there.  On --backend hardware every experiment is dry-run and checked "
+            "before anything is sent (--rig-config is required).\n\n"
+            f"By default a simulated rig has the '{default.name}' parameters: {default.description}.  "
+            "--parameters mathematical runs Appendix A's plant (e.g. with the Appendix A controller: "
+            "a --config with 'controller: appendix_a'), --parameters fitted the Table 4.1 fit.")
 
 
 if __name__ == "__main__":

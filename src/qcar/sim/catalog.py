@@ -82,7 +82,7 @@ def _shown(v: Any) -> str:
             float(v)
         except ValueError:
             return repr(v)
-        return f"the text {v!r} (YAML reads a number without a dot, like 1e9, as text: write 1.0e9)"
+        return f"the text {v!r} (YAML reads an exponent without a dot and a sign as text: write 1.0e+9)"
     return repr(v)
 
 
@@ -100,7 +100,7 @@ def _number(s: Mapping[str, Any], key: str, *, minimum: float = 0.0, strict: boo
     v = _get(s, key)
     bound = f"{'>' if strict else '>='} {minimum:g}"
     if not _is_number(v) or not math.isfinite(v) or (v <= minimum if strict else v < minimum):
-        raise SettingsError(key, f"expected a finite number {bound}{' ' + unit if unit else ''}, got {_shown(v)}")
+        raise SettingsError(key, f"expected a finite number {bound}{f' [{unit}]' if unit else ''}, got {_shown(v)}")
     return float(v)
 
 
