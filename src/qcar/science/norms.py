@@ -45,6 +45,8 @@ import control as ct
 import numpy as np
 import scipy.linalg
 
+from qcar.science import plant
+
 __all__ = [
     "hinf_norm", "peak_gain", "NormResult", "UnstableSystemError", "certify_below",
     "frequency_response", "poles", "is_stable", "check_stable",
@@ -110,8 +112,9 @@ class NormResult:
 # helpers
 
 
-def _matrices(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+def _matrices(sys, what: str = "system") -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
     ss = ct.ss(sys)
+    plant.check_finite(ss, what)   # before any eigenvalue or rank test, which would misreport a NaN or ∞
     A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (ss.A, ss.B, ss.C, ss.D))
     if A.size == 0:
         A = np.zeros((0, 0))
@@ -617,7 +620,7 @@ def _compute(sys, method: str, rtol: float, *, require_stable: bool, what: str) 
         raise ValueError(f"method: expected 'hamiltonian' or 'grid', got {method!r}")
     if not (0 < rtol < 1e-2):
         raise ValueError(f"rtol: expected a relative tolerance in (0, 1e-2), got {rtol!r}")
-    A, B, C, D, dt = _matrices(sys)
+    A, B, C, D, dt = _matrices(sys, what)
     if require_stable:
         check_stable(sys, what)
     if dt:

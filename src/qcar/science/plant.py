@@ -32,13 +32,54 @@ import numpy as np
 from qcar.science import models
 
 __all__ = [
-    "IllPosedLoopError", "generalized_plant", "common_dt", "close_loop", "open_loop",
+    "IllPosedLoopError", "NonFiniteModelError", "check_finite", "generalized_plant", "common_dt", "close_loop", "open_loop",
     "bilinear_to_continuous", "bilinear_to_discrete", "without_d22", "restore_d22",
 ]
 
 
 class IllPosedLoopError(ValueError):
     """The interconnection has no unique solution (I - D_K D_22 singular)."""
+
+
+class NonFiniteModelError(ValueError):
+    """A state-space matrix has a NaN or infinite entry (the message names the system, matrix and entry)."""
+
+
+def check_finite(sys: ct.StateSpace, what: str = "system") -> None:
+    """Refuse a system with a NaN or infinite entry in A, B, C or D, naming the first one.
+
+    Every rank, stability and norm test would otherwise misreport it (an
+    infinite B entry reads as a rank defect elsewhere, a NaN as a bare numpy
+    error), so the builders and the synthesis check this first.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The system.
+    what : str
+        Its name in the message ("P", "K", "model").
+
+    Raises
+    ------
+    NonFiniteModelError
+        If an entry of A, B, C or D is NaN or ±∞.
+
+    Examples
+    --------
+    >>> import numpy as np, control as ct
+    >>> check_finite(ct.ss([[-1.0]], [[np.inf]], [[1.0]], [[0.0]]), "P")
+    Traceback (most recent call last):
+    ...
+    qcar.science.plant.NonFiniteModelError: P: B[0, 0] is inf; every entry of a state-space matrix must be finite
+    """
+    for name in ("A", "B", "C", "D"):
+        m = np.asarray(getattr(sys, name), dtype=float)
+        bad = np.argwhere(~np.isfinite(m))
+        if bad.size:
+            i, j = (int(v) for v in bad[0])
+            more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
+            raise NonFiniteModelError(f"{what}: {name}[{i}, {j}] is {m[i, j]}{more}; every entry of a state-space "
+                                      "matrix must be finite")
 
 
 def _index(labels: Sequence[str], wanted: Sequence[str], what: str) -> list[int]:
@@ -82,7 +123,10 @@ def generalized_plant(
     ------
     ValueError
         If a signal name is not one of the model's inputs or outputs.
+    NonFiniteModelError
+        If a matrix of ``model`` has a NaN or infinite entry.
     """
+    check_finite(model, f"model {model.name!r}")
     out_idx = _index(model.output_labels, list(performance) + list(measurement), "outputs")
     in_idx = _index(model.input_labels, list(disturbance) + list(control), "inputs")
     A, B, C, D = (np.asarray(m, dtype=float) for m in (model.A, model.B, model.C, model.D))
@@ -172,6 +216,8 @@ def close_loop(P: ct.StateSpace, K: ct.StateSpace, *, nmeas: int | None = None,
         differ (the closed loop keeps the common ``dt``; see :func:`common_dt`).
     IllPosedLoopError
         If ``I - D_K D_22`` is singular.
+    NonFiniteModelError
+        If a matrix of ``P`` or ``K`` has a NaN or infinite entry.
 
     Notes
     -----
@@ -179,6 +225,8 @@ def close_loop(P: ct.StateSpace, K: ct.StateSpace, *, nmeas: int | None = None,
     ``u = M (D_K C_2 x + C_K x_K + D_K D_21 w)``, from which the closed-loop
     matrices follow.  For D_22 = 0 this is eq. 5.13-5.14 of the thesis.
     """
+    check_finite(P, "P")
+    check_finite(K, "K")
     ny = K.ninputs if nmeas is None else nmeas
     nu = K.noutputs if ncon is None else ncon
     if K.ninputs != ny or K.noutputs != nu:
@@ -228,7 +276,13 @@ def open_loop(P: ct.StateSpace, *, nmeas: int = 1, ncon: int = 1) -> ct.StateSpa
     control.StateSpace
         ``(A, B1, C1, D11)`` with P's states and sampling time; the ``"w:"`` and
         ``"z:"`` prefixes are stripped from the signal names.
+
+    Raises
+    ------
+    NonFiniteModelError
+        If a matrix of ``P`` has a NaN or infinite entry.
     """
+    check_finite(P, "P")
     nw, nz = P.ninputs - ncon, P.noutputs - nmeas
     A, B, C, D = (np.asarray(m, dtype=float) for m in (P.A, P.B, P.C, P.D))
     return ct.ss(A, B[:, :nw], C[:nz], D[:nz, :nw], _dt(P),

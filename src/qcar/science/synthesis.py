@@ -100,7 +100,10 @@ def partition(P: ct.StateSpace, nmeas: int, ncon: int) -> dict[str, np.ndarray]:
     AssumptionError
         If ``nmeas`` or ``ncon`` is not positive or leaves no disturbance input
         or no performance output.
+    qcar.science.plant.NonFiniteModelError
+        If a matrix of ``P`` has a NaN or infinite entry (checked before any rank test).
     """
+    plant.check_finite(P, "P")
     A, B, C, D = (np.asarray(m, dtype=float) for m in (P.A, P.B, P.C, P.D))
     if not (0 < ncon < B.shape[1] and 0 < nmeas < C.shape[0]):
         raise AssumptionError(f"plant has {B.shape[1]} inputs and {C.shape[0]} outputs; nmeas={nmeas} and "
