@@ -96,7 +96,7 @@ def test_every_experiment_section_exists_and_its_constructor_accepts_it():
     for entry in registry.EXPERIMENTS.values():
         section = dict(results.params(entry.section), **entry.extra_settings)
         if "duration_s" in section:
-            section["duration_s"] = 0.5   # the constructors only; the runs are tested elsewhere
+            section["duration_s"] = 1.0   # the constructors only (the step at 0.5 s inside); runs are tested elsewhere
         exps = entry.build(section)
         assert exps and all(e.sample_rate_Hz == section["sample_rate_Hz"] for e in exps)
 

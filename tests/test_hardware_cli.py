@@ -119,7 +119,8 @@ def test_the_ideal_step_is_refused_by_the_dry_run_and_a_rate_limited_one_passes(
 def test_hardware_backend_options_are_checked(tmp_path, capsys):
     assert cli.main(["run", "step", "--backend", "hardware", "--no-progress"]) == 2
     assert "--rig-config" in capsys.readouterr().err
-    assert cli.main(["run", "step", "--backend", "linear", "--dry-run-only", "--no-progress"]) == 2
+    assert cli.main(["run", "step", "--backend", "linear", "--controller-file", str(tmp_path / "K.yaml"),
+                     "--no-progress"]) == 2
     assert "hardware only" in capsys.readouterr().err
     assert cli.main(["run", "step", "--backend", "hardware", "--rig-config", str(config.EXAMPLE_PATH),
                      "--controller-file", str(tmp_path / "K.yaml"), "--no-progress"]) == 2
@@ -134,7 +135,7 @@ def test_python_dash_m_qcar_emulate_serves_a_run(tmp_path):
     try:
         line = proc.stdout.readline()
         port = int(re.search(r"udp://127\.0\.0\.1:(\d+)", line).group(1))
-        (tmp_path / "step.yaml").write_text("duration_s: 0.5\n")
+        (tmp_path / "step.yaml").write_text("duration_s: 0.5\nstart_s: 0.2\nrise_s: 0.01\n")   # the step inside the run
         for run in ("r1", "r2"):   # two hosts in turn (each binds its own port): the emulator serves both
             assert cli.main(["run", "step", "--backend", "hardware", "--rig-config", str(_rig_yaml(tmp_path, port)),
                              "--config", str(tmp_path / "step.yaml"), "--out", str(tmp_path / run),

@@ -46,7 +46,7 @@ from qcar.sim.experiment import Experiment, ExperimentError
 from qcar.sim.sensors import SensorModel
 
 __all__ = ["RegistryError", "Registry", "ExperimentEntry", "ControllerEntry", "BackendEntry", "ParametersEntry",
-           "EXPERIMENTS", "CONTROLLERS", "BACKENDS", "PARAMETERS"]
+           "appendix_a_params", "EXPERIMENTS", "CONTROLLERS", "BACKENDS", "PARAMETERS"]
 
 E = TypeVar("E")
 
