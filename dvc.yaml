@@ -316,6 +316,7 @@ stages:
       - src/qcar/science/frf.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
       - src/qcar/science/thesis.py
     params:
       - fig_4_7_bode_tuned
@@ -415,6 +416,7 @@ stages:
       - src/qcar/science/frf.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
       - src/qcar/science/precision.py
       - src/qcar/science/printed_inputs.py
       - src/qcar/science/thesis.py
@@ -1021,6 +1023,7 @@ stages:
       - src/qcar/science/ident.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
       - src/qcar/science/precision.py
       - src/qcar/science/thesis.py
       - src/qcar/sim/__init__.py
@@ -1088,6 +1091,7 @@ stages:
       - src/qcar/science/ident.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
       - src/qcar/science/thesis.py
       - src/qcar/sim/__init__.py
       - src/qcar/sim/backends.py
@@ -1391,6 +1395,7 @@ stages:
       - src/qcar/science/ident.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
       - src/qcar/science/thesis.py
       - src/qcar/sim/__init__.py
       - src/qcar/sim/backends.py
@@ -1429,6 +1434,7 @@ stages:
       - src/qcar/science/derivation.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
       - src/qcar/science/thesis.py
     params:
       - fig_2_4_amplitude_peaks
@@ -1453,6 +1459,7 @@ stages:
       - src/qcar/science/frf.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
       - src/qcar/science/thesis.py
       - src/qcar/sim/__init__.py
       - src/qcar/sim/controller.py
@@ -1521,6 +1528,7 @@ stages:
       - src/qcar/science/frf.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
       - src/qcar/science/thesis.py
       - src/qcar/sim/__init__.py
       - src/qcar/sim/controller.py
