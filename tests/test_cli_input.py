@@ -193,3 +193,12 @@ def test_a_non_finite_plant_entry_is_named_before_any_rank_test(matrix, value):
         plant.generalized_plant(bad)
     with pytest.raises(plant.NonFiniteModelError, match=rf"^CL: {matrix}\[3, 1\]"):
         norms.hinf_norm(P, what="CL")
+
+
+def test_the_details_page_lists_exactly_the_registered_parameters():
+    from qcar.repro import paths
+
+    text = (paths.ROOT / "paper" / "DETAILS.md").read_text(encoding="utf-8")
+    block = text[text.index("| parameters (`--parameters`) | what |"):].split("\n\n")[0].splitlines()[2:]
+    rows = [[c.strip() for c in row.strip("|").split("|")] for row in block]
+    assert rows == [[f"`{p.name}`", p.description] for p in registry.PARAMETERS.values()]

@@ -431,7 +431,7 @@ def _duration(seconds: float) -> str:
 def _listing(durations: bool = False) -> str:
     lines = ["experiments:"]
     for e in registry.EXPERIMENTS.values():
-        where = f"settings: params.yaml {e.section}"
+        where = f"settings {', '.join(e.accepted())}; defaults in params.yaml {e.section}"
         if durations:   # built from the settings, so the length a lab plans for is the one that runs
             exps = build_experiments(e.name, _settings(e.name, None))
             where += f"; {len(exps)} run(s), {_duration(catalog.series_duration_s(exps))} in all"
