@@ -202,3 +202,11 @@ def test_the_details_page_lists_exactly_the_registered_parameters():
     block = text[text.index("| parameters (`--parameters`) | what |"):].split("\n\n")[0].splitlines()[2:]
     rows = [[c.strip() for c in row.strip("|").split("|")] for row in block]
     assert rows == [[f"`{p.name}`", p.description] for p in registry.PARAMETERS.values()]
+
+
+def test_an_experiment_refuses_a_seed_numpy_would_refuse_later():
+    from qcar.sim import experiment
+
+    for seed in (-1, 1.5, True):
+        with pytest.raises(experiment.ExperimentError, match=rf"^Experiment.seed must be an integer >= 0 .*got {seed!r}$"):
+            experiment.Experiment("x", 1000.0, road_m=np.zeros(10), seed=seed)

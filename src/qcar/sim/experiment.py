@@ -131,6 +131,8 @@ class Experiment:
         fs = self.sample_rate_Hz
         if not isinstance(fs, (int, float)) or not math.isfinite(fs) or fs <= 0:
             raise ExperimentError(f"Experiment.sample_rate_Hz must be a finite number > 0, got {fs!r}")
+        if not isinstance(self.seed, (int, np.integer)) or isinstance(self.seed, bool) or self.seed < 0:
+            raise ExperimentError(f"Experiment.seed must be an integer >= 0 (numpy.random.default_rng), got {self.seed!r}")
         self.road_m = np.asarray(self.road_m, dtype=float)
         if self.road_m.ndim != 1 or self.road_m.size < 1 or not np.all(np.isfinite(self.road_m)):
             raise ExperimentError(f"Experiment.road_m must be a finite 1-D array of samples, got shape {self.road_m.shape}")
