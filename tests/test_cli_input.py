@@ -137,15 +137,23 @@ def test_run_help_shows_the_defaults_and_says_the_default_parameters_are_the_tun
         assert f"{p.name}: {p.description}" in out
 
 
-@pytest.mark.parametrize("args", [["list"], ["run", "step", "--backend", "linear", "--dry-run-only"]])
-def test_a_closed_pipe_ends_quietly(args):
+@pytest.mark.parametrize("command", ["list", "run"])
+def test_a_closed_pipe_ends_quietly(tmp_path, command):
+    cfg = tmp_path / "cfg.yaml"
+    cfg.write_text("duration_s: 1.0\n")
+    args = ["list"] if command == "list" else ["run", "step", "--backend", "linear", "--config", str(cfg),
+                                               "--out", str(tmp_path / "out"), "--no-progress"]
     proc = subprocess.Popen([sys.executable, "-m", "qcar", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
     proc.stdout.close()     # the reader has gone, as after `| head -1`
     err = proc.stderr.read()
     rc = proc.wait()
     assert "Traceback" not in err and "BrokenPipeError" not in err
-    assert rc in (0, 141)
+    assert rc == 141
+    if command == "run":    # the summary could not be printed, the recording is whole
+        from qcar.sim import recording
+
+        assert len(recording.read(tmp_path / "out" / "step")) == 1000
 
 
 def test_the_listing_gives_each_experiments_runs_and_duration(capsys):
