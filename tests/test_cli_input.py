@@ -218,3 +218,15 @@ def test_an_experiment_refuses_a_seed_numpy_would_refuse_later():
     for seed in (-1, 1.5, True):
         with pytest.raises(experiment.ExperimentError, match=rf"^Experiment.seed must be an integer >= 0 .*got {seed!r}$"):
             experiment.Experiment("x", 1000.0, road_m=np.zeros(10), seed=seed)
+
+
+def test_the_hardware_dry_run_says_how_long_the_series_takes_on_the_rig(tmp_path, capsys):
+    from qcar.hardware import config
+
+    cfg = tmp_path / "cfg.yaml"
+    cfg.write_text("frequencies_rad_s: [3.0, 6.0]\n")
+    assert cli.main(["run", "sine_test", "--backend", "hardware", "--rig-config", str(config.EXAMPLE_PATH),
+                     "--config", str(cfg), "--dry-run-only", "--no-progress"]) == 0
+    ramp_out_s = config.load(config.EXAMPLE_PATH).safety.ramp_out_s
+    seconds = 2 * 5 * (9.0 + ramp_out_s)        # two frequencies, five repeats of 9 s, each with its ramp-out
+    assert f"  time on the rig: 10 run(s), {seconds / 60:.3g} min with the ramp-outs" in capsys.readouterr().out

@@ -332,6 +332,8 @@ def run_hardware(name: str, config: Path | None, out: Path | None, rig_config: P
     print(f"dry run on the linear model ({hw_cfg.dry_run_parameters} parameters): {len(exps)} experiment(s) within limits")
     for k, v in worst.items():
         print(f"  predicted peak {k}: {v:.4g} (effective limit {hw_cfg.safety.effective(k):.4g})")
+    print(f"  time on the rig: {len(exps)} run(s), "
+          f"{_duration(catalog.series_duration_s(exps, per_run_s=hw_cfg.safety.ramp_out_s))} with the ramp-outs")
     if dry_run_only:
         return []
     if out is None:
