@@ -169,8 +169,9 @@ def test_the_readme_states_the_sine_test_duration_the_experiments_give():
 
     runs = cli.build_experiments("sine_test", cli._settings("sine_test", None))
     minutes = catalog.series_duration_s(runs) / 60
-    text = (paths.ROOT / "README.md").read_text(encoding="utf-8")
-    assert f"{len(runs)} runs" in text and f"{minutes:.0f} min" in text
+    for doc in ("README.md", "src/qcar/hardware/README.md"):
+        text = " ".join((paths.ROOT / doc).read_text(encoding="utf-8").split())
+        assert f"{len(runs)} runs of {runs[0].duration_s:g} s" in text and f"{minutes:.0f} min" in text, doc
 
 
 def test_series_duration_adds_the_per_run_overhead():
