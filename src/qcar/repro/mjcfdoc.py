@@ -21,6 +21,7 @@ from pathlib import Path
 
 from qcar.science import models
 from qcar.sim import rig
+from qcar.repro import results
 
 __all__ = ["readme", "write_readme"]
 
