@@ -21,6 +21,12 @@ from qcar.sim import recording, runner
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def _outcome(err: str) -> list[str]:
+    """stderr without the dry run's prediction and warnings, which precede every simulated run."""
+    return [ln for ln in err.strip().splitlines()
+            if not ln.startswith(("dry run on the linear model", "qcar: warning:"))]
+
+
 def _env():
     return dict(os.environ, PYTHONPATH=str(ROOT / "src"), QCAR_ROOT=str(ROOT))
 
@@ -47,7 +53,7 @@ def test_a_signal_after_the_first_chunk_keeps_every_finished_run(tmp_path, sig, 
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == code, err
-    lines = err.strip().splitlines()
+    lines = _outcome(err)
     assert len(lines) == 1 and "Traceback" not in err, err
     assert lines[0].startswith(f"qcar: {text}; ") and lines[0].endswith(f"kept in {folder} (recording marked aborted)")
     meta = json.loads((folder / "meta.json").read_text())
@@ -74,7 +80,7 @@ def test_a_diverging_loop_keeps_its_samples_and_names_the_backend(tmp_path):
                            str(cfg), "--out", str(tmp_path / "r"), "--no-progress"], env=_env(), capture_output=True,
                           text=True, timeout=600)
     assert proc.returncode == 3, proc.stderr
-    lines = proc.stderr.strip().splitlines()
+    lines = _outcome(proc.stderr)
     assert len(lines) == 1 and "hardware" not in lines[0], proc.stderr
     folder = tmp_path / "r" / "road_test_profile1_appendix_a"
     assert lines[0].startswith("qcar: linear run road_test_profile1_appendix_a stopped: sample ")
@@ -100,7 +106,7 @@ def test_ctrl_c_during_a_single_run_keeps_its_blocks(tmp_path):
         time.sleep(0.01)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=300)
-    assert proc.returncode == 130 and len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    assert proc.returncode == 130 and len(_outcome(err)) == 1 and "Traceback" not in err, err
     rec = recording.read(folder)                 # refuses a truncated or cut-short file
     assert rec.meta["status"] == "aborted" and rec.meta["reason"] == "SignalReceived: interrupted (Ctrl-C)"
     assert 0 < len(rec) < 600_000 and len(rec) % 1000 == 0 and f"{len(rec)} samples kept in {folder}" in err
@@ -160,7 +166,7 @@ def test_ctrl_c_during_the_set_up_stops_before_the_first_sample(tmp_path, monkey
     with pytest.raises(cli.RunStopped) as stop:
         cli.main(["run", "step", "--backend", "linear", "--out", str(tmp_path / "r"), "--no-progress"])
     assert stop.value.code == 130
-    err = capsys.readouterr().err.strip().splitlines()
+    err = _outcome(capsys.readouterr().err)
     assert err == [f"qcar: interrupted (Ctrl-C); 0 samples kept in {tmp_path / 'r' / 'step'} (recording marked aborted)"]
     rec = recording.read(tmp_path / "r" / "step")
     assert rec.meta["status"] == "aborted" and len(rec) == 0

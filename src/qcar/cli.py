@@ -279,6 +279,19 @@ class _StopOnSignal:
             signal.signal(sig, handler)
 
 
+def _precheck_out(out: Path) -> None:
+    """Refuse an ``--out`` that exists or could not be created, without creating it (before the dry run)."""
+    if out.exists():
+        raise CliError(f"--out {out}: exists; recordings are never overwritten")
+    parent = out.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise CliError(f"--out {out}: cannot create this folder (Not a directory)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise CliError(f"--out {out}: cannot create this folder ({parent} is not writable)")
+
+
 def _check_out(out: Path) -> None:
     """Refuse an ``--out`` that exists or cannot be created, before anything is simulated."""
     if out.exists():
@@ -776,6 +789,8 @@ def _main(argv: Sequence[str] | None) -> int:
             for opt in ("rig_config", "controller_file"):
                 if getattr(args, opt) is not None:
                     raise CliError(f"--{opt.replace('_', '-')} is for --backend hardware only")
+            if args.out is not None and not args.dry_run_only:
+                _precheck_out(args.out)    # a bad --out is refused before even the dry run
             _simulated_dry_run(args.experiment, args.config, args.parameters)
             if args.dry_run_only:
                 return 0
