@@ -654,9 +654,15 @@ def _listing(durations: bool = False) -> str:
     return "\n".join(lines)
 
 
-def _simulated_dry_run(name: str, config: Path | None, parameters: str) -> list[str]:
-    """Predict the series on the linear model with ``parameters``; print what it predicts, return the warnings."""
+def _simulated_dry_run(name: str, config: Path | None, parameters: str, out: Path | None = None) -> list[str]:
+    """Predict the series on the linear model with ``parameters``; print what it predicts, return the warnings.
+
+    The settings are checked first, then ``out`` (when given), so that neither a bad value nor a bad
+    folder waits for the prediction.
+    """
     exps = build_experiments(name, _settings(name, config))
+    if out is not None:
+        _precheck_out(out)
     params = nominal_params(parameters)
     cfg = standin.rig_config(params)
     report = catalog.linear_dry_run(exps, params, stroke_m=cfg.stroke_m, force_limit_N=cfg.force_limit_N)
@@ -789,9 +795,8 @@ def _main(argv: Sequence[str] | None) -> int:
             for opt in ("rig_config", "controller_file"):
                 if getattr(args, opt) is not None:
                     raise CliError(f"--{opt.replace('_', '-')} is for --backend hardware only")
-            if args.out is not None and not args.dry_run_only:
-                _precheck_out(args.out)    # a bad --out is refused before even the dry run
-            _simulated_dry_run(args.experiment, args.config, args.parameters)
+            _simulated_dry_run(args.experiment, args.config, args.parameters,
+                               None if args.dry_run_only else args.out)
             if args.dry_run_only:
                 return 0
             run(args.experiment, args.backend, args.config, args.out, args.parameters, progress=not args.no_progress)
