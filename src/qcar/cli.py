@@ -763,6 +763,9 @@ def _main(argv: Sequence[str] | None) -> int:
     c.add_argument("--force-tolerance-N", dest="force_tolerance_N", type=float,
                    help="allowed difference of the echoed force [N] (default 1e-6)")
     c.add_argument("--json", type=Path, help="also write the report to this JSON file")
+    c.add_argument("--fault-session", dest="fault_session", action="store_true",
+                   help="also run the session in which the target raises a rig fault (needs a target that can "
+                        "inject one, as the emulator and the C reference target can), to check that it latches")
     args = ap.parse_args(argv)
     if args.command == "list":
         try:
