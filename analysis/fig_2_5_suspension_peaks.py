@@ -27,7 +27,7 @@ def main() -> None:
     w = np.geomspace(p["w_min_rad_s"], p["w_max_rad_s"], int(p["n_points"]))
     cases = {"tuned": ("§4.3.2 tuned parameters", models.QuarterCarParams.tuned(), plotting.COLORS["tuned"]),
              "fitted": ("fitted to Table 4.1", standin.fitted_params(), plotting.COLORS["variant"])}
-    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(12, 4.6))
+    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(12, 5.6), layout="constrained")
     values: dict = {}
     for ax, (key, (label, q, color)) in zip(axes, cases.items()):
         damped = models.physical_model(q, active=False, outputs=(models.BODY_DISPLACEMENT,))
@@ -55,7 +55,7 @@ def main() -> None:
             ax.plot([wp], [hp], "o", ms=4, color=color)
         ax.set(xlim=(p["w_min_rad_s"], p["w_max_rad_s"]), ylim=(1e-4, 3e2), xlabel="frequency ω [rad/s]",
                ylabel="|x_s / x_r| [-]", title=f"{label}: peaks {', '.join(f'{a:.3g}' for a, _ in peaks)} rad/s")
-        ax.legend(loc="lower left", fontsize=7)
+        plotting.legend_below(ax, ncol=2)
     fig.suptitle("Fig. 2.5 regenerated: amplitude peaks of the two-mass suspension, and where eq. 2.27-2.28 put them")
     values["figure"] = str(plotting.save(fig, paths.figure(NAME)).relative_to(paths.ROOT))
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})

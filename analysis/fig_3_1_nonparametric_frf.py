@@ -4,7 +4,7 @@ The identification record of the model-comparison stage's settings (the
 MuJoCo rig fitted to Table 4.1, sensors on) is analysed without a model: at
 each excitation tone the ratio of the output and input phasors (least squares
 at the known tone frequencies; the counterpart of MATLAB's etfe on a
-multisine), for road -> acceleration and road -> deflection.  The force input
+multisine), for road → acceleration and road → deflection.  The force input
 is a second, independent sine sum, so each tone is read from one input at a
 time by including both inputs' tones in the regression (their frequencies
 differ).  The rig's own model, in its zero-order-hold form at the sample
@@ -52,7 +52,10 @@ def main() -> None:
     u_both = np.column_stack([rec.signals[models.ROAD], rec.signals[models.FORCE]])[skip:]
     y_both = np.column_stack([rec.signals[models.ACCELERATION], rec.signals[models.DEFLECTION]])[skip:]
     w_sp, G_sp, coh_sp = ident.spectral_frf_mimo(u_both, y_both, fs, nperseg=int(p["welch_segment_s"] * fs))
-    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 4.2))
+    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 5.2), layout="constrained")
+    # |output / road| per output: its words and unit (the road displacement is in m)
+    gain_label = {models.ACCELERATION: "|body acceleration / road displacement| [(m/s²)/m]",
+                  models.DEFLECTION: "|suspension deflection / road displacement| [m/m]"}
     dense = np.geomspace(1.0, 200.0, 600)
     for ax, out in zip(axes, (models.ACCELERATION, models.DEFLECTION)):
         u = rec.signals[models.ROAD][skip:]
@@ -81,11 +84,11 @@ def main() -> None:
         ax.loglog(road_w, np.abs(H), "o", color=plotting.COLORS["n4s4"], ms=4,
                   label=f"tone phasors (median error {100 * np.median(err):.2g} %)")
         ax.set_xlabel("frequency ω [rad/s]")
-        ax.set_ylabel(f"|{out} / road|")
-        ax.legend(loc="lower left", fontsize=7)
+        ax.set_ylabel(gain_label[out])
+        plotting.legend_below(ax)
     fig.suptitle(f"Data: {source.label}", fontsize=8)
-    axes[0].set_title("§3.1 non-parametric: road -> acceleration")
-    axes[1].set_title("road -> suspension deflection")
+    axes[0].set_title("§3.1 non-parametric: road → body acceleration")
+    axes[1].set_title("road → suspension deflection")
     plotting.save(fig, paths.figure(NAME))
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
     print({k: (v["median_rel_error"], v["welch"]["median_rel_error"]) for k, v in values.items() if k in (models.ACCELERATION, models.DEFLECTION)})

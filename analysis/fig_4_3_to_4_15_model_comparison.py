@@ -62,6 +62,10 @@ FIGURES = {  # thesis figure -> (output column, models drawn, file stem); captio
 STYLE = {"mathematical": (plotting.COLORS["mathematical"], "-"), "tuned": (plotting.COLORS["tuned"], "-"),
          "n4s4_reidentified": (plotting.COLORS["n4s4"], "--"), "n4s4_output_error": (plotting.COLORS["variant"], ":")}
 YLABEL = {0: "upper mass acceleration [m/s²]", 1: "suspension deflection [m]"}
+# Figures whose models track the record too closely to tell apart by eye: a second panel shows each model's
+# residual, its prediction minus the record.
+RESIDUAL_FIGURES = ("4.12", "4.13")
+RESIDUAL_LABEL = {0: "model − rig [m/s²]", 1: "model − rig [m]"}
 
 
 def simulated(p: dict, cfg: rig.RigConfig, sensors: SensorModel):
@@ -222,13 +226,28 @@ def main() -> None:
     w = (t >= p["plot_from_s"]) & (t < p["plot_from_s"] + p["plot_span_s"])
     figures = {}
     for number, (j, keys, stem) in FIGURES.items():
-        fig, ax = plotting.figure(figsize=(8, 3.4))
+        residual = number in RESIDUAL_FIGURES
+        if residual:
+            fig, (ax, ax_r) = plotting.figure(nrows=2, figsize=(8, 5.8), sharex=True, layout="constrained",
+                                              gridspec_kw={"height_ratios": [1.6, 1]})
+        else:
+            fig, ax = plotting.figure(figsize=(8, 4.2), layout="constrained")
         ax.plot(t[w], y_va[w, j], color=plotting.COLORS["measured"], lw=2.2, label=source.label)
         for key in keys:
             c, ls = STYLE[key]
             ax.plot(t[w], preds[key][w, j], color=c, lw=1.0, ls=ls, label=candidates[key][0])
-        ax.set(xlabel="time [s]", ylabel=YLABEL[j], title=f"Fig. {number} re-run on the validation record")
-        ax.legend(loc="upper right", fontsize=7)
+        ax.set(ylabel=YLABEL[j], title=f"Fig. {number} re-run on the validation record")
+        bottom = ax
+        if residual:
+            ax_r.axhline(0.0, color=plotting.COLORS["measured"], lw=1.0)
+            for key in keys:
+                c, ls = STYLE[key]
+                ax_r.plot(t[w], preds[key][w, j] - y_va[w, j], color=c, lw=1.0, ls=ls)
+            ax_r.set(ylabel=RESIDUAL_LABEL[j], title="residual: each model's prediction minus the record")
+            ax_r.title.set_fontsize(9)
+            bottom = ax_r
+        bottom.set_xlabel("time [s]")
+        plotting.legend_under_figure(fig, ax, ncol=1, fontsize=7)
         figures[number] = str(plotting.save(fig, paths.figure(stem)).relative_to(paths.ROOT))
     values["figures"] = figures
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})

@@ -111,7 +111,7 @@ def main() -> None:
     cases = {"tuned": ("§4.3.2 tuned parameters", models.QuarterCarParams.tuned()),
              "fitted": ("fitted to Table 4.1", standin.fitted_params())}
     exp = catalog.step_test_from(p)
-    fig, ax = plotting.figure(figsize=(8, 4.2))
+    fig, ax = plotting.figure(figsize=(8, 5.0), layout="constrained")
     ax.plot(exp.time_s, exp.road_m * 100, color="0.5", lw=1, ls="--", label="road step x_r")
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}
     values: dict = {"step": exp.describe()["inputs"]}
@@ -144,7 +144,7 @@ def main() -> None:
     ax.set_xlabel("time [s]")
     ax.set_ylabel("displacement [cm]")
     ax.set_title("Fig. 4.5 re-run: road step into the passive rig")
-    ax.legend(loc="lower right", fontsize=8)
+    plotting.legend_below(ax, fontsize=8)
     plotting.save(fig, paths.figure(NAME))
     sens = values["fitted"]["zeta_uncertainty"]
     node = values["fitted"]["zeta_from_response"]

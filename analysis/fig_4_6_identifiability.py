@@ -28,13 +28,18 @@ def main() -> None:
     rel = np.asarray(ide["relative_singular_values"])
     V = np.asarray(ide["directions"])            # rows: right singular vectors
     names = ide["parameters"]
-    fig, (ax0, ax1) = plotting.figure(nrows=1, ncols=2, figsize=(10, 3.8), gridspec_kw={"width_ratios": [1, 1.3]})
+    fig, (ax0, ax1) = plotting.figure(nrows=1, ncols=2, figsize=(10.5, 4.0), gridspec_kw={"width_ratios": [1, 1.3]},
+                                      layout="constrained")
     k = np.arange(1, rel.size + 1)
     ax0.semilogy(k, rel, "o-", color=plotting.COLORS["n4s4"])
+    # each value left of its point and a little above it: the last point sits at the right edge and the
+    # first at the top, so a label right of or above them would leave the axes
     for x, v in zip(k, rel):
-        ax0.annotate(f"{v:.2g}", (x, v), textcoords="offset points", xytext=(4, 6), fontsize=7)
-    ax0.set(xticks=k, xlabel="direction", ylabel="singular value / largest",
-            title="Sensitivity of the Table 4.1 curve")
+        ax0.annotate(f"{v:.2g}", (x, v), textcoords="offset points", xytext=(-6, 4), ha="right", va="bottom",
+                     fontsize=7)
+    # a decade of room above the largest value and below the smallest, for the labels
+    ax0.set(xticks=k, xlim=(0.4, rel.size + 0.3), ylim=(rel.min() / 10, 10 * rel.max()), xlabel="direction",
+            ylabel="singular value / largest (dimensionless)", title="Sensitivity of the Table 4.1 curve")
     im = ax1.imshow(V.T, cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
     ax1.set(xticks=k - 1, xticklabels=[str(i) for i in k], yticks=range(len(names)),
             yticklabels=[f"log {n}" for n in names], xlabel="direction", title="Parameter combinations")

@@ -27,7 +27,6 @@ from __future__ import annotations
 from typing import Callable
 
 import numpy as np
-from matplotlib.ticker import NullFormatter
 
 from qcar.science import frf, models, norms, precision, printed, printed_inputs, thesis
 
@@ -163,7 +162,7 @@ def main() -> None:
     # the lower bound is 0, not the band's edge, since a peak below the band also lies at "lower frequencies"
     low_end_hi = band_lo + p["low_end_fraction"] * (band_hi - band_lo)
 
-    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 4.2))
+    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 5.4), layout="constrained")
     values: dict = {"measured": {
         "n_frequencies": len(w_meas),
         "max_ratio": float(r_meas[k_max]),
@@ -268,11 +267,11 @@ def main() -> None:
     axes[0].set_ylim(0, 3)
     axes[0].set_title("Fig. 4.6: sine test, linear axes (as in the thesis)")
     axes[1].set_xscale("log")
-    axes[1].xaxis.set_minor_formatter(NullFormatter())
+    plotting.log_ticks(axes[1].xaxis)
     axes[1].set_yscale("log")
     axes[1].set_xlim(w[0], w[-1])  # from the grid's start, so that peaks below the tested band show
     axes[1].set_title("same, logarithmic axes")
-    axes[1].legend(loc="lower left")
+    plotting.legend_under_figure(fig, axes[1])
     plotting.save(fig, paths.figure(NAME))
     series.write_csv(paths.result(NAME + "_table_4_1", ".csv"), table_vs_models)
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})

@@ -30,7 +30,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from matplotlib.ticker import NullFormatter
 
 from qcar.sim import backends, catalog, fit, rig, runner
 
@@ -73,7 +72,7 @@ def main() -> None:
                                             "log(m_s, m_u, k_s, k_t, c) at the fitted point; the smallest singular value "
                                             "is the common scaling (exactly unidentifiable)")}
     runs = catalog.sine_test_from(p)
-    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 4.4))
+    fig, axes = plotting.figure(nrows=1, ncols=2, figsize=(11, 5.4), layout="constrained")
     colors = {"tuned": plotting.COLORS["tuned"], "fitted": plotting.COLORS["variant"]}
     dense = np.geomspace(1.0, 100.0, 800)
     for key, (label, params) in cases.items():
@@ -140,10 +139,10 @@ def main() -> None:
     axes[0].set_title("Fig. 4.6 re-run on the MuJoCo rig (5 repeats, ±1 σ)")
     axes[1].set_xscale("log")
     axes[1].set_yscale("log")
-    axes[1].xaxis.set_minor_formatter(NullFormatter())
+    plotting.log_ticks(axes[1].xaxis)
     axes[1].set_ylim(5e-3, 20)
     axes[1].set_title("same, log axes; lines: steady-state |x_s/x_r|")
-    axes[1].legend(loc="lower left")
+    plotting.legend_under_figure(fig, axes[1], ncol=1)
     plotting.save(fig, paths.figure(NAME))
     values["fitted_beats_tuned"] = bool(values["fitted"]["rms_log_error_dB"] < values["tuned"]["rms_log_error_dB"])
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})

@@ -96,7 +96,7 @@ def main() -> None:
     values["roads"] = road_metrics
     t = np.arange(profiles[0][0].size) / fs
     roadtests.plot_group(paths.figure(NAME), "Figs. 5.22-5.27 re-run: the MuJoCo rig (fitted to Table 4.1) as the real system",
-                         t, panels)
+                         t, panels, group=NAME)
     roadtests.write_thesis_figures(NAME, "the MuJoCo rig fitted to Table 4.1 as the real system", t, panels)
     recorded = datasource.hardware_recordings(
         "road_test", signals=(models.FORCE, models.DEFLECTION, models.ACCELERATION))

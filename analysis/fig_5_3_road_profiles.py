@@ -28,10 +28,13 @@ def main() -> None:
     iso = p["iso_8608"]
     x_iso, iso_info = signals.iso_8608(t, road_class=iso["road_class"], speed_m_s=iso["speed_m_s"], seed=iso["seed"],
                                        n_waves=iso["n_waves"])
-    fig, axes = plotting.figure(nrows=2, ncols=1, figsize=(9, 5.5), sharex=True)
+    fig, axes = plotting.figure(nrows=2, ncols=1, figsize=(9, 6.4), sharex=True, layout="constrained")
     values: dict = {"profiles": []}
-    for (x, info), color, label in zip(profiles, ("c", "m"), ("first input (cyan)", "second input (magenta)")):
-        axes[0].plot(t, x * 100, color=color, lw=1, label=label)
+    # the first profile wide and behind, the second thin and in front, so both show where they cross
+    looks = (("c", 2.0, 2), ("m", 0.7, 3))
+    for (x, info), (color, lw, z), label in zip(profiles, looks, ("first input (cyan, wide)",
+                                                                  "second input (magenta, thin)")):
+        axes[0].plot(t, x * 100, color=color, lw=lw, zorder=z, label=label)
         values["profiles"].append({"seed": info["seed"], "peak_m": float(np.max(np.abs(x))),
                                    "rms_m": float(np.sqrt(np.mean(x**2))), "frequency_rad_s": info["frequency_rad_s"],
                                    "amplitude_m": info["amplitude_m"], "phase_rad": info["phase_rad"]})
@@ -41,12 +44,12 @@ def main() -> None:
     values["iso_8608"] = dict(iso_info, rms_m=float(np.sqrt(np.mean(x_iso**2))), peak_m=float(np.max(np.abs(x_iso))))
     axes[0].set_ylabel("road x_r [cm]")
     axes[0].set_title("Fig. 5.3: road profiles, random 20-sine sums (§5.2)")
-    axes[0].legend(loc="upper right")
+    plotting.legend_right(axes[0], fontsize=8)
     axes[1].plot(t, x_iso * 100, color="0.3", lw=1,
-                 label=f"ISO 8608 class {iso['road_class']} at {iso['speed_m_s']:g} m/s (beyond the thesis)")
+                 label=f"ISO 8608 class {iso['road_class']}\nat {iso['speed_m_s']:g} m/s\n(beyond the thesis)")
     axes[1].set_ylabel("road x_r [cm]")
     axes[1].set_xlabel("time [s]")
-    axes[1].legend(loc="upper right")
+    plotting.legend_right(axes[1], fontsize=8)
     plotting.save(fig, paths.figure(NAME))
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
     print("peaks [m]:", peaks, "ISO rms [m]:", values["iso_8608"]["rms_m"])

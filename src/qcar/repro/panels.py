@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import textwrap
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from qcar.repro import paths, plotting, results, series
 
-__all__ = ["saved_figures", "draw_thesis_figure"]
+__all__ = ["saved_figures", "thesis_figure", "draw_thesis_figure"]
 
 
 def saved_figures() -> list[str]:
@@ -33,8 +34,8 @@ def saved_figures() -> list[str]:
     return sorted(found, key=lambda stem: int(stem.split("_")[2]))
 
 
-def draw_thesis_figure(name: str) -> Path:
-    """Draw one thesis figure from its saved data, ``figures/<name>.png``.
+def thesis_figure(meta: dict[str, Any], data: dict[str, np.ndarray]):
+    """One thesis figure of Figs. 5.4-5.27 from its description and curves.
 
     Each curve is drawn through its bucket minima and maxima in turn, which
     covers what the full record's line covers at this resolution; the widest
@@ -43,25 +44,27 @@ def draw_thesis_figure(name: str) -> Path:
 
     Parameters
     ----------
-    name : str
-        The figure (one of :func:`thesis_figure_names`).
+    meta : dict
+        The figure's description, as a road-test stage writes it
+        (:func:`qcar.repro.roadtests.figure_data`).
+    data : dict of str to numpy.ndarray
+        Its curves: ``time_s`` and each curve's ``<column>_min`` and ``_max``.
 
     Returns
     -------
-    pathlib.Path
-        The PNG written.
+    matplotlib.figure.Figure
+        The figure (not saved).
 
     Raises
     ------
-    FileNotFoundError
-        If the road-test stage has not written the figure's data.
+    KeyError
+        If ``data`` lacks a column a curve of ``meta`` names.
     """
-    meta_path = paths.result(name)
-    if not (meta_path.exists() and meta_path.with_suffix(".csv").exists()):
-        raise FileNotFoundError(f"no saved data for figure {name!r} ({meta_path.name} and .csv): run its road-test "
-                                f"stage first; figures with data: {saved_figures()}")
-    meta = results.read_json(meta_path)["values"]
-    data = series.read_csv(paths.ROOT / meta["data"])
+    for c in meta["curves"]:
+        for end in ("_min", "_max"):
+            if c["column"] + end not in data:
+                raise KeyError(f"figure {meta['figure']}: no column {c['column'] + end!r} for curve {c['label']!r}; "
+                               f"columns: {sorted(data)}")
     t = data["time_s"]
     half = 0.5 * meta["bucket_samples"] / meta["sample_rate_Hz"]
     x = np.column_stack([t, t + half]).ravel()
@@ -79,5 +82,31 @@ def draw_thesis_figure(name: str) -> Path:
     title = f"Fig. {meta['figure']} re-run: {meta['design']}, road {meta['road']}"
     caption = "thesis: " + meta["caption"] + (f" ({meta['caption_note']})" if "caption_note" in meta else "")
     ax.set_title(title + "\n" + textwrap.fill(caption, 110), fontsize=8.5)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=7, frameon=False)
-    return plotting.save(fig, paths.figure(name))
+    plotting.legend_below(ax, ncol=2)
+    return fig
+
+
+def draw_thesis_figure(name: str) -> Path:
+    """Draw one thesis figure from its saved data (:func:`thesis_figure`), ``figures/<name>.png``.
+
+    Parameters
+    ----------
+    name : str
+        The figure (one of :func:`saved_figures`).
+
+    Returns
+    -------
+    pathlib.Path
+        The PNG written.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the road-test stage has not written the figure's data.
+    """
+    meta_path = paths.result(name)
+    if not (meta_path.exists() and meta_path.with_suffix(".csv").exists()):
+        raise FileNotFoundError(f"no saved data for figure {name!r} ({meta_path.name} and .csv): run its road-test "
+                                f"stage first; figures with data: {saved_figures()}")
+    meta = results.read_json(meta_path)["values"]
+    return plotting.save(thesis_figure(meta, series.read_csv(paths.ROOT / meta["data"])), paths.figure(name))

@@ -36,7 +36,8 @@ from qcar.science import models, printed, thesis
 from qcar.sim import roadtest
 
 __all__ = ["SYNTHESIS_STAGE", "BUCKET", "ROWS", "GROUPS", "saved_controller", "synthesised_controller", "stage",
-           "plot_group", "thesis_figure_names", "figure_curves", "envelope", "write_thesis_figures"]
+           "axis_label", "group_figure", "plot_group", "thesis_figure_names", "figure_curves", "envelope",
+           "figure_data", "write_thesis_figures"]
 
 SYNTHESIS_STAGE = "tab_5_synthesis"
 
@@ -44,10 +45,13 @@ SYNTHESIS_STAGE = "tab_5_synthesis"
 # 20 s record drawn by draw_thesis_figure.
 BUCKET = 25
 
-# The grid's rows, each a thesis figure: signal, axis label, the figure name's suffix.
-ROWS = ((models.DEFLECTION, "suspension deflection [m]", "deflection"),
-        (models.ACCELERATION, "performance output", "performance"),
-        (models.FORCE, "control signal u", "control"))
+# The grid's rows, each a thesis figure: signal, axis label (SI), the figure name's suffix.
+ROWS = ((models.DEFLECTION, plotting.signal_label(models.DEFLECTION), "deflection"),
+        (models.ACCELERATION, plotting.signal_label(models.ACCELERATION), "performance"),
+        (models.FORCE, plotting.signal_label(models.FORCE), "control"))
+
+# The designs whose road tests run on a black-box model, in its data-acquisition units rather than SI.
+_DAQ_UNIT_DESIGNS = ("n4s4",)
 
 # Each road-test stage: its first thesis figure and the word its figure names carry.
 # The thesis numbers a stage's figures road by road, three a road (Figs. 5.4-5.6 road 1, 5.7-5.9 road 2).
@@ -144,17 +148,96 @@ def stage(name: str, key: str, figures: str) -> dict[str, Any]:
     values["published_within_continuous_force"] = {
         "value": bool(all(r["within_continuous_force"] for r in pub)), "range": [not hi, not lo],
         "fraction": 1.0 - rr["exceeds_fraction"], "printed_loop_stable": stable, "note": note}
-    plot_group(paths.figure(name), f"Figs. {figures}, {values['design']}", t, panels)
+    plot_group(paths.figure(name), f"Figs. {figures}, {values['design']}", t, panels, group=name)
     write_thesis_figures(name, values["design"], t, panels)
     results.write_json(paths.result(name), {"stage": name, "values": values})
     return values
 
 
-def plot_group(path: Path, title: str, t: np.ndarray, panels: list[dict[str, Any]]) -> None:
+def axis_label(group: str, key: str) -> str:
+    """The y label of one signal's axis in a road-test stage's figures, with the unit its runs are in.
+
+    Parameters
+    ----------
+    group : str
+        The road-test stage (a key of :data:`GROUPS`).
+    key : str
+        The signal (a :data:`ROWS` entry).
+
+    Returns
+    -------
+    str
+        The label; SI units, except for a black-box design's runs, which are
+        in its model's data-acquisition units.
+
+    Raises
+    ------
+    KeyError
+        If ``group`` is not a road-test stage.
+    """
+    if group not in GROUPS:
+        raise KeyError(f"{group!r} is not a road-test stage; known: {sorted(GROUPS)}")
+    return plotting.signal_label(key, "DAQ units" if GROUPS[group][1] in _DAQ_UNIT_DESIGNS else None)
+
+
+def group_figure(title: str, t: np.ndarray, panels: list[dict[str, Any]], group: str | None = None):
     """The overview grid. Rows: deflection, performance output, control signal; columns: the two roads.
 
     Curves that leave the open loop's range (an unstable loop) are clipped and
-    said so.  The one-file-per-figure versions are :func:`draw_thesis_figure`'s.
+    said so.  Each column's legend sits under it, where it hides no data.  The
+    one-file-per-figure versions are :func:`qcar.repro.panels.draw_thesis_figure`'s.
+
+    Parameters
+    ----------
+    title : str
+        The figure's title.
+    t : numpy.ndarray
+        Sample times [s].
+    panels : list of dict
+        One per column: ``road`` (index) and ``curves``, a list of
+        ``(label, color, style, signals)``.
+    group : str, optional
+        The road-test stage, for the units of its axes (:func:`axis_label`); SI if not given.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not saved).
+    """
+    fig, axes = plotting.figure(nrows=3, ncols=len(panels), figsize=(5.6 * len(panels), 9.0), sharex=True,
+                                layout="constrained")
+    axes = np.atleast_2d(axes).reshape(3, len(panels))
+    for j, panel in enumerate(panels):
+        base = {_slug(label): label for label, *_ in panel["curves"]}
+        notes: dict[str, list[str]] = {}
+        for i, (key, ylabel, _) in enumerate(ROWS):
+            ax = axes[i, j]
+            for c in figure_curves(panel, key):
+                label = base[c["column"]]
+                extra = c["label"][len(label):].strip()[1:-1].replace(") (", "; ")
+                if extra:
+                    notes.setdefault(label, []).append(f"{ROWS[i][2]}: {extra}")
+                ax.plot(t[: c["y"].size], c["y"], c["style"], color=c["color"], lw=0.9, label=label)
+            # wrapped: a row of the grid is shorter than the label
+            ax.set_ylabel(textwrap.fill(ylabel if group is None else axis_label(group, key), 28), fontsize=8)
+            if i == 0:
+                ax.set_title(f"road {panel['road'] + 1}")
+            if i == 2:
+                ax.set_xlabel("time [s]")
+        # one legend a column, under its bottom axes: the same runs are drawn in every row
+        entries = {}
+        for ax in axes[:, j]:
+            for h, lb in zip(*ax.get_legend_handles_labels()):
+                entries.setdefault(lb, h)
+        labels = [lb + (f" ({'; '.join(dict.fromkeys(notes[lb]))})" if lb in notes else "") for lb in entries]
+        plotting.legend_below(axes[2, j], handles=list(entries.values()), labels=[textwrap.fill(lb, 90) for lb in labels],
+                              fontsize=6.5)
+    fig.suptitle(title)
+    return fig
+
+
+def plot_group(path: Path, title: str, t: np.ndarray, panels: list[dict[str, Any]], group: str | None = None) -> None:
+    """Draw the overview grid (:func:`group_figure`) to a PNG.
 
     Parameters
     ----------
@@ -165,35 +248,11 @@ def plot_group(path: Path, title: str, t: np.ndarray, panels: list[dict[str, Any
     t : numpy.ndarray
         Sample times [s].
     panels : list of dict
-        One per column: ``road`` (index) and ``curves``, a list of
-        ``(label, color, style, signals)``.
+        One per column (see :func:`group_figure`).
+    group : str, optional
+        The road-test stage, for the units of its axes.
     """
-    fig, axes = plotting.figure(nrows=3, ncols=len(panels), figsize=(5.2 * len(panels), 8.0), sharex=True)
-    axes = np.atleast_2d(axes).reshape(3, len(panels))
-    for j, panel in enumerate(panels):
-        ref = {key: np.max(np.abs(panel["curves"][0][3][key])) for key, _, _ in ROWS if key in panel["curves"][0][3]}
-        for i, (key, ylabel, _) in enumerate(ROWS):
-            ax = axes[i, j]
-            span = 0.0
-            for label, color, style, sig in panel["curves"]:
-                if key not in sig or "aborted" in sig and np.size(sig[key]) < 2:
-                    continue
-                y = np.asarray(sig[key], dtype=float)
-                lim = 4.0 * max(ref.get(key, 0.0), 1e-12) if key != models.FORCE else None
-                shown = y if lim is None else np.clip(y, -lim, lim)
-                clipped = lim is not None and np.any(np.abs(y) > lim)
-                note = f" (diverged, stopped at {sig['aborted_at_s']:.2f} s)" if "aborted" in sig else ""
-                ax.plot(t[: y.size], shown, style, color=color, lw=0.9,
-                        label=label + (" (leaves the range: clipped)" if clipped else "") + note)
-                span = max(span, float(np.max(np.abs(shown))))
-            ax.set_ylabel(ylabel)
-            if i == 0:
-                ax.set_title(f"road {panel['road'] + 1}")
-            if i == 2:
-                ax.set_xlabel("time [s]")
-            ax.legend(loc="upper right", fontsize=6)
-    fig.suptitle(title)
-    plotting.save(fig, path)
+    plotting.save(group_figure(title, t, panels, group), path)
 
 
 def thesis_figure_names(group: str) -> list[str]:
@@ -307,6 +366,59 @@ def _number(name: str) -> int:
     return int(name.split("_")[2])
 
 
+def figure_data(group: str, design: str, t: np.ndarray,
+                panels: list[dict[str, Any]]) -> dict[str, tuple[dict[str, Any], dict[str, np.ndarray]]]:
+    """What each thesis figure of a road-test stage shows: its description and its curves' envelopes.
+
+    Parameters
+    ----------
+    group : str
+        The road-test stage (a key of :data:`GROUPS`).
+    design : str
+        What the figures show, for their titles (the design's label).
+    t : numpy.ndarray
+        Sample times of the full record [s].
+    panels : list of dict
+        The two roads' panels (see :func:`group_figure`), road 1 first.
+
+    Returns
+    -------
+    dict
+        Figure name → ``(meta, columns)``: ``meta`` as written to
+        ``results/<figure>.json`` (caption, axis label, curves' labels and
+        styles), ``columns`` the CSV's (``time_s`` and each curve's
+        ``<column>_min`` and ``_max``).
+
+    Raises
+    ------
+    ValueError
+        If there are not two panels (the thesis's two inputs).
+    """
+    if len(panels) != 2:
+        raise ValueError(f"{group}: {len(panels)} road panels, the thesis figures have two inputs")
+    names = thesis_figure_names(group)
+    dt = float(t[1] - t[0])
+    out = {}
+    for road, panel in enumerate(panels):
+        for i, (key, _, _) in enumerate(ROWS):
+            name = names[3 * road + i]
+            n = _number(name)
+            curves = figure_curves(panel, key)
+            columns = {"time_s": t[::BUCKET]}
+            for c in curves:
+                columns[f"{c['column']}_min"], columns[f"{c['column']}_max"] = envelope(c["y"], t.size)
+            meta = {"figure": f"5.{n}", "caption": thesis.value(f"captions.fig_5_{n}"),
+                    "stage": group, "design": design, "road": road + 1, "signal": key,
+                    "ylabel": axis_label(group, key),
+                    "sample_rate_Hz": 1.0 / dt, "bucket_samples": BUCKET, "record_s": t.size * dt,
+                    "data": f"results/{name}.csv",
+                    "curves": [{k: c[k] for k in ("column", "label", "color", "style")} for c in curves]}
+            if n in _CAPTION_NOTES and group == "fig_5_22_to_5_27_real_system":
+                meta["caption_note"] = _CAPTION_NOTES[n]
+            out[name] = (meta, columns)
+    return out
+
+
 def write_thesis_figures(group: str, design: str, t: np.ndarray, panels: list[dict[str, Any]]) -> list[str]:
     """Write each thesis figure's data: ``results/<figure>.json`` (caption, curves) and ``.csv`` (envelopes).
 
@@ -319,39 +431,16 @@ def write_thesis_figures(group: str, design: str, t: np.ndarray, panels: list[di
     t : numpy.ndarray
         Sample times of the full record [s].
     panels : list of dict
-        The two roads' panels (see :func:`plot_group`), road 1 first.
+        The two roads' panels (see :func:`group_figure`), road 1 first.
 
     Returns
     -------
     list of str
         The figure names written.
-
-    Raises
-    ------
-    ValueError
-        If there are not two panels (the thesis's two inputs).
     """
-    if len(panels) != 2:
-        raise ValueError(f"{group}: {len(panels)} road panels, the thesis figures have two inputs")
-    names = thesis_figure_names(group)
-    dt = float(t[1] - t[0])
-    for road, panel in enumerate(panels):
-        for i, (key, ylabel, _) in enumerate(ROWS):
-            name = names[3 * road + i]
-            n = _number(name)
-            curves = figure_curves(panel, key)
-            starts = t[::BUCKET]
-            columns = {"time_s": starts}
-            for c in curves:
-                columns[f"{c['column']}_min"], columns[f"{c['column']}_max"] = envelope(c["y"], t.size)
-            # 4 significant digits: a tenth of a pixel on any axis
-            series.write_csv(paths.result(name, ".csv"), columns, digits=4)
-            meta = {"figure": f"5.{n}", "caption": thesis.value(f"captions.fig_5_{n}"),
-                    "stage": group, "design": design, "road": road + 1, "signal": key, "ylabel": ylabel,
-                    "sample_rate_Hz": 1.0 / dt, "bucket_samples": BUCKET, "record_s": t.size * dt,
-                    "data": f"results/{name}.csv",
-                    "curves": [{k: c[k] for k in ("column", "label", "color", "style")} for c in curves]}
-            if n in _CAPTION_NOTES and group == "fig_5_22_to_5_27_real_system":
-                meta["caption_note"] = _CAPTION_NOTES[n]
-            results.write_json(paths.result(name), {"stage": group, "values": meta})
-    return names
+    data = figure_data(group, design, t, panels)
+    for name, (meta, columns) in data.items():
+        # 4 significant digits: a tenth of a pixel on any axis
+        series.write_csv(paths.result(name, ".csv"), columns, digits=4)
+        results.write_json(paths.result(name), {"stage": group, "values": meta})
+    return list(data)
