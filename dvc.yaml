@@ -387,9 +387,11 @@ stages:
       - src/qcar/__init__.py
       - src/qcar/repro/__init__.py
       - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
       - src/qcar/science/thesis.py
       - mjcf/quarter_car.xml
       - mjcf/scene.xml
@@ -943,6 +945,7 @@ stages:
         - src/qcar/repro/results.py
         - src/qcar/repro/series.py
         - src/qcar/science/__init__.py
+        - src/qcar/science/models.py
         - src/qcar/science/thesis.py
         - results/${key}_${item}.json
         - results/${key}_${item}.csv
@@ -1371,6 +1374,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/models.py
       - src/qcar/science/thesis.py
       - results/fig_4_6_sine_test_rig.json
     outs:

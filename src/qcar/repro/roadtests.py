@@ -212,12 +212,18 @@ def group_figure(title: str, t: np.ndarray, panels: list[dict[str, Any]], group:
         notes: dict[str, list[str]] = {}
         for i, (key, ylabel, _) in enumerate(ROWS):
             ax = axes[i, j]
-            for c in figure_curves(panel, key):
+            curves = figure_curves(panel, key)
+            # the widest curve (a diverging loop) at the back, so that it does not cover the others
+            spans = [float(np.max(np.abs(c["y"]))) for c in curves]
+            for rank, k in enumerate(sorted(range(len(curves)), key=lambda k: -spans[k])):
+                c = curves[k]
                 label = base[c["column"]]
-                extra = c["label"][len(label):].strip()[1:-1].replace(") (", "; ")
-                if extra:
-                    notes.setdefault(label, []).append(f"{ROWS[i][2]}: {extra}")
-                ax.plot(t[: c["y"].size], c["y"], c["style"], color=c["color"], lw=0.9, label=label)
+                for extra in c["label"][len(label):].strip()[1:-1].split(") ("):
+                    if extra.startswith("leaves"):
+                        notes.setdefault(label, []).append(f"{ROWS[i][2]} clipped at {extra.split()[1].rstrip(':')}")
+                    elif extra:
+                        notes.setdefault(label, []).append(extra)
+                ax.plot(t[: c["y"].size], c["y"], c["style"], color=c["color"], lw=0.9, label=label, zorder=2 + rank)
             # wrapped: a row of the grid is shorter than the label
             ax.set_ylabel(textwrap.fill(ylabel if group is None else axis_label(group, key), 28), fontsize=8)
             if i == 0:
