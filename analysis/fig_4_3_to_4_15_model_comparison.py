@@ -65,7 +65,15 @@ YLABEL = {0: "upper mass acceleration [m/s²]", 1: "suspension deflection [m]"}
 # Figures whose models track the record too closely to tell apart by eye: a second panel shows each model's
 # residual, its prediction minus the record.
 RESIDUAL_FIGURES = ("4.12", "4.13")
-RESIDUAL_LABEL = {0: "model − rig [m/s²]", 1: "model − rig [m]"}
+RESIDUAL_UNIT = {0: "m/s²", 1: "m"}
+PREFIXES = {0: "", -3: "m", -6: "µ", -9: "n"}
+
+
+def si_scaled(y: np.ndarray, unit: str) -> tuple[np.ndarray, str]:
+    """``y`` in the SI-prefixed unit that puts its largest magnitude in [1, 1000), so the axis needs no multiplier."""
+    peak = float(np.max(np.abs(y)))
+    k = min(max(3 * int(np.floor(np.log10(peak) / 3)), -9), 0) if peak > 0 else 0
+    return y / 10.0**k, PREFIXES[k] + unit
 
 
 def simulated(p: dict, cfg: rig.RigConfig, sensors: SensorModel):
@@ -240,10 +248,11 @@ def main() -> None:
         bottom = ax
         if residual:
             ax_r.axhline(0.0, color=plotting.COLORS["measured"], lw=1.0)
-            for key in keys:
+            res, unit = si_scaled(np.column_stack([preds[key][w, j] - y_va[w, j] for key in keys]), RESIDUAL_UNIT[j])
+            for col, key in enumerate(keys):
                 c, ls = STYLE[key]
-                ax_r.plot(t[w], preds[key][w, j] - y_va[w, j], color=c, lw=1.0, ls=ls)
-            ax_r.set(ylabel=RESIDUAL_LABEL[j], title="residual: each model's prediction minus the record")
+                ax_r.plot(t[w], res[:, col], color=c, lw=1.0, ls=ls)
+            ax_r.set(ylabel=f"model − rig [{unit}]", title="residual: each model's prediction minus the record")
             ax_r.title.set_fontsize(9)
             bottom = ax_r
         bottom.set_xlabel("time [s]")

@@ -206,3 +206,12 @@ def test_stage_figures_are_clean(stage, load_stage, monkeypatch):
     for name, problems in drawn:
         assert problems == [], name
     assert all(paths.FIGURES / name for name, _ in drawn)
+
+
+def test_an_axis_multiplier_apart_from_the_label_is_reported():
+    fig, ax = _dense_axes("residual [m]")
+    plotting.legend_below(ax)
+    ax.lines[0].set_ydata(1e-5 * ax.lines[0].get_ydata())
+    ax.relim()
+    ax.autoscale_view()
+    assert any("multiplier" in p for p in plotting.layout_problems(fig))

@@ -290,8 +290,9 @@ def layout_problems(fig) -> list[str]:
 
     Checked: every axes that plots data has a y label with a unit (``[...]``
     or ``(dimensionless)``); no label, title or legend entry is a code
-    identifier (``body_acceleration_m_s2``); no legend covers a plotted point
-    or line of any axes; no two texts (labels, tick labels, titles,
+    identifier (``body_acceleration_m_s2``); no axis shows a multiplier
+    (``1e-5``) apart from its label; no legend covers a plotted point or line
+    of any axes; no two texts (labels, tick labels, titles,
     annotations, legends) overlap; every annotation lies inside its axes; an
     x axis shows at least three labelled ticks.
 
@@ -315,6 +316,11 @@ def layout_problems(fig) -> list[str]:
         name = ax.get_title() or ax.get_ylabel() or "an axes"
         if not _UNIT.search(ax.get_ylabel()):
             problems.append(f"axes {name!r}: y label {ax.get_ylabel()!r} has no unit in [..] or '(dimensionless)'")
+        for axis in (ax.xaxis, ax.yaxis):
+            offset = axis.get_offset_text()
+            if offset.get_visible() and offset.get_text().strip():
+                problems.append(f"axes {name!r}: a multiplier {offset.get_text()!r} apart from the axis label "
+                                "(scale the data to a prefixed unit instead)")
         shown = _drawn_ticklabels(ax, renderer, "x")
         # an axis whose tick labels are hidden (a shared x axis) has none shown, and is not counted
         if 0 < len(shown) < 3:

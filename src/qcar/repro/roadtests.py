@@ -231,10 +231,11 @@ def group_figure(title: str, t: np.ndarray, panels: list[dict[str, Any]], group:
             if i == 2:
                 ax.set_xlabel("time [s]")
         # one legend a column, under its bottom axes: the same runs are drawn in every row
-        entries = {}
+        drawn = {}
         for ax in axes[:, j]:
             for h, lb in zip(*ax.get_legend_handles_labels()):
-                entries.setdefault(lb, h)
+                drawn.setdefault(lb, h)
+        entries = {lb: drawn[lb] for lb in base.values() if lb in drawn}   # in the panel's order
         labels = [lb + (f" ({'; '.join(dict.fromkeys(notes[lb]))})" if lb in notes else "") for lb in entries]
         plotting.legend_below(axes[2, j], handles=list(entries.values()), labels=[textwrap.fill(lb, 90) for lb in labels],
                               fontsize=6.5)
