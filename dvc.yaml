@@ -391,7 +391,6 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
-      - src/qcar/science/models.py
       - src/qcar/science/thesis.py
       - mjcf/quarter_car.xml
       - mjcf/scene.xml
@@ -945,7 +944,6 @@ stages:
         - src/qcar/repro/results.py
         - src/qcar/repro/series.py
         - src/qcar/science/__init__.py
-        - src/qcar/science/models.py
         - src/qcar/science/thesis.py
         - results/${key}_${item}.json
         - results/${key}_${item}.csv
@@ -1374,7 +1372,6 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
-      - src/qcar/science/models.py
       - src/qcar/science/thesis.py
       - results/fig_4_6_sine_test_rig.json
     outs:

@@ -1,4 +1,4 @@
-"""Figure conventions: the project style, signal labels with units, legends that hide no data, byte-stable PNGs.
+"""Figure conventions: the project style, legends that hide no data, a layout check, byte-stable PNGs.
 
 Importing this module leaves matplotlib's backend alone (a notebook keeps its
 own); the pipeline's stage scripts call :func:`use_pipeline_backend` first.
@@ -19,9 +19,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import ticker, transforms
 
-from qcar.science import models
-
-__all__ = ["STYLE", "COLORS", "SIGNAL_LABELS", "use_pipeline_backend", "figure", "signal_label", "legend_below",
+__all__ = ["STYLE", "COLORS", "use_pipeline_backend", "figure", "legend_below",
            "legend_right", "legend_under_figure", "log_ticks", "layout_problems", "save"]
 
 STYLE = {
@@ -39,19 +37,6 @@ STYLE = {
 # blue mathematical, red tuned, green N4S4, black real system).
 COLORS = {"mathematical": "tab:blue", "tuned": "tab:red", "n4s4": "tab:green",
           "measured": "black", "variant": "tab:orange", "variant2": "tab:purple"}
-
-# What a signal is called on an axis, and its SI unit.  The performance output
-# z of the generalized plant is the body (upper mass) acceleration and the
-# control signal u the actuator force (qcar.science.plant.generalized_plant's
-# defaults, thesis §5.1: "the upper mass acceleration is taken as the
-# performance output").
-SIGNAL_LABELS = {
-    models.DEFLECTION: ("suspension deflection y = x_s − x_u", "m"),
-    models.ACCELERATION: ("performance output z = body acceleration", "m/s²"),
-    models.FORCE: ("control signal u = actuator force", "N"),
-    models.ROAD: ("road displacement x_r", "m"),
-    models.BODY_DISPLACEMENT: ("body displacement x_s", "m"),
-}
 
 # A unit on an axis label: "[...]" or the word for none.
 _UNIT = re.compile(r"\[[^\]]+\]|\(dimensionless\)")
@@ -86,32 +71,6 @@ def figure(**kwargs):
     """
     with plt.rc_context(STYLE):
         return plt.subplots(**kwargs)
-
-
-def signal_label(signal: str, unit: str | None = None) -> str:
-    """The axis label of a signal: what it is and, in brackets, its unit.
-
-    Parameters
-    ----------
-    signal : str
-        A signal name of :mod:`qcar.science.models` (a key of :data:`SIGNAL_LABELS`).
-    unit : str, optional
-        The unit, if not the SI one (a black-box model's data-acquisition units).
-
-    Returns
-    -------
-    str
-        E.g. ``"control signal u = actuator force [N]"``.
-
-    Raises
-    ------
-    KeyError
-        If the signal has no label.
-    """
-    if signal not in SIGNAL_LABELS:
-        raise KeyError(f"signal {signal!r} has no axis label; labelled: {sorted(SIGNAL_LABELS)}")
-    words, si = SIGNAL_LABELS[signal]
-    return f"{words} [{unit or si}]"
 
 
 def _below_offset_pt(ax) -> float:

@@ -35,9 +35,9 @@ from qcar.repro import paths, plotting, results, series
 from qcar.science import models, printed, thesis
 from qcar.sim import roadtest
 
-__all__ = ["SYNTHESIS_STAGE", "BUCKET", "ROWS", "GROUPS", "saved_controller", "synthesised_controller", "stage",
-           "axis_label", "group_figure", "plot_group", "thesis_figure_names", "figure_curves", "envelope",
-           "figure_data", "write_thesis_figures"]
+__all__ = ["SYNTHESIS_STAGE", "BUCKET", "SIGNAL_LABELS", "ROWS", "GROUPS", "signal_label", "saved_controller",
+           "synthesised_controller", "stage", "axis_label", "group_figure", "plot_group", "thesis_figure_names",
+           "figure_curves", "envelope", "figure_data", "write_thesis_figures"]
 
 SYNTHESIS_STAGE = "tab_5_synthesis"
 
@@ -45,10 +45,50 @@ SYNTHESIS_STAGE = "tab_5_synthesis"
 # 20 s record drawn by draw_thesis_figure.
 BUCKET = 25
 
+# What a signal is called on an axis, and its SI unit.  The performance output
+# z of the generalized plant is the body (upper mass) acceleration and the
+# control signal u the actuator force (qcar.science.plant.generalized_plant's
+# defaults, thesis §5.1: "the upper mass acceleration is taken as the
+# performance output").
+SIGNAL_LABELS = {
+    models.DEFLECTION: ("suspension deflection y = x_s − x_u", "m"),
+    models.ACCELERATION: ("performance output z = body acceleration", "m/s²"),
+    models.FORCE: ("control signal u = actuator force", "N"),
+    models.ROAD: ("road displacement x_r", "m"),
+    models.BODY_DISPLACEMENT: ("body displacement x_s", "m"),
+}
+
+
+def signal_label(signal: str, unit: str | None = None) -> str:
+    """The axis label of a signal: what it is and, in brackets, its unit.
+
+    Parameters
+    ----------
+    signal : str
+        A signal name of :mod:`qcar.science.models` (a key of :data:`SIGNAL_LABELS`).
+    unit : str, optional
+        The unit, if not the SI one (a black-box model's data-acquisition units).
+
+    Returns
+    -------
+    str
+        E.g. ``"control signal u = actuator force [N]"``.
+
+    Raises
+    ------
+    KeyError
+        If the signal has no label.
+    """
+    if signal not in SIGNAL_LABELS:
+        raise KeyError(f"signal {signal!r} has no axis label; labelled: {sorted(SIGNAL_LABELS)}")
+    words, si = SIGNAL_LABELS[signal]
+    return f"{words} [{unit or si}]"
+
+
 # The grid's rows, each a thesis figure: signal, axis label (SI), the figure name's suffix.
-ROWS = ((models.DEFLECTION, plotting.signal_label(models.DEFLECTION), "deflection"),
-        (models.ACCELERATION, plotting.signal_label(models.ACCELERATION), "performance"),
-        (models.FORCE, plotting.signal_label(models.FORCE), "control"))
+ROWS = ((models.DEFLECTION, signal_label(models.DEFLECTION), "deflection"),
+        (models.ACCELERATION, signal_label(models.ACCELERATION), "performance"),
+        (models.FORCE, signal_label(models.FORCE), "control"))
 
 # The designs whose road tests run on a black-box model, in its data-acquisition units rather than SI.
 _DAQ_UNIT_DESIGNS = ("n4s4",)
@@ -177,7 +217,7 @@ def axis_label(group: str, key: str) -> str:
     """
     if group not in GROUPS:
         raise KeyError(f"{group!r} is not a road-test stage; known: {sorted(GROUPS)}")
-    return plotting.signal_label(key, "DAQ units" if GROUPS[group][1] in _DAQ_UNIT_DESIGNS else None)
+    return signal_label(key, "DAQ units" if GROUPS[group][1] in _DAQ_UNIT_DESIGNS else None)
 
 
 def group_figure(title: str, t: np.ndarray, panels: list[dict[str, Any]], group: str | None = None):
