@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from qcar.repro import panels, paths, plotting, results, roadtests, series  # noqa: E402
+from qcar.repro import panels, plotting, results, roadtests, series  # noqa: E402
 from qcar.science import models  # noqa: E402
 
 
@@ -205,7 +205,6 @@ def test_stage_figures_are_clean(stage, load_stage, monkeypatch):
     assert drawn, f"{stage} drew no figure"
     for name, problems in drawn:
         assert problems == [], name
-    assert all(paths.FIGURES / name for name, _ in drawn)
 
 
 def test_an_axis_multiplier_apart_from_the_label_is_reported():
