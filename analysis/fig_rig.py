@@ -109,7 +109,6 @@ def annotate(raw: Path, pixels: dict[str, list[float]], out: Path) -> None:
 def main() -> None:
     p = results.params(NAME)
     out = paths.figure(NAME)
-    out.parent.mkdir(parents=True, exist_ok=True)
     scene = paths.ROOT / "mjcf" / "scene.xml"
     parts = json.dumps({k: [kind, names, list(offset)] for k, (kind, names, offset, _) in PARTS.items()})
     errors = []
@@ -128,7 +127,7 @@ def main() -> None:
     if out.exists():
         print("no headless OpenGL available (" + "; ".join(errors) + f"); keeping the committed {out.name}")
         return
-    raise SystemExit("no headless OpenGL available and no committed picture: " + "; ".join(errors))
+    raise results.StageError("no headless OpenGL available and no committed picture: " + "; ".join(errors))
 
 
 if __name__ == "__main__":

@@ -47,6 +47,9 @@ science.iso2631           ISO 2631-1 W_k comfort weighting and weighted RMS
 science.derivation        the §4.2 equations of motion re-derived, Chapter 2's formulas as printed
 science.consistency       consistency checks between the thesis's parameters, matrices and formulas
 science.realisability     whether a controller can be realised on a sampled rig (DAQ, sensor, actuator)
+science.mu                the structured singular value: D/G-scaling upper bound (LMI, AB13MD), lower bound
+science.uncertain         the physical model with real parametric uncertainty as an LFT
+science.robust            robust stability margin and worst-case H∞ norm over a parameter box
 
 ``qcar.sim``:
 
@@ -97,7 +100,7 @@ repro.report.tables        the generated tables (claims ledger, verdict counts, 
 repro.report.figures       figures palette-compressed and embedded, with the thesis's captions
 repro.report.blocks        the block placeholders (tables and figures)
 repro.report.document      template -> self-contained HTML page, and the file written
-repro.report.pdf           the optional PDF
+repro.report.article       the same template as a PDF article (Typst), ``paper/replication.pdf``
 repro.mjcfdoc      the documentation of the MuJoCo rig's files (``mjcf/README.md``)
 repro.roadtests    the road-test stages (Figs. 5.4-5.27): runs to results and figures
 repro.panels       one thesis figure of Figs. 5.4-5.27 drawn from the data its stage saved

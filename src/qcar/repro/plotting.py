@@ -19,6 +19,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import ticker, transforms
 
+from qcar.repro import results
+
 __all__ = ["STYLE", "COLORS", "use_pipeline_backend", "figure", "legend_below",
            "legend_right", "legend_under_figure", "log_ticks", "layout_problems", "save"]
 
@@ -346,8 +348,7 @@ def save(fig, path: Path) -> Path:
     if problems:
         plt.close(fig)
         raise ValueError(f"{path.name}: " + "; ".join(problems))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with plt.rc_context(STYLE):
-        fig.savefig(path, metadata={"Software": None}, bbox_inches="tight")
+    with plt.rc_context(STYLE), results.output_file(path) as tmp:
+        fig.savefig(tmp, metadata={"Software": None}, bbox_inches="tight")
     plt.close(fig)
     return path
