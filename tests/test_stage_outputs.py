@@ -70,6 +70,7 @@ results.write_json(paths.result("fig_4_6_sine_test_rig"), {"stage": "new", "valu
 assert results.read_json(paths.result("fig_4_6_sine_test_rig"))["stage"] == "new"   # a stage reads its own writes
 fig, ax = plotting.figure()
 ax.plot([0, 1], [0, 1])
+ax.set(xlabel="x [m]", ylabel="y [m]")   # plotting.save refuses an axis without a unit
 plotting.save(fig, paths.figure("fig_4_6_sine_test_rig"))
 results.write_text(paths.result("extra", ".md"), "a new table")
 if sys.argv[1] == "raise":
