@@ -388,6 +388,7 @@ stages:
       - src/qcar/__init__.py
       - src/qcar/repro/__init__.py
       - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
