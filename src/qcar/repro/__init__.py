@@ -16,7 +16,7 @@ Modules
 ``plotting``     figure conventions: the ``agg`` backend and byte-stable PNGs
 ``notebooks``    executing and rendering the jupytext notebooks, reproducibly
 ``report``       the replication report (a package: sources, placeholders, markup, tables, figures,
-                 blocks, document, pdf)
+                 blocks, document, article)
 ``mjcfdoc``      the README of the MuJoCo rig's files (parameter table, modifications)
 ``roadtests``    the road-test stages (Figs. 5.4-5.27): runs, overview grids, each figure's data
 ``panels``       one thesis figure of Figs. 5.4-5.27 drawn from its saved data
@@ -26,9 +26,26 @@ Modules
 ``reads``        what a DVC stage reads from the transcription and ``params.yaml``, recorded as it runs
 """
 
-__all__: list[str] = []
+__all__ = ["PINNED_KERNELS"]
 
 import os as _os
+import platform as _platform
+import sys as _sys
+
+#: CPU-dispatched numerical kernels a pipeline stage runs with.  OpenBLAS and numpy pick their kernels
+#: by CPU at load time, and kernels differ in the last bits (FMA order, vector widths); a saturated or
+#: diverging closed loop amplifies those bits into visibly different results, so the committed outputs
+#: would then hold only on one CPU model.  Pinned to the AVX2 ("Haswell", x86-64-v3) level that every
+#: current x86-64 server has, outputs are the same on Intel and AMD machines with or without AVX-512.
+PINNED_KERNELS = {"OPENBLAS_CORETYPE": "Haswell", "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR"}
+
+if (_os.environ.get("DVC_STAGE") and _platform.machine().lower() in ("x86_64", "amd64")
+        and any(_os.environ.get(k) != v for k, v in PINNED_KERNELS.items())):
+    # The kernels are chosen when the libraries load, which may have happened before this import: the
+    # stage starts again in a fresh interpreter with the pinned environment (once: the check above).
+    _sys.stdout.flush()
+    _sys.stderr.flush()
+    _os.execve(_sys.executable, [_sys.executable, *_sys.orig_argv[1:]], {**_os.environ, **PINNED_KERNELS})
 
 if _os.environ.get("DVC_STAGE"):
     # Inside a DVC stage: record what it reads, for its declared params (qcar.repro.reads).  The
