@@ -1,0 +1,828 @@
+"""Monte Carlo study of the §5.2 closed-loop road tests over drawn plant parameters, chunked and resumable.
+
+A study runs one controller, in closed loop u = K y on the suspension
+deflection, on every draw of the physical parameters (an ``(n, 5)`` array in
+:data:`qcar.science.uncertain.PARAMETERS` order) and every road of a road set
+(the two §5.2 profiles and an ISO 8608 road, :func:`road_set`), and keeps per
+draw and road: the discrete loop's spectral radius (stable when below 1), peak
+and RMS suspension deflection, body acceleration, its ISO 2631-1 W_k
+weighted RMS (:func:`qcar.science.iso2631.weighted_rms`'s filter) and the
+actuator force, set against a force limit (the XTB38's continuous force).
+
+Two paths:
+
+``linear``
+    The physical model (eq. 4.24) of each draw, discretised exactly (zero-order
+    hold), with the controller discretised as the runner does (Tustin,
+    :meth:`~qcar.sim.controller.DiscreteController.from_continuous`); the
+    draws × roads closed loops advance together, one sample at a time, with
+    row-wise arithmetic (a row's result does not depend on the other rows, so
+    not on how draws are chunked).  The force is not saturated unless a limit
+    is given, so the force figures are what the controller demands.
+``mujoco``
+    The MJCF rig of each draw's parameters (saturation and stroke stops on),
+    one :func:`qcar.sim.runner.run` per draw and road: the rig's closed loop
+    steps MuJoCo once a sample from Python, so batching draws in one process
+    gains nothing (MuJoCo's step dominates); the scale-out is over processes.
+
+Randomness: the sensors (noise, quantisation, :class:`~qcar.sim.sensors.SensorModel`)
+of draw i on road j are seeded by :func:`draw_seed` from the study seed and
+(i, j) alone, so a draw's result does not depend on the chunking, the number
+of workers or the order in which chunks finish.  The metrics are of the
+signals as the sensors report them (what the rig would record).
+
+:func:`run_study` splits the draws into chunks, runs the missing ones on
+Dask distributed (a ``LocalCluster`` by default, or an existing scheduler)
+and writes each chunk to ``chunk_<k>.npz`` as it finishes, next to a
+``manifest.json`` that fixes what the study is; a rerun on the same folder
+skips the chunks already there (an interrupted study resumes).  The chunk
+files are written deterministically (fixed zip timestamps), so the same study
+gives byte-identical files on any number of workers.
+
+Examples
+--------
+>>> import numpy as np, control as ct
+>>> from qcar.science import models
+>>> from qcar.sim import study
+>>> p = models.QuarterCarParams.tuned()
+>>> draws = np.array([[p.m_s, p.m_u, p.k_s, p.k_t, p.c]])
+>>> K = ct.ss([], [], [], [[-50.0]], inputs=[models.DEFLECTION], outputs=[models.FORCE])
+>>> t = np.arange(500) / 1000.0
+>>> spec = study.StudySpec(K, (("sine", 0.01 * np.sin(10 * t)),), 1000.0, study_seed=1)
+>>> r = study.linear_chunk(spec, draws, 0)
+>>> bool(r["stable"][0]), r["deflection_peak_m"].shape
+(True, (1, 1))
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import math
+import os
+import time
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+import control as ct
+import numpy as np
+from scipy import signal
+
+from qcar.science import iso2631, models, uncertain
+
+from qcar.sim import backends, catalog, recording, rig, runner, signals
+from qcar.sim.controller import DiscreteController
+from qcar.sim.sensors import SensorModel
+
+__all__ = ["PATHS", "METRICS", "StudyError", "StudySpec", "road_set", "draw_seed", "params_of", "closed_loop_radius",
+           "linear_chunk", "mujoco_chunk", "run_chunk", "chunk_bounds", "write_npz", "read_chunks", "run_study",
+           "summary", "worst_draws", "record_draw"]
+
+PATHS = ("linear", "mujoco")
+# Per draw and road, in SI units; the force is the applied one (the demand when unsaturated).
+METRICS = ("deflection_peak_m", "deflection_rms_m", "acceleration_peak_m_s2", "acceleration_rms_m_s2",
+           "iso2631_weighted_rms_m_s2", "force_peak_N", "force_rms_N")
+_BLOCK = 1000          # samples a block of the linear path keeps in memory before reducing it
+_FIXED_ZIP_TIME = (1980, 1, 1, 0, 0, 0)     # the earliest a zip can carry: no wall clock in the files
+MANIFEST = "manifest.json"
+
+
+class StudyError(ValueError):
+    """A study's inputs or folder are not what is expected."""
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """What one study runs, apart from the parameter draws.
+
+    Parameters
+    ----------
+    controller : control.StateSpace
+        Continuous SISO controller, suspension deflection [m] in, force [N] out (u = +K y).
+    roads : sequence of (str, numpy.ndarray)
+        Named road displacement records [m], all of the same length.
+    sample_rate_Hz : float
+        Sample rate of the roads and the loop [Hz].
+    path : str
+        ``"linear"`` or ``"mujoco"``.
+    study_seed : int
+        Seed from which every draw's sensor seed is derived (:func:`draw_seed`).
+    sensors : SensorModel
+        Sensor noise and quantisation (exact if empty).
+    force_limit_N : float
+        Force the linear path saturates at (``inf``: none, the demand is reported).
+    rig_section : dict, optional
+        The ``rig`` section of params.yaml (``mujoco`` path only).
+
+    Raises
+    ------
+    StudyError
+        If the path is unknown, a road is not a finite 1-D record, the roads differ
+        in length, the sample rate is not a positive number, the controller is not
+        a continuous SISO system, or the mujoco path lacks ``rig_section``.
+    """
+
+    controller: ct.StateSpace
+    roads: tuple[tuple[str, np.ndarray], ...]
+    sample_rate_Hz: float
+    path: str = "linear"
+    study_seed: int = 0
+    sensors: SensorModel = field(default_factory=SensorModel)
+    force_limit_N: float = math.inf
+    rig_section: Mapping[str, Any] | None = None
+
+    def __post_init__(self) -> None:
+        if self.path not in PATHS:
+            raise StudyError(f"StudySpec.path must be one of {PATHS}, got {self.path!r}")
+        if not self.roads:
+            raise StudyError("StudySpec.roads: expected at least one (name, record) pair")
+        n = None
+        for name, r in self.roads:
+            r = np.asarray(r)
+            if r.ndim != 1 or r.size < 2 or not np.all(np.isfinite(r)):
+                raise StudyError(f"StudySpec.roads[{name!r}]: expected a finite 1-D record of >= 2 samples")
+            if n is not None and r.size != n:
+                raise StudyError(f"StudySpec.roads[{name!r}]: {r.size} samples, the first road has {n}")
+            n = r.size
+        if not (isinstance(self.sample_rate_Hz, (int, float)) and self.sample_rate_Hz > 0):
+            raise StudyError(f"StudySpec.sample_rate_Hz must be a number > 0, got {self.sample_rate_Hz!r}")
+        K = self.controller
+        if not isinstance(K, ct.StateSpace) or K.dt not in (0, None) or K.ninputs != 1 or K.noutputs != 1:
+            raise StudyError("StudySpec.controller: expected a continuous-time SISO control.StateSpace")
+        if self.path == "mujoco" and self.rig_section is None:
+            raise StudyError("StudySpec.rig_section: the mujoco path needs the rig section of params.yaml")
+
+    @property
+    def n_samples(self) -> int:
+        """Samples per road."""
+        return int(np.asarray(self.roads[0][1]).size)
+
+    def fingerprint(self) -> str:
+        """SHA-256 of everything that determines the results (not the draws).
+
+        Returns
+        -------
+        str
+            Hex digest.
+        """
+        h = hashlib.sha256()
+        K = self.controller
+        for M in (K.A, K.B, K.C, K.D):
+            h.update(np.ascontiguousarray(np.asarray(M, dtype=float)).tobytes())
+        for name, r in self.roads:
+            h.update(name.encode())
+            h.update(np.ascontiguousarray(np.asarray(r, dtype=float)).tobytes())
+        h.update(json.dumps({"fs": float(self.sample_rate_Hz), "path": self.path, "seed": int(self.study_seed),
+                             "noise": dict(self.sensors.noise_std), "quantum": dict(self.sensors.quantum),
+                             "limit": repr(float(self.force_limit_N)), "rig": self.rig_section},
+                            sort_keys=True, default=str).encode())
+        return h.hexdigest()
+
+
+def road_set(section: Mapping[str, Any], duration_s: float | None = None) -> tuple[tuple[str, np.ndarray], ...]:
+    """The two §5.2 road profiles and the ISO 8608 road of the ``road_test`` settings.
+
+    Parameters
+    ----------
+    section : mapping
+        The ``road_test`` section of params.yaml (its ``iso_8608`` entry for the third road).
+    duration_s : float, optional
+        Keep only the first ``duration_s`` seconds of each road (all of it if None).
+
+    Returns
+    -------
+    tuple of (str, numpy.ndarray)
+        ``("road_1", ...)``, ``("road_2", ...)``, ``("iso_8608_<class>", ...)``, displacement [m].
+
+    Raises
+    ------
+    StudyError
+        If ``duration_s`` is not a positive number of at most the roads' duration.
+    """
+    fs = float(section["sample_rate_Hz"])
+    out = [(f"road_{i + 1}", r) for i, (r, _) in enumerate(catalog.road_profiles_from(section))]
+    iso = section["iso_8608"]
+    t = np.arange(out[0][1].size) / fs
+    x, _ = signals.iso_8608(t, road_class=iso["road_class"], speed_m_s=iso["speed_m_s"], seed=iso["seed"],
+                            n_waves=iso["n_waves"])
+    out.append((f"iso_8608_{iso['road_class']}", x))
+    if duration_s is not None:
+        n = int(round(float(duration_s) * fs))
+        if not 2 <= n <= t.size:
+            raise StudyError(f"duration_s must be between {2 / fs:g} and {t.size / fs:g} s, got {duration_s!r}")
+        out = [(name, r[:n]) for name, r in out]
+    return tuple(out)
+
+
+def draw_seed(study_seed: int, draw: int, road: int) -> int:
+    """The sensor seed of draw ``draw`` on road ``road``: a function of the three integers only.
+
+    Parameters
+    ----------
+    study_seed : int
+        The study's seed.
+    draw : int
+        Index of the draw in the whole study (not in its chunk).
+    road : int
+        Index of the road.
+
+    Returns
+    -------
+    int
+        A 63-bit seed (``numpy.random.SeedSequence`` with spawn key ``(draw, road)``).
+    """
+    ss = np.random.SeedSequence(int(study_seed), spawn_key=(int(draw), int(road)))
+    return int(ss.generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
+def params_of(row: np.ndarray) -> models.QuarterCarParams:
+    """A :class:`~qcar.science.models.QuarterCarParams` from one row in PARAMETERS order.
+
+    Parameters
+    ----------
+    row : numpy.ndarray
+        (m_s, m_u, k_s, k_t, c) [SI].
+
+    Returns
+    -------
+    QuarterCarParams
+        The parameters.
+    """
+    return models.QuarterCarParams(**{k: float(v) for k, v in zip(uncertain.PARAMETERS, row)})
+
+
+def _check_draws(draws: np.ndarray) -> np.ndarray:
+    d = np.asarray(draws, dtype=float)
+    if d.ndim != 2 or d.shape[1] != len(uncertain.PARAMETERS):
+        raise StudyError(f"draws: expected an (n, {len(uncertain.PARAMETERS)}) array in {uncertain.PARAMETERS} "
+                         f"order, got shape {d.shape}")
+    if not np.all(np.isfinite(d)) or np.any(d[:, :2] <= 0) or np.any(d[:, 2:] < 0):
+        raise StudyError("draws: masses must be finite and > 0, stiffnesses and damping finite and >= 0")
+    return d
+
+
+def _discrete_plants(draws: np.ndarray, dt: float) -> tuple[np.ndarray, ...]:
+    """Ad, Bd (road, force), C, D (acceleration, deflection) per draw."""
+    outs = [models.ACCELERATION, models.DEFLECTION]
+    Ad, Bd, C, D = [], [], [], []
+    for row in draws:
+        sys = models.physical_model(params_of(row), outputs=outs, name="draw")
+        a, b = models.zoh(sys, dt)
+        Ad.append(a), Bd.append(b), C.append(np.asarray(sys.C)), D.append(np.asarray(sys.D))
+    return np.array(Ad), np.array(Bd), np.array(C), np.array(D)
+
+
+def closed_loop_radius(draws: np.ndarray, controller: ct.StateSpace, sample_rate_Hz: float) -> np.ndarray:
+    """Spectral radius of each draw's sampled closed loop (plant ZOH, controller Tustin); < 1 is stable.
+
+    Parameters
+    ----------
+    draws : numpy.ndarray
+        (n, 5) parameters in PARAMETERS order [SI].
+    controller : control.StateSpace
+        Continuous controller, deflection in, force out.
+    sample_rate_Hz : float
+        Loop rate [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        (n,) max |eigenvalue| of the closed loop's state matrix.
+
+    Raises
+    ------
+    StudyError
+        If ``draws`` is not an (n, 5) array of admissible parameters.
+    """
+    d = _check_draws(draws)
+    Ad, Bd, C, _ = _discrete_plants(d, 1.0 / sample_rate_Hz)
+    return _radius(Ad, Bd, C, DiscreteController.from_continuous(controller, 1.0 / sample_rate_Hz))
+
+
+def _radius(Ad: np.ndarray, Bd: np.ndarray, C: np.ndarray, K: DiscreteController) -> np.ndarray:
+    n, nk = Ad.shape[0], K.order
+    cy = C[:, 1, :]                                   # deflection row, (n, 4)
+    bf = Bd[:, :, 1]                                  # force column, (n, 4)
+    top = np.concatenate([Ad + bf[:, :, None] * K.D[0, 0] * cy[:, None, :],
+                          bf[:, :, None] * K.C[None, :, :]], axis=2)
+    bot = np.concatenate([K.B[None, :, :] * cy[:, None, :], np.broadcast_to(K.A, (n, nk, nk))], axis=2)
+    Acl = np.concatenate([top, bot], axis=1)
+    return np.max(np.abs(np.linalg.eigvals(Acl)), axis=1)
+
+
+def _metrics(defl: Sequence[np.ndarray], acc: Sequence[np.ndarray], force: Sequence[np.ndarray],
+             fs: float) -> dict[str, np.ndarray]:
+    """Row-wise metrics of equal-length records; rows that are not finite throughout give nan."""
+    W = iso2631.wk()
+    b, a = signal.bilinear(np.asarray(W.num[0][0], float), np.asarray(W.den[0][0], float), fs=fs)
+    out = {k: np.full(len(defl), np.nan) for k in METRICS}
+    for i, (d, ac, f) in enumerate(zip(defl, acc, force)):
+        if not (np.all(np.isfinite(d)) and np.all(np.isfinite(ac)) and np.all(np.isfinite(f))):
+            continue
+        out["deflection_peak_m"][i] = np.max(np.abs(d))
+        out["deflection_rms_m"][i] = np.sqrt(np.mean(d**2))
+        out["acceleration_peak_m_s2"][i] = np.max(np.abs(ac))
+        out["acceleration_rms_m_s2"][i] = np.sqrt(np.mean(ac**2))
+        out["iso2631_weighted_rms_m_s2"][i] = np.sqrt(np.mean(signal.lfilter(b, a, ac) ** 2))
+        out["force_peak_N"][i] = np.max(np.abs(f))
+        out["force_rms_N"][i] = np.sqrt(np.mean(f**2))
+    return out
+
+
+def linear_chunk(spec: StudySpec, draws: np.ndarray, first: int,
+                 keep_signals: bool = False) -> dict[str, np.ndarray]:
+    """The linear path on ``draws`` (rows ``first`` .. of the study), every road, vectorised over draws × roads.
+
+    Per sample k (the timing of :class:`~qcar.sim.backends.LinearBackend`):
+    y_k = C_defl x_k as the sensor reports it, u_k from the controller, the
+    force clamped to ``spec.force_limit_N``, outputs C x_k + D [r_k, f_k],
+    x_{k+1} = Ad x_k + Bd [r_k, f_k].
+
+    Parameters
+    ----------
+    spec : StudySpec
+        The study.
+    draws : numpy.ndarray
+        (m, 5) parameters [SI].
+    first : int
+        Study index of ``draws[0]`` (seeds the sensors, :func:`draw_seed`).
+    keep_signals : bool
+        Also return the full records (for tests and recordings; memory m × roads × samples).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``index`` (m,), ``params`` (m, 5), ``spectral_radius`` and ``stable`` (m,), each of
+        :data:`METRICS` as (m, roads) (nan for a run that diverges), and with ``keep_signals``
+        ``signals_deflection``, ``signals_acceleration``, ``signals_force`` (m, roads, samples).
+
+    Raises
+    ------
+    StudyError
+        If ``draws`` is not an (m, 5) array of admissible parameters.
+    """
+    d = _check_draws(draws)
+    m, R, n = d.shape[0], len(spec.roads), spec.n_samples
+    dt = 1.0 / spec.sample_rate_Hz
+    Ad, Bd, C, D = _discrete_plants(d, dt)
+    K = DiscreteController.from_continuous(spec.controller, dt)
+    radius = _radius(Ad, Bd, C, K)
+    rows = m * R                                        # row = draw * R + road
+    rep = lambda M: np.repeat(M, R, axis=0)             # noqa: E731
+    Ad_r, Bd_r, C_r, D_r = rep(Ad), rep(Bd), rep(C), rep(D)
+    road = np.tile(np.stack([np.asarray(r, float) for _, r in spec.roads]), (m, 1))    # (rows, n)
+    noise = np.zeros((rows, n))
+    sensors = spec.sensors
+    dq = sensors.quantum.get(models.DEFLECTION, 0.0)
+    seeds = [draw_seed(spec.study_seed, first + i, j) for i in range(m) for j in range(R)]
+    noise_runs = [sensors.draw(n, s) if sensors.active else {} for s in seeds]
+    if sensors.noise_std.get(models.DEFLECTION, 0.0):
+        noise = np.stack([nr[models.DEFLECTION] for nr in noise_runs])
+    # The loop's state z = [x; x_K] advances by one per-row matrix product a sample:
+    # z_{k+1} = M z_k + N_r r_k + N_y y_k, with u_k = K_C x_K + K_D y_k and y_k the reported deflection.
+    # Stacked matmul multiplies each row's matrices alone, so a row's bits do not depend on the others.
+    ns, nk = Ad.shape[1], K.order
+    lim = float(spec.force_limit_N)
+    bf = Bd_r[:, :, 1]
+    M = np.zeros((rows, ns + nk, ns + nk))
+    M[:, :ns, :ns] = Ad_r
+    M[:, ns:, ns:] = K.A
+    if not math.isfinite(lim):
+        M[:, :ns, ns:] = bf[:, :, None] * K.C[0][None, None, :]
+    kd = float(K.D[0, 0])
+    # with no saturation the force's y_k term folds into N_y; with it the applied force enters explicitly
+    Ny = np.concatenate([bf * (kd if not math.isfinite(lim) else 0.0), np.broadcast_to(K.B[:, 0], (rows, nk))], axis=1)
+    Nr = np.concatenate([Bd_r[:, :, 0], np.zeros((rows, nk))], axis=1)
+    Nf = np.concatenate([bf, np.zeros((rows, nk))], axis=1)
+    cy = np.concatenate([C_r[:, 1, :], np.zeros((rows, nk))], axis=1)
+    ca = np.concatenate([C_r[:, 0, :], np.zeros((rows, nk))], axis=1)
+    dar, daf = D_r[:, 0, 0], D_r[:, 0, 1]
+    kc = np.concatenate([np.zeros(ns), K.C[0]])
+    z = np.zeros((rows, ns + nk))
+    defl_true, acc_true, f_all = np.empty((rows, n)), np.empty((rows, n)), np.empty((rows, n))
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(n):
+            yt = (cy * z).sum(axis=1)
+            y = yt + noise[:, k]
+            if dq:
+                y = dq * np.round(y / dq)
+            f = (kc * z).sum(axis=1) + kd * y
+            if math.isfinite(lim):
+                f = np.clip(f, -lim, lim)
+            r = road[:, k]
+            defl_true[:, k], f_all[:, k] = yt, f
+            acc_true[:, k] = (ca * z).sum(axis=1) + dar * r + daf * f
+            z = (M @ z[:, :, None])[:, :, 0] + Nr * r[:, None] + Ny * y[:, None]
+            if math.isfinite(lim):
+                z += Nf * f[:, None]
+        # the signals as reported (noise then quantisation), element by element as SensorModel.measure does
+        acc = np.stack([sensors.measure(models.ACCELERATION, acc_true[i], noise_runs[i], slice(0, n))
+                        for i in range(rows)]) if sensors.active else acc_true
+        defl = np.stack([sensors.measure(models.DEFLECTION, defl_true[i], noise_runs[i], slice(0, n))
+                         for i in range(rows)]) if sensors.active else defl_true
+        met = _metrics(defl, acc, f_all, spec.sample_rate_Hz)
+    res: dict[str, np.ndarray] = {"index": np.arange(first, first + m, dtype=np.int64), "params": d,
+                                  "spectral_radius": radius, "stable": radius < 1.0}
+    res.update({k: v.reshape(m, R) for k, v in met.items()})
+    if keep_signals:
+        res.update(signals_deflection=defl.reshape(m, R, n), signals_acceleration=acc.reshape(m, R, n),
+                   signals_force=f_all.reshape(m, R, n))
+    return res
+
+
+def _mujoco_run(spec: StudySpec, row: np.ndarray, draw: int, j: int,
+                writer_folder: Path | None = None) -> recording.Recording:
+    dt = 1.0 / spec.sample_rate_Hz
+    cfg = rig.RigConfig.from_params(dict(spec.rig_section or {}), params=params_of(row))
+    be = backends.MujocoBackend(cfg, sensors=spec.sensors, nthread=1)
+    return _run_one(spec, be, draw, j, writer_folder)
+
+
+def _run_one(spec: StudySpec, be: backends.Backend, draw: int, j: int,
+             writer_folder: Path | None) -> recording.Recording:
+    dt = 1.0 / spec.sample_rate_Hz
+    name, road = spec.roads[j]
+    exp = catalog.road_test(np.asarray(road, float), sample_rate_Hz=spec.sample_rate_Hz,
+                            controller=DiscreteController.from_continuous(spec.controller, dt),
+                            name=f"montecarlo_draw{draw}_{name}", seed=draw_seed(spec.study_seed, draw, j),
+                            meta={"road": name, "draw": int(draw), "study_seed": int(spec.study_seed)})
+    writer = None
+    if writer_folder is not None:
+        writer = recording.Writer(writer_folder, [c for c in exp.record], {"experiment": exp.name, "draw": int(draw),
+                                                                            "road": name, "path": spec.path,
+                                                                            "backend": be.describe()})
+    # a diverging loop is stopped by the runner at its first non-finite command; the overflow before it is expected
+    with np.errstate(over="ignore", invalid="ignore"):
+        return runner.run(exp, be, writer=writer, keep_partial=True)
+
+
+def mujoco_chunk(spec: StudySpec, draws: np.ndarray, first: int) -> dict[str, np.ndarray]:
+    """The MuJoCo path on ``draws``: one closed-loop rig run per draw and road.
+
+    Parameters
+    ----------
+    spec : StudySpec
+        The study (``path`` ``"mujoco"``, with ``rig_section``).
+    draws : numpy.ndarray
+        (m, 5) parameters [SI].
+    first : int
+        Study index of ``draws[0]``.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        As :func:`linear_chunk` (``spectral_radius`` and ``stable`` of the linear
+        sampled loop of the same parameters), plus ``diverged`` (the run stopped at
+        a non-finite command) and ``stroke_hit`` (|deflection| reached the stroke), (m, roads).
+
+    Raises
+    ------
+    StudyError
+        If ``draws`` is not an (m, 5) array of admissible parameters.
+    """
+    d = _check_draws(draws)
+    m, R = d.shape[0], len(spec.roads)
+    stroke = float((spec.rig_section or {})["stroke_m"])
+    defl, acc, force, diverged, hit = [], [], [], np.zeros((m, R), bool), np.zeros((m, R), bool)
+    for i, row in enumerate(d):
+        for j in range(R):
+            rec = _mujoco_run(spec, row, first + i, j)
+            s = rec.signals
+            diverged[i, j] = "aborted" in rec.meta
+            dd = np.asarray(s[models.DEFLECTION], float)
+            defl.append(dd if not diverged[i, j] else np.array([np.nan]))
+            acc.append(np.asarray(s[models.ACCELERATION], float) if not diverged[i, j] else np.array([np.nan]))
+            force.append(np.asarray(s[models.FORCE], float) if not diverged[i, j] else np.array([np.nan]))
+            hit[i, j] = bool(dd.size and np.max(np.abs(dd)) >= stroke * (1 - 1e-3))
+    met = _metrics(defl, acc, force, spec.sample_rate_Hz)
+    radius = closed_loop_radius(d, spec.controller, spec.sample_rate_Hz)
+    res: dict[str, np.ndarray] = {"index": np.arange(first, first + m, dtype=np.int64), "params": d,
+                                  "spectral_radius": radius, "stable": radius < 1.0, "diverged": diverged,
+                                  "stroke_hit": hit}
+    res.update({k: v.reshape(m, R) for k, v in met.items()})
+    return res
+
+
+def run_chunk(spec: StudySpec, draws: np.ndarray, first: int) -> dict[str, np.ndarray]:
+    """One chunk on the spec's path (:func:`linear_chunk` or :func:`mujoco_chunk`).
+
+    Parameters
+    ----------
+    spec : StudySpec
+        The study.
+    draws : numpy.ndarray
+        (m, 5) parameters [SI].
+    first : int
+        Study index of ``draws[0]``.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The chunk's results.
+    """
+    return linear_chunk(spec, draws, first) if spec.path == "linear" else mujoco_chunk(spec, draws, first)
+
+
+def chunk_bounds(n: int, chunk_size: int) -> list[tuple[int, int]]:
+    """``[first, stop)`` of each chunk of ``n`` draws.
+
+    Parameters
+    ----------
+    n : int
+        Draws in the study, >= 1.
+    chunk_size : int
+        Draws per chunk, >= 1 (the last chunk may be shorter).
+
+    Returns
+    -------
+    list of (int, int)
+        The chunks in order.
+
+    Raises
+    ------
+    StudyError
+        If ``n`` or ``chunk_size`` is not a positive integer.
+    """
+    for name, v in (("n", n), ("chunk_size", chunk_size)):
+        if not isinstance(v, (int, np.integer)) or v < 1:
+            raise StudyError(f"{name} must be a positive integer, got {v!r}")
+    return [(a, min(a + chunk_size, n)) for a in range(0, n, chunk_size)]
+
+
+def write_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
+    """Write ``arrays`` as an .npz whose bytes depend only on the arrays (sorted names, fixed timestamps).
+
+    Written to a temporary name and renamed, so a reader never sees half a file.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file to write.
+    arrays : mapping of str to numpy.ndarray
+        The arrays.
+    """
+    path = Path(path)
+    tmp = path.with_name(path.name + ".partial")
+    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_STORED) as z:
+        for name in sorted(arrays):
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.ascontiguousarray(arrays[name]), allow_pickle=False)
+            z.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=_FIXED_ZIP_TIME), buf.getvalue())
+    os.replace(tmp, path)
+
+
+def _chunk_path(folder: Path, k: int) -> Path:
+    return folder / f"chunk_{k:06d}.npz"
+
+
+def _manifest(spec: StudySpec, draws: np.ndarray, chunk_size: int) -> dict[str, Any]:
+    return {"format": "qcar-montecarlo-1", "path": spec.path, "n_draws": int(draws.shape[0]),
+            "chunk_size": int(chunk_size), "study_seed": int(spec.study_seed),
+            "spec_sha256": spec.fingerprint(),
+            "draws_sha256": hashlib.sha256(np.ascontiguousarray(draws).tobytes()).hexdigest(),
+            "roads": [name for name, _ in spec.roads], "parameters": list(uncertain.PARAMETERS),
+            "metrics": list(METRICS)}
+
+
+def read_chunks(folder: Path) -> dict[str, np.ndarray]:
+    """The study's results, every chunk concatenated in draw order.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        A study folder written by :func:`run_study`.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Each result array over all draws.
+
+    Raises
+    ------
+    StudyError
+        If the manifest is missing or a chunk is missing.
+    """
+    folder = Path(folder)
+    if not (folder / MANIFEST).is_file():
+        raise StudyError(f"{folder}: no {MANIFEST}; not a study folder")
+    man = json.loads((folder / MANIFEST).read_text())
+    parts = []
+    for k, _ in enumerate(chunk_bounds(man["n_draws"], man["chunk_size"])):
+        p = _chunk_path(folder, k)
+        if not p.is_file():
+            raise StudyError(f"{folder}: chunk {k} missing ({p.name}); run the study again to finish it")
+        with np.load(p) as z:
+            parts.append({name: z[name] for name in z.files})
+    return {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
+
+
+def _client(n_workers: int, scheduler: str | None, timeout_s: float) -> tuple[Any, Any]:
+    import dask
+    from distributed import Client, LocalCluster
+
+    address = scheduler or dask.config.get("scheduler-address", None)
+    if address:
+        return Client(address, timeout=timeout_s), None
+    # localhost only, one single-threaded process a worker (the chunks hold the GIL); no dashboard port clash
+    cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address="127.0.0.1:0", timeout=timeout_s)
+    return Client(cluster, timeout=timeout_s), cluster
+
+
+def run_study(folder: Path, spec: StudySpec, draws: np.ndarray, *, chunk_size: int, n_workers: int = 1,
+              scheduler: str | None = None, progress: bool = False, timeout_s: float = 600.0,
+              on_chunk: Callable[[int], None] | None = None, log: Callable[[str], None] = print) -> dict[str, Any]:
+    """Run (or finish) a study: the chunks not yet in ``folder`` on Dask, each written as it completes.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        Study folder; created with its manifest, or an existing one of the same study to resume.
+    spec : StudySpec
+        The study.
+    draws : numpy.ndarray
+        (n, 5) parameters in PARAMETERS order [SI].
+    chunk_size : int
+        Draws per task.
+    n_workers : int
+        Worker processes of the local cluster (ignored with a scheduler).
+    scheduler : str, optional
+        Address of an existing Dask scheduler (``tcp://host:port``); Dask's
+        ``scheduler-address`` configuration if None, else a ``LocalCluster``.
+    progress : bool
+        Show a progress bar of the chunks.
+    timeout_s : float
+        Longest wait for the cluster to start and for each chunk [s].
+    on_chunk : callable, optional
+        Called with a chunk's index once its file is written.
+    log : callable
+        Where the dashboard address and a summary line go.
+
+    Returns
+    -------
+    dict
+        ``computed`` and ``reused`` chunk indices, ``wall_s``, ``dashboard`` (or None).
+
+    Raises
+    ------
+    StudyError
+        If ``folder`` holds a different study, ``n_workers`` is not a positive
+        integer, or ``draws`` is not an (n, 5) array of admissible parameters.
+    TimeoutError
+        If the cluster does not start or a chunk does not finish within ``timeout_s``.
+    """
+    from distributed import as_completed
+
+    d = _check_draws(draws)
+    if not isinstance(n_workers, int) or n_workers < 1:
+        raise StudyError(f"n_workers must be a positive integer, got {n_workers!r}")
+    bounds = chunk_bounds(d.shape[0], chunk_size)
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    man = _manifest(spec, d, chunk_size)
+    mpath = folder / MANIFEST
+    if mpath.exists():
+        old = json.loads(mpath.read_text())
+        if old != man:
+            diff = sorted(k for k in set(old) | set(man) if old.get(k) != man.get(k))
+            raise StudyError(f"{folder}: holds a different study (differs in {diff}); use a new folder")
+    else:
+        mpath.write_text(json.dumps(man, indent=1, sort_keys=True) + "\n")
+    todo = [k for k in range(len(bounds)) if not _chunk_path(folder, k).is_file()]
+    reused = [k for k in range(len(bounds)) if k not in todo]
+    t0 = time.perf_counter()
+    dashboard = None
+    if todo:
+        client, cluster = _client(n_workers, scheduler, timeout_s)
+        try:
+            dashboard = client.dashboard_link
+            log(f"dask: {len(todo)} chunk(s) of {chunk_size} draws on {client.scheduler.address}; dashboard {dashboard}")
+            spec_f = client.scatter(spec, broadcast=True)
+            futs = {client.submit(run_chunk, spec_f, d[a:b], a, key=f"montecarlo-chunk-{k}-{man['spec_sha256'][:8]}",
+                                  pure=False): k for k in todo for a, b in [bounds[k]]}
+            bar = runner.progress_bar(len(bounds), progress, "montecarlo chunks")
+            bar.update(len(reused))
+            try:
+                for fut in as_completed(list(futs), timeout=timeout_s):
+                    k = futs[fut]
+                    write_npz(_chunk_path(folder, k), fut.result())
+                    bar.update(1)
+                    if on_chunk is not None:
+                        on_chunk(k)
+            finally:
+                bar.close()
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    return {"computed": todo, "reused": reused, "wall_s": time.perf_counter() - t0, "dashboard": dashboard}
+
+
+def summary(res: Mapping[str, np.ndarray], road_names: Sequence[str], force_limit_N: float) -> dict[str, Any]:
+    """Probability of instability and each metric's distribution per road, with the force-limit exceedance.
+
+    Parameters
+    ----------
+    res : mapping of str to numpy.ndarray
+        A study's results (:func:`read_chunks`).
+    road_names : sequence of str
+        Names of the roads, in the study's order.
+    force_limit_N : float
+        Limit the peak force is compared with [N].
+
+    Returns
+    -------
+    dict
+        ``n_draws``, ``n_unstable``, ``p_unstable`` with its binomial standard error, and per
+        road per metric the quantiles (5, 50, 95 %), minimum and maximum over the stable draws, and
+        ``p_force_exceeds`` (unstable draws count as exceeding).
+    """
+    n = int(res["stable"].size)
+    stable = np.asarray(res["stable"], bool)
+    n_u = int(np.sum(~stable))
+    p = n_u / n
+    out: dict[str, Any] = {"n_draws": n, "n_unstable": n_u, "p_unstable": p,
+                           "p_unstable_standard_error": math.sqrt(p * (1 - p) / n), "roads": {}}
+    for j, name in enumerate(road_names):
+        r: dict[str, Any] = {}
+        for k in METRICS:
+            v = np.asarray(res[k])[:, j][stable]
+            v = v[np.isfinite(v)]
+            r[k] = ({"q05": float(np.quantile(v, 0.05)), "q50": float(np.quantile(v, 0.5)),
+                     "q95": float(np.quantile(v, 0.95)), "min": float(v.min()), "max": float(v.max()),
+                     "n": int(v.size)} if v.size else {"n": 0})
+        fp = np.asarray(res["force_peak_N"])[:, j]
+        exceeds = ~stable | ~np.isfinite(fp) | (fp > force_limit_N)
+        r["p_force_exceeds"] = float(np.mean(exceeds))
+        for flag in ("diverged", "stroke_hit"):
+            if flag in res:
+                r[f"p_{flag}"] = float(np.mean(np.asarray(res[flag])[:, j]))
+        out["roads"][name] = r
+    return out
+
+
+def worst_draws(res: Mapping[str, np.ndarray], k: int, metric: str = "iso2631_weighted_rms_m_s2") -> list[tuple[int, int]]:
+    """The ``k`` worst (draw, road) pairs: unstable draws first (largest spectral radius), then by ``metric``.
+
+    Parameters
+    ----------
+    res : mapping of str to numpy.ndarray
+        A study's results.
+    k : int
+        How many.
+    metric : str
+        One of :data:`METRICS` (larger is worse).
+
+    Returns
+    -------
+    list of (int, int)
+        Study draw index and road index, worst first.
+
+    Raises
+    ------
+    StudyError
+        If ``metric`` is not one of :data:`METRICS`.
+    """
+    if metric not in METRICS:
+        raise StudyError(f"metric must be one of {METRICS}, got {metric!r}")
+    v = np.asarray(res[metric], float)
+    rad = np.asarray(res["spectral_radius"], float)
+    m, R = v.shape
+    # unstable (or non-finite) runs rank above every finite one, among themselves by how unstable
+    score = np.where(np.isfinite(v) & (rad[:, None] < 1.0), v, np.inf)
+    keys = sorted(((-score[i, j], -rad[i], i, j) for i in range(m) for j in range(R)))
+    return [(int(np.asarray(res["index"])[i]), int(j)) for _, _, i, j in keys[:k]]
+
+
+def record_draw(spec: StudySpec, row: np.ndarray, draw: int, road: int, folder: Path) -> recording.Recording:
+    """Re-run one (draw, road) of a study and save it as a recording (for replay).
+
+    The linear path re-runs on :class:`~qcar.sim.backends.LinearBackend` of the
+    draw's physical model (the runner's per-sample path, same timing and sensors
+    as the vectorised one), the mujoco path on the rig.
+
+    Parameters
+    ----------
+    spec : StudySpec
+        The study.
+    row : numpy.ndarray
+        The draw's parameters (m_s, m_u, k_s, k_t, c) [SI].
+    draw : int
+        Its study index (seeds the sensors as in the study).
+    road : int
+        Road index.
+    folder : pathlib.Path
+        The recording folder (must not exist).
+
+    Returns
+    -------
+    recording.Recording
+        The run.
+    """
+    if spec.path == "mujoco":
+        return _mujoco_run(spec, np.asarray(row, float), draw, road, writer_folder=Path(folder))
+    be = backends.LinearBackend.from_params(params_of(row), force_limit_N=spec.force_limit_N, sensors=spec.sensors)
+    return _run_one(spec, be, draw, road, Path(folder))
