@@ -225,3 +225,9 @@ eq_4_24_vs_4_28_dissipation:
   # grid of the sine-test objective for the undamped (c = 0) fit to Table 4.1 [N/m]: geomspace(lo, hi, n)
   grid_k_s_N_m: [10.0, 1.0e+6, 15]
   grid_k_t_N_m: [10.0, 1.0e+6, 15]
+
+# ---------------------------------------------------------------- robustness (beyond the thesis)
+uncertainty:
+  # A log-normal parameter's box for μ and the worst case spans θ̂ e^(±nσ) (n = box_sigmas);
+  # 2σ holds 95.4 % of each marginal.
+  box_sigmas: 2.0

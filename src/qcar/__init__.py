@@ -106,6 +106,7 @@ repro.roadtests    the road-test stages (Figs. 5.4-5.27): runs to results and fi
 repro.panels       one thesis figure of Figs. 5.4-5.27 drawn from the data its stage saved
 repro.pipeline     dvc.yaml's deps from imports and its params from the stages' recorded reads
 repro.reads        what a DVC stage reads from the transcription and params.yaml, recorded as it runs
+repro.uncertainty  what the data allow the rig to be: parameter uncertainty, sensors, force limit, with sources
 
 The application:
 
