@@ -231,3 +231,15 @@ uncertainty:
   # A log-normal parameter's box for μ and the worst case spans θ̂ e^(±nσ) (n = box_sigmas);
   # 2σ holds 95.4 % of each marginal.
   box_sigmas: 2.0
+
+# Monte Carlo of the §5.2 road tests over the uncertainty description (qcar.repro.uncertainty),
+# qcar.sim.study on Dask.  Choices of this replication.
+montecarlo_roadtests:
+  study_seed: 20150611              # seeds every draw's parameters and sensors (by draw index)
+  linear_draws: 500                 # per case: a probability resolved to 0.2 %, binomial std error <= 2.3 %
+  linear_chunk: 125                 # draws per Dask task
+  mujoco_draws: 64                  # x 3 roads = 192 closed-loop rig runs
+  mujoco_chunk: 8
+  mujoco_duration_s: 4.0            # the first 4 s of each road on the rig (a rig run steps MuJoCo from Python)
+  workers: 2                        # local cluster's processes (the stage runs alone under dvc repro)
+  worst_recordings: 2               # worst (draw, road) runs of each case saved for replay

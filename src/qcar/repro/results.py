@@ -321,6 +321,10 @@ PARAMS_SCHEMA: dict[str, dict[str, Any]] = {
     "app_b_controller_realisability": {"noise_sigmas": _positive()},
     "eq_4_24_vs_4_28_dissipation": {"grid_k_s_N_m": _numbers(3, 0.0, lo_open=True),
                                     "grid_k_t_N_m": _numbers(3, 0.0, lo_open=True)},
+    "uncertainty": {"box_sigmas": _positive()},
+    "montecarlo_roadtests": {"study_seed": _SEED, "linear_draws": _COUNT, "linear_chunk": _COUNT,
+                             "mujoco_draws": _COUNT, "mujoco_chunk": _COUNT, "mujoco_duration_s": _positive(),
+                             "workers": _COUNT, "worst_recordings": _integer(0)},
 }
 
 

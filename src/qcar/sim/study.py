@@ -56,6 +56,7 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import io
 import json
@@ -65,7 +66,7 @@ import time
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Iterator, Mapping, Sequence
 
 import control as ct
 import numpy as np
@@ -78,7 +79,7 @@ from qcar.sim.controller import DiscreteController
 from qcar.sim.sensors import SensorModel
 
 __all__ = ["PATHS", "METRICS", "StudyError", "StudySpec", "road_set", "draw_seed", "params_of", "closed_loop_radius",
-           "linear_chunk", "mujoco_chunk", "run_chunk", "chunk_bounds", "write_npz", "read_chunks", "run_study",
+           "linear_chunk", "mujoco_chunk", "run_chunk", "chunk_bounds", "write_npz", "read_chunks", "cluster", "run_study",
            "summary", "worst_draws", "record_draw"]
 
 PATHS = ("linear", "mujoco")
@@ -619,22 +620,59 @@ def read_chunks(folder: Path) -> dict[str, np.ndarray]:
     return {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
 
 
-def _client(n_workers: int, scheduler: str | None, timeout_s: float) -> tuple[Any, Any]:
+@contextlib.contextmanager
+def cluster(n_workers: int = 1, scheduler: str | None = None, timeout_s: float = 600.0) -> Iterator[Any]:
+    """A Dask client: on an existing scheduler if one is named (or configured), else on a new ``LocalCluster``.
+
+    The local cluster listens on localhost only, has ``n_workers`` single-threaded
+    worker processes (a chunk holds the GIL) and a dashboard on a free port; it is
+    closed when the block ends, however it ends.
+
+    Parameters
+    ----------
+    n_workers : int
+        Worker processes of the local cluster (ignored with a scheduler).
+    scheduler : str, optional
+        ``tcp://host:port`` of a running scheduler; Dask's ``scheduler-address``
+        configuration (``DASK_SCHEDULER_ADDRESS``) when None; a local cluster if neither.
+    timeout_s : float
+        Longest wait for the cluster to start or the scheduler to answer [s].
+
+    Yields
+    ------
+    distributed.Client
+        The client.
+
+    Raises
+    ------
+    StudyError
+        If ``n_workers`` is not a positive integer.
+    """
     import dask
     from distributed import Client, LocalCluster
 
+    if not isinstance(n_workers, int) or n_workers < 1:
+        raise StudyError(f"n_workers must be a positive integer, got {n_workers!r}")
     address = scheduler or dask.config.get("scheduler-address", None)
+    local = None
     if address:
-        return Client(address, timeout=timeout_s), None
-    # localhost only, one single-threaded process a worker (the chunks hold the GIL); no dashboard port clash
-    cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address="127.0.0.1:0", timeout=timeout_s)
-    return Client(cluster, timeout=timeout_s), cluster
+        client = Client(address, timeout=timeout_s)
+    else:
+        local = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                             dashboard_address="127.0.0.1:0", timeout=timeout_s)
+        client = Client(local, timeout=timeout_s)
+    try:
+        yield client
+    finally:
+        client.close()
+        if local is not None:
+            local.close()
 
 
 def run_study(folder: Path, spec: StudySpec, draws: np.ndarray, *, chunk_size: int, n_workers: int = 1,
               scheduler: str | None = None, progress: bool = False, timeout_s: float = 600.0,
-              on_chunk: Callable[[int], None] | None = None, log: Callable[[str], None] = print) -> dict[str, Any]:
+              on_chunk: Callable[[int], None] | None = None, log: Callable[[str], None] = print,
+              client: Any = None) -> dict[str, Any]:
     """Run (or finish) a study: the chunks not yet in ``folder`` on Dask, each written as it completes.
 
     Parameters
@@ -660,6 +698,9 @@ def run_study(folder: Path, spec: StudySpec, draws: np.ndarray, *, chunk_size: i
         Called with a chunk's index once its file is written.
     log : callable
         Where the dashboard address and a summary line go.
+    client : distributed.Client, optional
+        Run on this client (``n_workers`` and ``scheduler`` then unused); else
+        :func:`cluster` makes one for this study.
 
     Returns
     -------
@@ -696,12 +737,13 @@ def run_study(folder: Path, spec: StudySpec, draws: np.ndarray, *, chunk_size: i
     t0 = time.perf_counter()
     dashboard = None
     if todo:
-        client, cluster = _client(n_workers, scheduler, timeout_s)
-        try:
+        with contextlib.ExitStack() as stack:
+            if client is None:
+                client = stack.enter_context(cluster(n_workers, scheduler, timeout_s))
             dashboard = client.dashboard_link
             log(f"dask: {len(todo)} chunk(s) of {chunk_size} draws on {client.scheduler.address}; dashboard {dashboard}")
             spec_f = client.scatter(spec, broadcast=True)
-            futs = {client.submit(run_chunk, spec_f, d[a:b], a, key=f"montecarlo-chunk-{k}-{man['spec_sha256'][:8]}",
+            futs = {client.submit(run_chunk, spec_f, d[a:b], a, key=f"montecarlo-{man['spec_sha256'][:12]}-{k}",
                                   pure=False): k for k in todo for a, b in [bounds[k]]}
             bar = runner.progress_bar(len(bounds), progress, "montecarlo chunks")
             bar.update(len(reused))
@@ -714,14 +756,13 @@ def run_study(folder: Path, spec: StudySpec, draws: np.ndarray, *, chunk_size: i
                         on_chunk(k)
             finally:
                 bar.close()
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+                for fut in futs:
+                    fut.cancel()
     return {"computed": todo, "reused": reused, "wall_s": time.perf_counter() - t0, "dashboard": dashboard}
 
 
-def summary(res: Mapping[str, np.ndarray], road_names: Sequence[str], force_limit_N: float) -> dict[str, Any]:
+def summary(res: Mapping[str, np.ndarray], road_names: Sequence[str], force_limit_N: float,
+            marginal_tol: float = 1e-6) -> dict[str, Any]:
     """Probability of instability and each metric's distribution per road, with the force-limit exceedance.
 
     Parameters
@@ -732,11 +773,14 @@ def summary(res: Mapping[str, np.ndarray], road_names: Sequence[str], force_limi
         Names of the roads, in the study's order.
     force_limit_N : float
         Limit the peak force is compared with [N].
+    marginal_tol : float
+        Draws whose spectral radius is within this of 1 are counted as ``n_marginal``
+        (their stability verdict rests on digits a slightly different plant would change).
 
     Returns
     -------
     dict
-        ``n_draws``, ``n_unstable``, ``p_unstable`` with its binomial standard error, and per
+        ``n_draws``, ``n_unstable``, ``n_marginal``, ``p_unstable`` with its binomial standard error, and per
         road per metric the quantiles (5, 50, 95 %), minimum and maximum over the stable draws, and
         ``p_force_exceeds`` (unstable draws count as exceeding).
     """
@@ -744,7 +788,8 @@ def summary(res: Mapping[str, np.ndarray], road_names: Sequence[str], force_limi
     stable = np.asarray(res["stable"], bool)
     n_u = int(np.sum(~stable))
     p = n_u / n
-    out: dict[str, Any] = {"n_draws": n, "n_unstable": n_u, "p_unstable": p,
+    n_m = int(np.sum(np.abs(np.asarray(res["spectral_radius"], float) - 1.0) < marginal_tol))
+    out: dict[str, Any] = {"n_draws": n, "n_unstable": n_u, "n_marginal": n_m, "p_unstable": p,
                            "p_unstable_standard_error": math.sqrt(p * (1 - p) / n), "roads": {}}
     for j, name in enumerate(road_names):
         r: dict[str, Any] = {}

@@ -1,0 +1,214 @@
+"""The Monte Carlo road-test study of the pipeline and the cli: which controller, which draws, where the files go.
+
+Cases (:data:`CASES`): the H∞ controller the ``tab_5_synthesis`` stage
+re-synthesised for the tuned model (§4.3.2), run over the draws of
+:func:`qcar.repro.uncertainty.description` around
+
+``tuned``
+    the §4.3.2 values, with the spread of the thesis's own parameter sets;
+``fitted``
+    the rig stand-in (the Table 4.1 fit) with the fit's covariance: the
+    question a lab asks, "what does the controller designed on the tuned
+    model do on my rig".
+
+The published Appendix A and B controllers are not run: their sampled loops
+on the physical plants they were printed with are already unstable at the
+nominal (:func:`published_nominal_radii`), so every draw would count as
+unstable and the distributions say nothing.
+
+Draw i of case c has its parameters drawn by its own generator,
+``SeedSequence(study_seed, spawn_key=(c, i))``: the first n draws of a study
+of N > n draws are the same n draws.  Studies live in ``build/montecarlo/``
+(a rerun resumes them); the worst runs are saved there as recordings.
+
+Examples
+--------
+>>> sorted(CASES)
+['fitted', 'tuned']
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from qcar.science import models, uncertain
+from qcar.sim import roadtest, study
+
+from qcar.repro import paths, results, roadtests, standin, uncertainty
+
+__all__ = ["SECTION", "CASES", "STUDY_ROOT", "controller", "draws", "spec", "study_folder", "run_case",
+           "published_nominal_radii"]
+
+SECTION = "montecarlo_roadtests"
+# case -> (uncertainty nominal, index in the draws' spawn key)
+CASES = {"tuned": ("tuned", 0), "fitted": ("fitted", 1)}
+STUDY_ROOT = paths.ROOT / "build" / "montecarlo"
+
+
+def controller() -> Any:
+    """The tuned design's re-synthesised H∞ controller (:func:`qcar.repro.roadtests.synthesised_controller`).
+
+    Returns
+    -------
+    control.StateSpace
+        Deflection [m] in, force [N] out.
+    """
+    return roadtests.synthesised_controller("tuned")
+
+
+def draws(case: str, n: int, study_seed: int) -> np.ndarray:
+    """``n`` parameter draws of a case, each from its own seeded generator.
+
+    Parameters
+    ----------
+    case : str
+        A key of :data:`CASES`.
+    n : int
+        Number of draws.
+    study_seed : int
+        The study's seed.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, 5) parameters in :data:`qcar.science.uncertain.PARAMETERS` order [SI].
+
+    Raises
+    ------
+    ValueError
+        If ``case`` is not one of :data:`CASES`.
+    """
+    if case not in CASES:
+        raise ValueError(f"case: expected one of {sorted(CASES)}, got {case!r}")
+    nominal, c = CASES[case]
+    d = uncertainty.description(nominal)
+    return np.concatenate([d.draw(np.random.default_rng(np.random.SeedSequence(study_seed, spawn_key=(c, i))), 1)
+                           for i in range(n)])
+
+
+def spec(path: str, study_seed: int, duration_s: float | None = None) -> study.StudySpec:
+    """The study of one path: the re-synthesised controller, the road set, the stand-in's sensors.
+
+    Parameters
+    ----------
+    path : str
+        ``"linear"`` or ``"mujoco"``.
+    study_seed : int
+        Seed of the sensors (by draw index).
+    duration_s : float, optional
+        Keep the first ``duration_s`` s of each road.
+
+    Returns
+    -------
+    StudySpec
+        The study.
+    """
+    road = results.params("road_test")
+    return study.StudySpec(controller(), study.road_set(road, duration_s), float(road["sample_rate_Hz"]),
+                           path=path, study_seed=study_seed, sensors=standin.sensors(),
+                           rig_section=results.params("rig") if path == "mujoco" else None)
+
+
+def study_folder(case: str, s: study.StudySpec, n: int, root: Path = STUDY_ROOT) -> Path:
+    """Where a study's chunks go: one folder per case, path, size and fingerprint.
+
+    Parameters
+    ----------
+    case : str
+        The case.
+    s : StudySpec
+        The study.
+    n : int
+        Number of draws.
+    root : pathlib.Path
+        Parent folder.
+
+    Returns
+    -------
+    pathlib.Path
+        The folder (not created).
+    """
+    return Path(root) / f"{case}-{s.path}-n{n}-{s.fingerprint()[:12]}"
+
+
+def run_case(case: str, path: str, *, n: int, chunk_size: int, study_seed: int, workers: int = 1,
+             scheduler: str | None = None, duration_s: float | None = None, root: Path = STUDY_ROOT,
+             progress: bool = False, n_worst: int = 0, log: Callable[[str], None] = print,
+             client: Any = None) -> dict[str, Any]:
+    """Run (or resume) one case on one path; summarise it and save its worst runs as recordings.
+
+    Parameters
+    ----------
+    case : str
+        A key of :data:`CASES`.
+    path : str
+        ``"linear"`` or ``"mujoco"``.
+    n : int
+        Draws.
+    chunk_size : int
+        Draws per task.
+    study_seed : int
+        The study's seed.
+    workers : int
+        Local cluster's worker processes.
+    scheduler : str, optional
+        An existing Dask scheduler's address.
+    duration_s : float, optional
+        Keep the first ``duration_s`` s of each road.
+    root : pathlib.Path
+        Parent of the study folders.
+    progress : bool
+        Progress bar.
+    n_worst : int
+        Worst (draw, road) runs to save as recordings.
+    log : callable
+        Where progress lines go.
+    client : distributed.Client, optional
+        Run on this client (:func:`qcar.sim.study.cluster`); else a cluster for this case alone.
+
+    Returns
+    -------
+    dict
+        ``folder``, ``summary`` (:func:`qcar.sim.study.summary`), ``results`` (the arrays),
+        ``run`` (computed/reused chunks, wall time, dashboard), ``worst`` (the saved runs).
+    """
+    s = spec(path, study_seed, duration_s)
+    d = draws(case, n, study_seed)
+    folder = study_folder(case, s, n, root)
+    run = study.run_study(folder, s, d, chunk_size=chunk_size, n_workers=workers, scheduler=scheduler,
+                          progress=progress, log=log, client=client)
+    res = study.read_chunks(folder)
+    names = [name for name, _ in s.roads]
+    limit = roadtest.xtb38_limits()["continuous_force_N"]
+    worst = []
+    for i, j in study.worst_draws(res, n_worst):
+        rec_folder = folder / "worst" / f"draw{i:06d}_{names[j]}"
+        if not rec_folder.exists():
+            study.record_draw(s, d[i], i, j, rec_folder)
+        worst.append({"draw": i, "road": names[j], "recording": str(rec_folder.relative_to(paths.ROOT))
+                      if rec_folder.is_relative_to(paths.ROOT) else str(rec_folder),
+                      "parameters": dict(zip(uncertain.PARAMETERS, map(float, d[i]))),
+                      "spectral_radius": float(res["spectral_radius"][i]),
+                      "iso2631_weighted_rms_m_s2": float(res["iso2631_weighted_rms_m_s2"][i, j])})
+    return {"folder": folder, "summary": study.summary(res, names, limit), "results": res, "run": run,
+            "worst": worst, "roads": names, "duration_s": s.n_samples / s.sample_rate_Hz}
+
+
+def published_nominal_radii() -> dict[str, float]:
+    """Spectral radius of each published controller's sampled loop on its design's physical plant, at the nominal.
+
+    Returns
+    -------
+    dict of str to float
+        ``"mathematical"`` (Appendix A) and ``"tuned"`` (Appendix B): above 1 is unstable.
+    """
+    fs = float(results.params("road_test")["sample_rate_Hz"])
+    out = {}
+    for key in ("mathematical", "tuned"):
+        p = roadtest.rig_params_of(models.DESIGNS[key].evaluation_plant())
+        row = np.array([[float(getattr(p, k)) for k in uncertain.PARAMETERS]])
+        out[key] = float(study.closed_loop_radius(row, models.DESIGNS[key].controller(), fs)[0])
+    return out
