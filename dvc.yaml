@@ -1796,6 +1796,93 @@ stages:
       - results/tab_5_norm_reduction.json: {cache: false, persist: true}
       - results/reads/tab_5_norm_reduction.json: {cache: false, persist: true}
 
+  # Beyond the thesis: Monte Carlo of the road tests over the uncertainty description, on Dask
+  # (a local cluster; the chunks and the worst runs as recordings in build/montecarlo/, not committed).
+  montecarlo_roadtests:
+    cmd: python analysis/montecarlo_roadtests.py
+    deps:
+      - analysis/montecarlo_roadtests.py
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/montecarlo.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/roadtests.py
+      - src/qcar/repro/series.py
+      - src/qcar/repro/standin.py
+      - src/qcar/repro/uncertainty.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/iso2631.py
+      - src/qcar/science/models.py
+      - src/qcar/science/mu.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/uncertain.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/backends.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/controller.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
+      - src/qcar/sim/runner.py
+      - src/qcar/sim/sensors.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/study.py
+      - src/qcar/sim/sweep.py
+      - results/tab_5_synthesis.json
+      - results/fig_4_6_sine_test_rig.json
+    params:
+      - montecarlo_roadtests
+      - rig
+      - road_test
+      - sensors
+      - uncertainty
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_a.plant.A
+          - appendix_a.plant.Bu
+          - appendix_a.plant.Bw
+          - appendix_a.plant.C1
+          - appendix_a.plant.C2
+          - appendix_a.plant.D
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.C
+          - appendix_b.plant.D
+          - appendix_b.plant.printed_format
+          - road_profiles.n_sines
+          - transfer_functions.denominator
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
+    outs:
+      - figures/montecarlo_roadtests.png: {cache: false, persist: true}
+      - results/montecarlo_roadtests.json: {cache: false, persist: true}
+      - results/reads/montecarlo_roadtests.json: {cache: false, persist: true}
+
   # The claims ledger; its metrics (verdict counts, headline values) are for `dvc metrics show`/`diff`.
   claims:
     cmd: python analysis/claims.py

@@ -10,6 +10,7 @@ Usage::
     python -m qcar conformance --rig-config rig.yaml                                # check a rig target first
     python -m qcar run step --backend hardware --rig-config rig.yaml [--dry-run-only]
     python -m qcar run road_test --backend hardware --rig-config rig.yaml --controller-file K.yaml
+    python -m qcar montecarlo --case fitted --draws 2000 --workers 2            # or --scheduler tcp://host:8786
 
 Experiments, backends and road-test controllers are those of the registries
 of :mod:`qcar.sim.registry` (``python -m qcar list`` prints them).  The
@@ -29,7 +30,11 @@ recording as it runs; Ctrl-C (or q, space, Esc on a terminal) is an
 emergency stop.  ``conformance`` drives a rig target through the obligations
 of the protocol document and prints a pass/fail table
 (:mod:`qcar.hardware.conformance`).  ``emulate`` serves the rig protocol on loopback with the
-MuJoCo rig behind it (see ``src/qcar/hardware/README.md``).
+MuJoCo rig behind it (see ``src/qcar/hardware/README.md``).  ``montecarlo``
+runs the road tests over draws of the uncertainty description on Dask
+(:mod:`qcar.repro.montecarlo`, :mod:`qcar.sim.study`): a local cluster, or the
+scheduler ``--scheduler`` (or Dask's configuration) names; rerun with the same
+options to resume an interrupted study.
 """
 
 from __future__ import annotations
@@ -51,7 +56,7 @@ from qcar.science import models
 from qcar.repro import paths, results, standin
 
 __all__ = ["CliError", "nominal_params", "build_experiments", "make_backend", "run", "run_hardware", "emulate",
-           "main"]
+           "montecarlo", "main"]
 
 PARAMETERS = ("tuned", "fitted")
 
@@ -400,6 +405,50 @@ def emulate(rig_config: Path, speed: float | None, faults: Path | None, port: in
     return 0
 
 
+def montecarlo(args: argparse.Namespace) -> int:
+    """``python -m qcar montecarlo``: one case of the road-test Monte Carlo, on Dask, resumable.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options (``case``, ``path``, ``draws``, ``chunk``, ``workers``,
+        ``scheduler``, ``seed``, ``duration_s``, ``out``, ``worst``, ``no_progress``).
+
+    Returns
+    -------
+    int
+        0.
+
+    Raises
+    ------
+    CliError
+        If ``--draws``, ``--chunk`` or ``--workers`` is not a positive integer.
+    """
+    from qcar.repro import montecarlo as mc
+
+    for opt in ("draws", "chunk", "workers"):
+        if getattr(args, opt) < 1:
+            raise CliError(f"--{opt}: expected a positive integer, got {getattr(args, opt)}")
+    section = results.params(mc.SECTION)
+    seed = section["study_seed"] if args.seed is None else args.seed
+    r = mc.run_case(args.case, args.path, n=args.draws, chunk_size=args.chunk, study_seed=seed, workers=args.workers,
+                    scheduler=args.scheduler, duration_s=args.duration_s, root=args.out or mc.STUDY_ROOT,
+                    progress=not args.no_progress, n_worst=args.worst)
+    s = r["summary"]
+    print(f"{args.case} on the {args.path} path: {s['n_draws']} draws in {r['folder']}")
+    print(f"  P(unstable) = {s['p_unstable']:.4f} ± {s['p_unstable_standard_error']:.4f} "
+          f"({s['n_unstable']} unstable, {s['n_marginal']} with spectral radius within 1e-6 of 1)")
+    for road, v in s["roads"].items():
+        w = v["iso2631_weighted_rms_m_s2"]
+        q = f"median {w['q50']:.4g}, 95 % {w['q95']:.4g} m/s²" if w.get("n") else "no stable draw"
+        print(f"  {road}: ISO 2631 weighted RMS {q}; P(peak force > XTB38 continuous) = {v['p_force_exceeds']:.3f}")
+    for w in r["worst"]:
+        print(f"  worst: draw {w['draw']} on {w['road']}, recording {w['recording']}")
+    print(f"  chunks computed {len(r['run']['computed'])}, reused {len(r['run']['reused'])}, "
+          f"{r['run']['wall_s']:.1f} s")
+    return 0
+
+
 def _listing() -> str:
     lines = ["experiments:"]
     lines += [f"  {e.name}: {e.description} (settings: params.yaml {e.section})" for e in registry.EXPERIMENTS.values()]
@@ -412,7 +461,7 @@ def _listing() -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m qcar``: parse the command line and run ``list``, ``run``, ``conformance`` or ``emulate``.
+    """``python -m qcar``: parse the command line and run ``list``, ``run``, ``conformance``, ``emulate`` or ``montecarlo``.
 
     Errors are printed to stderr as one line, not raised.
 
@@ -461,10 +510,32 @@ def main(argv: Sequence[str] | None = None) -> int:
     c.add_argument("--force-tolerance-N", dest="force_tolerance_N", type=float,
                    help="allowed difference of the echoed force [N] (default 1e-6)")
     c.add_argument("--json", type=Path, help="also write the report to this JSON file")
+    m = sub.add_parser("montecarlo", help="the road tests over draws of the uncertainty description, on Dask")
+    m.add_argument("--case", default="fitted", choices=("tuned", "fitted"),
+                   help="nominal of the uncertainty description (qcar.repro.montecarlo.CASES)")
+    m.add_argument("--path", default="linear", choices=("linear", "mujoco"))
+    m.add_argument("--draws", type=int, default=500)
+    m.add_argument("--chunk", type=int, default=125, help="draws per Dask task")
+    m.add_argument("--workers", type=int, default=2, help="worker processes of the local cluster")
+    m.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786 "
+                                       "(default: Dask's scheduler-address configuration, else a local cluster)")
+    m.add_argument("--seed", type=int, help="study seed (default: params.yaml montecarlo_roadtests.study_seed)")
+    m.add_argument("--duration-s", dest="duration_s", type=float, help="keep the first seconds of each road")
+    m.add_argument("--out", type=Path, help="parent of the study folder (default build/montecarlo)")
+    m.add_argument("--worst", type=int, default=2, help="worst runs saved as recordings")
+    m.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
     if args.command == "list":
         print(_listing())
         return 0
+    if args.command == "montecarlo":
+        from qcar.sim import study
+
+        try:
+            return montecarlo(args)
+        except (CliError, study.StudyError, results.ParamsError) as exc:
+            print(f"qcar: error: {exc}", file=sys.stderr)
+            return 2
     from qcar.hardware import backend as hw_backend, config as hw_config, controllers, faults, safety, transport
 
     bad_input = (CliError, registry.RegistryError, experiment.ExperimentError, rig.RigConfigError, recording.RecordingError,

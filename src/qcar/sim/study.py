@@ -162,7 +162,7 @@ class StudySpec:
         return int(np.asarray(self.roads[0][1]).size)
 
     def fingerprint(self) -> str:
-        """SHA-256 of everything that determines the results (not the draws).
+        """SHA-256 of everything that determines the results (not the draws), the code and its packages included.
 
         Returns
         -------
@@ -180,6 +180,7 @@ class StudySpec:
                              "noise": dict(self.sensors.noise_std), "quantum": dict(self.sensors.quantum),
                              "limit": repr(float(self.force_limit_N)), "rig": self.rig_section},
                             sort_keys=True, default=str).encode())
+        h.update(_code_sha256().encode())
         return h.hexdigest()
 
 
@@ -579,8 +580,24 @@ def _chunk_path(folder: Path, k: int) -> Path:
     return folder / f"chunk_{k:06d}.npz"
 
 
+def _code_sha256() -> str:
+    """Hash of the modules a chunk's numbers come from and of the numerical packages' versions.
+
+    A study folder made by other code is not resumed (its chunks could differ from what this code computes).
+    """
+    import sys
+
+    h = hashlib.sha256()
+    for mod in (__name__, backends.__name__, rig.__name__, runner.__name__, catalog.__name__,
+                "qcar.sim.sensors", "qcar.sim.controller", "qcar.sim.experiment", models.__name__, iso2631.__name__):
+        h.update(Path(sys.modules[mod].__file__).read_bytes())
+    h.update(json.dumps(recording.software_versions(), sort_keys=True).encode())
+    return h.hexdigest()
+
+
 def _manifest(spec: StudySpec, draws: np.ndarray, chunk_size: int) -> dict[str, Any]:
     return {"format": "qcar-montecarlo-1", "path": spec.path, "n_draws": int(draws.shape[0]),
+            "code_sha256": _code_sha256(),
             "chunk_size": int(chunk_size), "study_seed": int(spec.study_seed),
             "spec_sha256": spec.fingerprint(),
             "draws_sha256": hashlib.sha256(np.ascontiguousarray(draws).tobytes()).hexdigest(),
@@ -745,7 +762,11 @@ def run_study(folder: Path, spec: StudySpec, draws: np.ndarray, *, chunk_size: i
             spec_f = client.scatter(spec, broadcast=True)
             futs = {client.submit(run_chunk, spec_f, d[a:b], a, key=f"montecarlo-{man['spec_sha256'][:12]}-{k}",
                                   pure=False): k for k in todo for a, b in [bounds[k]]}
-            bar = runner.progress_bar(len(bounds), progress, "montecarlo chunks")
+            if progress:
+                from tqdm import tqdm
+                bar = tqdm(total=len(bounds), desc="montecarlo", unit="chunk")
+            else:
+                bar = runner.progress_bar(len(bounds), False, "montecarlo")
             bar.update(len(reused))
             try:
                 for fut in as_completed(list(futs), timeout=timeout_s):
