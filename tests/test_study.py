@@ -156,3 +156,20 @@ def test_one_and_two_workers_give_byte_identical_files_and_a_study_resumes(tmp_p
     with pytest.raises(study.StudyError, match="different study"):
         study.run_study(cut, spec, draws[:4], chunk_size=2, log=lambda s: None)
     assert _files(cut) == f1
+
+
+def test_cli_montecarlo_runs_resumes_and_refuses_bad_options(tmp_path, capsys):
+    from qcar import cli
+
+    argv = ["montecarlo", "--case", "tuned", "--draws", "4", "--chunk", "2", "--duration-s", "0.5", "--workers", "1",
+            "--out", str(tmp_path), "--worst", "1", "--no-progress"]
+    assert cli.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "4 draws" in out and "P(unstable)" in out and "chunks computed 2, reused 0" in out
+    (folder,) = [p for p in tmp_path.iterdir() if p.is_dir()]
+    assert len(list((folder / "worst").iterdir())) == 1
+    assert cli.main(argv) == 0
+    assert "chunks computed 0, reused 2" in capsys.readouterr().out
+    assert cli.main(["montecarlo", "--draws", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--draws" in err

@@ -67,6 +67,7 @@ sim.sweep        stepped-sine measurement of a (closed-loop) frequency response 
 sim.fit          grey-box least-squares fit of the sine test (Table 4.1)
 sim.roadtest     the closed-loop road tests of §5.2-5.3 and the actuator figures
 sim.parallel     an ordered map over forked processes, bit-identical to the serial loop
+sim.study        Monte Carlo of the closed-loop road tests over parameter draws, chunked on Dask, resumable
 
 ``qcar.hardware``:
 
@@ -107,6 +108,7 @@ repro.panels       one thesis figure of Figs. 5.4-5.27 drawn from the data its s
 repro.pipeline     dvc.yaml's deps from imports and its params from the stages' recorded reads
 repro.reads        what a DVC stage reads from the transcription and params.yaml, recorded as it runs
 repro.uncertainty  what the data allow the rig to be: parameter uncertainty, sensors, force limit, with sources
+repro.montecarlo   the road-test Monte Carlo of the pipeline and the cli: cases, draws, study folders
 
 The application:
 
