@@ -79,16 +79,18 @@ def main() -> None:
                                                     ("deflection_peak_m", 100.0, "peak suspension deflection [cm]"),
                                                     ("force_peak_N", 1.0, "peak actuator force [N]"))):
             ax = axes[row, col]
-            _hist(ax, lin["results"], key, lin["roads"], scale, xlabel, "linear, ",
+            _hist(ax, lin["results"], key, lin["roads"], scale, xlabel, "linear (no saturation), ",
                   vline=limit if key == "force_peak_N" else None)
             if case == "fitted":
                 mj = runs[("fitted", "mujoco")]
-                _hist(ax, mj["results"], key, mj["roads"], scale, xlabel, f"MuJoCo rig (first {mj['duration_s']:g} s), ",
+                _hist(ax, mj["results"], key, mj["roads"], scale, xlabel,
+                      f"MuJoCo rig (saturated, first {mj['duration_s']:g} s), ",
                       style="--")
             ax.set_ylabel("share of the stable draws")
             if col == 0:
                 ax.set_title(f"{case}: {s['n_draws']} draws, P(unstable) = {s['p_unstable']:.1%}", fontsize=9)
         axes[row, 0].legend(fontsize=6, loc="upper right")
+        axes[row, 2].legend(handles=axes[row, 2].get_lines()[:1], fontsize=6, loc="upper right")
     fig.suptitle("Monte Carlo of the §5.2 road tests: re-synthesised H∞ controller (tuned design) over the "
                  "uncertainty description (stable draws)", fontsize=10)
     plotting.save(fig, paths.figure(NAME))
