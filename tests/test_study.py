@@ -103,9 +103,27 @@ def test_mujoco_path_agrees_with_the_linear_model_for_small_motions():
     spec_mj = study.StudySpec(K_LAG, roads, FS, path="mujoco", rig_section=results.params("rig"))
     row = BASE[None, :]
     lin, mj = study.linear_chunk(spec_lin, row, 0), study.mujoco_chunk(spec_mj, row, 0)
-    assert not mj["diverged"].any() and not mj["stroke_hit"].any()
+    assert not mj["diverged"].any() and not mj["stroke_hit"].any() and not mj["force_saturated"].any()
     np.testing.assert_allclose(mj["deflection_peak_m"], lin["deflection_peak_m"], rtol=2e-2)
     np.testing.assert_allclose(mj["force_peak_N"], lin["force_peak_N"], rtol=2e-2)
+
+
+def test_a_saturated_rig_run_counts_as_exceeding_the_force_limit():
+    # the tuned design's re-synthesised controller on the rig stand-in demands more than the XTB38 gives
+    from qcar.repro import roadtests, standin
+
+    K = roadtests.synthesised_controller("tuned")
+    p = standin.fitted_params()
+    row = np.array([[p.m_s, p.m_u, p.k_s, p.k_t, p.c]])
+    roads = study.road_set(results.params("road_test"), duration_s=1.0)[:1]
+    rig_section = results.params("rig")
+    limit = study.rig.RigConfig.from_params(rig_section, params=p).force_limit_N
+    lin = study.linear_chunk(study.StudySpec(K, roads, FS), row, 0)
+    mj = study.mujoco_chunk(study.StudySpec(K, roads, FS, path="mujoco", rig_section=rig_section), row, 0)
+    assert lin["force_peak_N"][0, 0] > limit            # the demand, unsaturated
+    assert mj["force_saturated"][0, 0] and mj["force_peak_N"][0, 0] == pytest.approx(limit, rel=1e-9)
+    s = study.summary(mj, [n for n, _ in roads], force_limit_N=limit)
+    assert s["roads"]["road_1"]["p_force_exceeds"] == 1.0 and s["roads"]["road_1"]["p_force_saturated"] == 1.0
 
 
 def test_bad_inputs_are_named():

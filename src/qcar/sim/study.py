@@ -478,7 +478,8 @@ def mujoco_chunk(spec: StudySpec, draws: np.ndarray, first: int) -> dict[str, np
     dict of str to numpy.ndarray
         As :func:`linear_chunk` (``spectral_radius`` and ``stable`` of the linear
         sampled loop of the same parameters), plus ``diverged`` (the run stopped at
-        a non-finite command) and ``stroke_hit`` (|deflection| reached the stroke), (m, roads).
+        a non-finite command), ``stroke_hit`` (|deflection| reached the stroke) and
+        ``force_saturated`` (the force reached the actuator's limit), (m, roads).
 
     Raises
     ------
@@ -489,21 +490,26 @@ def mujoco_chunk(spec: StudySpec, draws: np.ndarray, first: int) -> dict[str, np
     m, R = d.shape[0], len(spec.roads)
     stroke = float((spec.rig_section or {})["stroke_m"])
     defl, acc, force, diverged, hit = [], [], [], np.zeros((m, R), bool), np.zeros((m, R), bool)
+    saturated = np.zeros((m, R), bool)
     for i, row in enumerate(d):
         for j in range(R):
             rec = _mujoco_run(spec, row, first + i, j)
             s = rec.signals
+            limit = rig.RigConfig.from_params(dict(spec.rig_section or {}), params=params_of(row)).force_limit_N
             diverged[i, j] = "aborted" in rec.meta
             dd = np.asarray(s[models.DEFLECTION], float)
             defl.append(dd if not diverged[i, j] else np.array([np.nan]))
             acc.append(np.asarray(s[models.ACCELERATION], float) if not diverged[i, j] else np.array([np.nan]))
             force.append(np.asarray(s[models.FORCE], float) if not diverged[i, j] else np.array([np.nan]))
             hit[i, j] = bool(dd.size and np.max(np.abs(dd)) >= stroke * (1 - 1e-3))
+            ff = np.asarray(s[models.FORCE], float)
+            # the actuator clamps at its limit: a run that reaches it demanded at least that much
+            saturated[i, j] = bool(ff.size and np.max(np.abs(ff)) >= limit * (1 - 1e-9))
     met = _metrics(defl, acc, force, spec.sample_rate_Hz)
     radius = closed_loop_radius(d, spec.controller, spec.sample_rate_Hz)
     res: dict[str, np.ndarray] = {"index": np.arange(first, first + m, dtype=np.int64), "params": d,
                                   "spectral_radius": radius, "stable": radius < 1.0, "diverged": diverged,
-                                  "stroke_hit": hit}
+                                  "stroke_hit": hit, "force_saturated": saturated}
     res.update({k: v.reshape(m, R) for k, v in met.items()})
     return res
 
@@ -803,7 +809,8 @@ def summary(res: Mapping[str, np.ndarray], road_names: Sequence[str], force_limi
     dict
         ``n_draws``, ``n_unstable``, ``n_marginal``, ``p_unstable`` with its binomial standard error, and per
         road per metric the quantiles (5, 50, 95 %), minimum and maximum over the stable draws, and
-        ``p_force_exceeds`` (unstable draws count as exceeding).
+        ``p_force_exceeds`` (unstable draws count as exceeding, and on the rig a run saturated at
+        the limit); with the mujoco path's flags, ``p_diverged``, ``p_stroke_hit``, ``p_force_saturated``.
     """
     n = int(res["stable"].size)
     stable = np.asarray(res["stable"], bool)
@@ -822,8 +829,11 @@ def summary(res: Mapping[str, np.ndarray], road_names: Sequence[str], force_limi
                      "n": int(v.size)} if v.size else {"n": 0})
         fp = np.asarray(res["force_peak_N"])[:, j]
         exceeds = ~stable | ~np.isfinite(fp) | (fp > force_limit_N)
+        if "force_saturated" in res:
+            # a saturated actuator reports its limit, not the demand, which then was at least as large
+            exceeds |= np.asarray(res["force_saturated"])[:, j] & (fp >= force_limit_N * (1 - 1e-9))
         r["p_force_exceeds"] = float(np.mean(exceeds))
-        for flag in ("diverged", "stroke_hit"):
+        for flag in ("diverged", "stroke_hit", "force_saturated"):
             if flag in res:
                 r[f"p_{flag}"] = float(np.mean(np.asarray(res[flag])[:, j]))
         out["roads"][name] = r
