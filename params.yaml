@@ -240,6 +240,6 @@ montecarlo_roadtests:
   linear_chunk: 125                 # draws per Dask task
   mujoco_draws: 64                  # x 3 roads = 192 closed-loop rig runs
   mujoco_chunk: 8
-  mujoco_duration_s: 4.0            # the first 4 s of each road on the rig (a rig run steps MuJoCo from Python)
+  mujoco_duration_s: 3.0            # the first 3 s of each road on the rig (a rig run steps MuJoCo from Python)
   workers: 2                        # local cluster's processes (the stage runs alone under dvc repro)
   worst_recordings: 2               # worst (draw, road) runs of each case saved for replay
