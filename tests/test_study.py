@@ -191,3 +191,21 @@ def test_cli_montecarlo_runs_resumes_and_refuses_bad_options(tmp_path, capsys):
     assert cli.main(["montecarlo", "--draws", "0"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--draws" in err
+
+
+def test_an_existing_scheduler_is_used_by_address_and_by_dask_configuration(tmp_path):
+    import dask
+
+    roads = _roads(200)
+    draws = _draws(4, spread=0.2)
+    spec = study.StudySpec(K_LAG, roads, FS, study_seed=2)
+    with study.cluster(1, timeout_s=120) as client:
+        address = client.scheduler.address
+        logged = []
+        study.run_study(tmp_path / "a", spec, draws, chunk_size=2, scheduler=address, timeout_s=120, log=logged.append)
+        assert address in logged[0] and "dashboard" in logged[0]
+        with dask.config.set({"scheduler-address": address}):
+            logged = []
+            study.run_study(tmp_path / "b", spec, draws, chunk_size=2, timeout_s=120, log=logged.append)
+            assert address in logged[0]
+    assert _files(tmp_path / "a") == _files(tmp_path / "b")
