@@ -380,7 +380,10 @@ def linear_chunk(spec: StudySpec, draws: np.ndarray, first: int,
     sensors = spec.sensors
     dq = sensors.quantum.get(models.DEFLECTION, 0.0)
     seeds = [draw_seed(spec.study_seed, first + i, j) for i in range(m) for j in range(R)]
-    noise_runs = [sensors.draw(n, s) if sensors.active else {} for s in seeds]
+    # drawn as the runner draws them (every noisy signal, in a fixed order) so a replay has the same noise;
+    # only the two signals used here are kept
+    kept = (models.DEFLECTION, models.ACCELERATION)
+    noise_runs = [{k: v for k, v in sensors.draw(n, s).items() if k in kept} if sensors.active else {} for s in seeds]
     if sensors.noise_std.get(models.DEFLECTION, 0.0):
         noise = np.stack([nr[models.DEFLECTION] for nr in noise_runs])
     # The loop's state z = [x; x_K] advances by one per-row matrix product a sample:
@@ -437,7 +440,6 @@ def linear_chunk(spec: StudySpec, draws: np.ndarray, first: int,
 
 def _mujoco_run(spec: StudySpec, row: np.ndarray, draw: int, j: int,
                 writer_folder: Path | None = None) -> recording.Recording:
-    dt = 1.0 / spec.sample_rate_Hz
     cfg = rig.RigConfig.from_params(dict(spec.rig_section or {}), params=params_of(row))
     be = backends.MujocoBackend(cfg, sensors=spec.sensors, nthread=1)
     return _run_one(spec, be, draw, j, writer_folder)
@@ -492,10 +494,10 @@ def mujoco_chunk(spec: StudySpec, draws: np.ndarray, first: int) -> dict[str, np
     defl, acc, force, diverged, hit = [], [], [], np.zeros((m, R), bool), np.zeros((m, R), bool)
     saturated = np.zeros((m, R), bool)
     for i, row in enumerate(d):
+        limit = rig.RigConfig.from_params(dict(spec.rig_section or {}), params=params_of(row)).force_limit_N
         for j in range(R):
             rec = _mujoco_run(spec, row, first + i, j)
             s = rec.signals
-            limit = rig.RigConfig.from_params(dict(spec.rig_section or {}), params=params_of(row)).force_limit_N
             diverged[i, j] = "aborted" in rec.meta
             dd = np.asarray(s[models.DEFLECTION], float)
             defl.append(dd if not diverged[i, j] else np.array([np.nan]))
