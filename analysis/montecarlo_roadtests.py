@@ -66,6 +66,7 @@ def main() -> None:
         s = r["summary"]
         values["cases"].setdefault(case, {})[path] = {
             "summary": s, "duration_s": r["duration_s"], "worst": r["worst"],
+            "worst_recordings_in": f"build/montecarlo/{case}-{path}-n{s['n_draws']}-<hash of the study and code>/",
             "p_unstable": {"value": s["p_unstable"], "standard_error": s["p_unstable_standard_error"],
                            "note": f"{s['n_unstable']} of {s['n_draws']} draws have a sampled loop with spectral "
                                    "radius >= 1, {s['n_marginal']} draws within 1e-6 of 1 (the controller keeps a slow, lightly damped "

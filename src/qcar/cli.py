@@ -443,7 +443,7 @@ def montecarlo(args: argparse.Namespace) -> int:
         q = f"median {w['q50']:.4g}, 95 % {w['q95']:.4g} m/s²" if w.get("n") else "no stable draw"
         print(f"  {road}: ISO 2631 weighted RMS {q}; P(peak force > XTB38 continuous) = {v['p_force_exceeds']:.3f}")
     for w in r["worst"]:
-        print(f"  worst: draw {w['draw']} on {w['road']}, recording {w['recording']}")
+        print(f"  worst: draw {w['draw']} on {w['road']}, recording {r['folder'] / w['recording']}")
     print(f"  chunks computed {len(r['run']['computed'])}, reused {len(r['run']['reused'])}, "
           f"{r['run']['wall_s']:.1f} s")
     return 0

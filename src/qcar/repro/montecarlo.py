@@ -173,7 +173,8 @@ def run_case(case: str, path: str, *, n: int, chunk_size: int, study_seed: int, 
     -------
     dict
         ``folder``, ``summary`` (:func:`qcar.sim.study.summary`), ``results`` (the arrays),
-        ``run`` (computed/reused chunks, wall time, dashboard), ``worst`` (the saved runs).
+        ``run`` (computed/reused chunks, wall time, dashboard), ``worst`` (the saved runs, their
+        ``recording`` relative to ``folder``).
     """
     s = spec(path, study_seed, duration_s)
     d = draws(case, n, study_seed)
@@ -188,8 +189,9 @@ def run_case(case: str, path: str, *, n: int, chunk_size: int, study_seed: int, 
         rec_folder = folder / "worst" / f"draw{i:06d}_{names[j]}"
         if not rec_folder.exists():
             study.record_draw(s, d[i], i, j, rec_folder)
-        worst.append({"draw": i, "road": names[j], "recording": str(rec_folder.relative_to(paths.ROOT))
-                      if rec_folder.is_relative_to(paths.ROOT) else str(rec_folder),
+        # relative to the study folder, whose name carries the code's hash: the results stay the same
+        # wherever and with whatever build they are made
+        worst.append({"draw": i, "road": names[j], "recording": rec_folder.relative_to(folder).as_posix(),
                       "parameters": dict(zip(uncertain.PARAMETERS, map(float, d[i]))),
                       "spectral_radius": float(res["spectral_radius"][i]),
                       "iso2631_weighted_rms_m_s2": float(res["iso2631_weighted_rms_m_s2"][i, j])})
