@@ -14,6 +14,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -94,6 +95,7 @@ stages:
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -154,6 +156,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -201,6 +204,7 @@ stages:
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -245,6 +249,7 @@ stages:
       - src/qcar/repro/standin.py
       - src/qcar/science/__init__.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -542,6 +547,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/lmi.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
@@ -623,6 +629,7 @@ stages:
       - src/qcar/repro/roadtests.py
       - src/qcar/repro/series.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -702,6 +709,7 @@ stages:
       - src/qcar/repro/roadtests.py
       - src/qcar/repro/series.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -779,6 +787,7 @@ stages:
       - src/qcar/repro/roadtests.py
       - src/qcar/repro/series.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -862,6 +871,7 @@ stages:
       - src/qcar/repro/series.py
       - src/qcar/repro/standin.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1005,6 +1015,89 @@ stages:
       - results/tab_6_2_controller_comparison.md: {cache: false}
       - results/reads/tab_6_2_controller_comparison.json: {cache: false}
 
+  robustness_mu:
+    cmd: python analysis/robustness_mu.py
+    deps:
+      - analysis/robustness_mu.py
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/roadtests.py
+      - src/qcar/repro/series.py
+      - src/qcar/repro/standin.py
+      - src/qcar/repro/uncertainty.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/iso2631.py
+      - src/qcar/science/models.py
+      - src/qcar/science/mu.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/robust.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/uncertain.py
+      - src/qcar/science/verify.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/backends.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/controller.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
+      - src/qcar/sim/runner.py
+      - src/qcar/sim/sensors.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
+      - results/fig_4_6_sine_test_rig.json
+      - results/tab_5_synthesis.json
+      - results/fig_5_22_to_5_27_real_system.json
+      - results/tab_6_2_controller_comparison.json
+    params:
+      - rig
+      - road_test
+      - robustness_mu
+      - sensors
+      - uncertainty
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.printed_format
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - road_profiles.n_sines
+          - transfer_functions.denominator
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
+    outs:
+      - figures/robustness_mu.png: {cache: false}
+      - results/robustness_mu.json: {cache: false}
+      - results/reads/robustness_mu.json: {cache: false}
+
   fig_4_3_to_4_15_model_comparison:
     cmd: python analysis/fig_4_3_to_4_15_model_comparison.py
     deps:
@@ -1126,6 +1219,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/derivation.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1169,6 +1263,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1199,6 +1294,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1233,21 +1329,29 @@ stages:
       - src/qcar/repro/plotting.py
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
+      - src/qcar/repro/roadtests.py
+      - src/qcar/repro/series.py
       - src/qcar/repro/standin.py
+      - src/qcar/repro/uncertainty.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
       - src/qcar/science/derivation.py
       - src/qcar/science/frf.py
       - src/qcar/science/ident.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/lmi.py
       - src/qcar/science/models.py
+      - src/qcar/science/mu.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
       - src/qcar/science/precision.py
       - src/qcar/science/printed.py
       - src/qcar/science/printed_inputs.py
+      - src/qcar/science/robust.py
       - src/qcar/science/synthesis.py
       - src/qcar/science/thesis.py
       - src/qcar/science/transient.py
+      - src/qcar/science/uncertain.py
       - src/qcar/science/verify.py
       - src/qcar/sim/__init__.py
       - src/qcar/sim/backends.py
@@ -1258,6 +1362,7 @@ stages:
       - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
       - src/qcar/sim/runner.py
       - src/qcar/sim/sensors.py
       - src/qcar/sim/signals.py
@@ -1554,6 +1659,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/ident.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1618,6 +1724,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1681,6 +1788,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1750,6 +1858,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1827,6 +1936,7 @@ stages:
       - results/fig_5_16_to_5_21_n4s4.json
       - results/fig_5_22_to_5_27_real_system.json
       - results/tab_6_2_controller_comparison.json
+      - results/robustness_mu.json
       - results/fig_4_3_to_4_15_model_comparison.json
       - results/eq_2_13_to_4_40_formulas.json
       - results/eq_2_8_to_2_26_formulas.json
@@ -1957,9 +2067,11 @@ stages:
       - results/tab_5_hinf_norms.json
       - results/tab_5_synthesis.json
       - results/tab_6_2_controller_comparison.json
+      - results/robustness_mu.json
       - results/fig_2_4_amplitude_peaks.json
       - results/fig_2_5_suspension_peaks.json
       - results/fig_4_11_sine_sum_inputs.json
+      - figures/robustness_mu.png
       - figures/fig_rig.png
       - figures/fig_2_4_amplitude_peaks.png
       - figures/fig_2_5_suspension_peaks.png

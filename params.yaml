@@ -231,3 +231,28 @@ uncertainty:
   # A log-normal parameter's box for μ and the worst case spans θ̂ e^(±nσ) (n = box_sigmas);
   # 2σ holds 95.4 % of each marginal.
   box_sigmas: 2.0
+
+robustness_mu:
+  n_frequencies: 40                 # log grid 1e-2..1e4 rad/s; ω = 0 and the closed-loop pole frequencies are added
+  search_limit: 10.0                # largest ‖δ‖∞ the destabilisation search tries
+  lmi_points: 3                     # grid points where the LMI bound checks AB13MD's
+  search_starts: 2                  # local searches per box size of the destabilisation search
+  seed: 0
+  worst_case_starts: 1              # local searches of the worst H∞ norm from the best vertices
+  bracket_rtol: 1.0e-3              # lower ≤ upper (1 + this): the search's bisection stops at 1e-6, the LMI solver at ~1e-4
+  growth_factor: 1.0e+3             # the free tail after the road test lasts until the predicted growth is this
+  max_tail_s: 120.0                 # δ* is scaled (beyond_scales) until that tail fits in this
+  beyond_scales: [1.05, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0, 10.0]
+  confirmation_road_scale: 1.0e-3   # the §5.2 road scaled down, so that growth is seen in the linear range longer
+  linear_range_m: 0.1               # growth rates are fitted while |deflection| stays below this (the MuJoCo rig
+                                    # follows the linear model to ~0.2 m with limit and stops lifted)
+  resolution_floor_m: 1.0e-8        # ... and above this (a decaying motion meets the simulation's resolution)
+  envelope_window_s: 1.0            # envelope = peak |deflection| per window (at least two periods of the mode)
+  growth_rate_rtol: 0.05            # measured rate vs the rightmost pole's real part: the envelope of a sampled
+                                    # oscillation and the other modes' remainder bias it by a few per cent
+  unconstrained_force_limit_N: 1.0e+9   # the MuJoCo rig with the limit and stops lifted, to see a linear instability
+  unconstrained_stroke_m: 1.0e+3
+  sine_amplitude_m: 0.001           # stepped sine at the worst norm's peak (small: the force stays below 137 N)
+  sine_settle_s: 6.0
+  settle_time_constants: 5.0        # settle at least this many slowest closed-loop time constants ...
+  sine_settle_max_s: 30.0           # ... but no longer than this (slower loops are not judged)

@@ -27,7 +27,7 @@ the Riccati bisection's last infeasible γ is a second lower bound on the
 optimal level.  Where those bounds leave almost nothing to gain, "small
 sacrifice" is true of every design and says nothing.
 
-Writes results/tab_6_2_controller_comparison.json and .md.
+Writes results/tab_6_2_controller_comparison.json (with each design's controller) and .md.
 """
 
 from __future__ import annotations
@@ -45,29 +45,6 @@ from qcar.repro import paths, results, roadtests, standin
 
 NAME = "tab_6_2_controller_comparison"
 RS_STAGE = "fig_5_22_to_5_27_real_system"
-
-
-def weighted_plant(G: ct.StateSpace, a_ref: float, stroke: float, f_max: float) -> ct.StateSpace:
-    """[x_r; F] -> [W_k acc / a_ref; deflection / stroke; F / f_max; deflection] (z, z, z, y).
-
-    One copy of the rig's states followed by the W_k filter's: x = [x_G; x_W].
-    """
-    W = ct.ss(iso2631.wk())
-    A, B = np.asarray(G.A), np.asarray(G.B)
-    ia, idf = G.output_labels.index(models.ACCELERATION), G.output_labels.index(models.DEFLECTION)
-    Ca, Da = np.asarray(G.C)[ia:ia + 1], np.asarray(G.D)[ia:ia + 1]
-    Cd = np.asarray(G.C)[idf:idf + 1]
-    Aw, Bw, Cw, Dw = (np.asarray(m) for m in (W.A, W.B, W.C, W.D))
-    n, nw = A.shape[0], Aw.shape[0]
-    Abig = np.block([[A, np.zeros((n, nw))], [Bw @ Ca, Aw]])
-    Bbig = np.vstack([B, Bw @ Da])
-    C = np.vstack([np.hstack([Dw @ Ca, Cw]) / a_ref,
-                   np.hstack([Cd, np.zeros((1, nw))]) / stroke,
-                   np.zeros((1, n + nw)),
-                   np.hstack([Cd, np.zeros((1, nw))])])
-    D = np.vstack([Dw @ Da / a_ref, np.zeros((1, 2)), [[0.0, 1.0 / f_max]], np.zeros((1, 2))])
-    return ct.ss(Abig, Bbig, C, D, inputs=["w:road_displacement_m", "u:actuator_force_N"],
-                 outputs=["z:comfort", "z:rattle", "z:effort", "y:suspension_deflection_m"])
 
 
 def norm_reduction(controllers: dict, params: models.QuarterCarParams, p: dict, Pe: ct.StateSpace,
@@ -116,7 +93,7 @@ def main() -> None:
     cfg = standin.rig_config(params)
     sensors = standin.sensors()
     G = models.physical_model(params)
-    P = weighted_plant(G, p["a_ref_m_s2"], cfg.stroke_m, cfg.force_limit_N)
+    P = plant.multi_objective_plant(G, p["a_ref_m_s2"], cfg.stroke_m, cfg.force_limit_N)
     Pe = synthesis.regularize(P, 1, 1, p["eps_u"], p["eps_y"])
     full = synthesis.hinf_riccati(Pe, 1, 1)
     static = loworder.static_gain(Pe)
@@ -144,6 +121,8 @@ def main() -> None:
                 m["iso2631_weighted_rms_m_s2"] = iso2631.weighted_rms(sig[models.ACCELERATION], fs)
             per_road.append(m)
         values["controllers"][key] = {"order": order, "multi_objective_hinf": hinf, "roads": per_road}
+        if K is not None:   # saved, verified, for the stages that analyse the designs further (robustness)
+            values["controllers"][key]["controller"] = {"A": K.A, "B": K.B, "C": K.C, "D": K.D}
         r0 = per_road[0]
         rows.append([key, order, hinf, r0.get("iso2631_weighted_rms_m_s2", math.nan), r0.get("deflection_rms_m", math.nan),
                      r0.get("deflection_peak_m", math.nan), r0.get("force_rms_N", math.nan), r0.get("force_peak_N", math.nan)])

@@ -212,3 +212,72 @@ print("the real-system stand-in (Figs. 5.22-5.27):", paths.figure("fig_5_22_to_5
 # %%
 display(Markdown(notebooks.claims_table(["hinf.", "synthesis.", "actuator.", "n4s4.", "road_profiles", "filter.",
                                          "replication.riccati", "future_work"])))
+
+# %% [markdown]
+# ## Robustness: what to expect on your rig
+#
+# Each controller above is designed on one nominal model; a rig is never that model.  What the
+# thesis's data allow the rig to be is collected in one place, `qcar.repro.uncertainty`: here the
+# rig fitted to Table 4.1, its stiffnesses and damping log-normal with the fit's parameter
+# covariance, its masses as their printed digits allow.  Each parameter is written
+# $p = p_0 (1 + r\,\delta)$ with a radius $r$ and a normalised $\delta \in [-1, 1]$, and the model is
+# pulled apart at its parameters so that the closed loop is $M(s)$ from the perturbations' outputs
+# $z$ to their inputs $w = \Delta z$, $\Delta = \mathrm{diag}(\delta)$.  The loop is stable for every
+# $\|\delta\|_\infty < 1/\sup_\omega \mu(M(j\omega))$: μ below 1 at every frequency means stable for
+# every rig the box holds.  The controller: the H∞ design re-synthesised for the Appendix B plant.
+
+# %%
+from qcar.repro import roadtests, uncertainty
+from qcar.science import robust, uncertain
+
+rig_box = uncertainty.description("fitted")
+display(Markdown(uncertainty.table(rig_box)))
+K_b = roadtests.synthesised_controller("tuned")
+M = uncertain.uncertain_loop(rig_box.box, K_b)
+print("closed loop [w; road] -> [z; acceleration]:", M.ninputs, "inputs,", M.noutputs, "outputs,",
+      M.nstates, "states")
+
+# %% [markdown]
+# The upper bound on μ comes from D/G scalings at each frequency (SLICOT AB13MD, re-checked from its
+# certificate, and an LMI as a second method); the lower bound from the smallest box that holds a
+# destabilising $\delta$, found by search and rebuilt on the physical model.
+
+# %%
+res = robust.stability(rig_box.box, K_b, n_frequencies=20 if FAST else 60, lmi_points=3, search_starts=2)
+print(f"sup μ in [{res.mu_lower:.6g}, {res.mu_upper:.6g}] (LMI at the peak: {res.mu_upper_lmi:.6g}), "
+      f"at ω = {res.peak_frequency_rad_s:.4g} rad/s")
+print(f"robust stability margin k_m in [{res.margin_lower:.4g}, {res.margin_upper:.4g}]: "
+      f"{'stable for every rig in the box' if res.robustly_stable else 'not proven for the whole box'}")
+fig, ax = plt.subplots(figsize=(7, 3.2))
+ax.loglog(res.frequencies_rad_s[1:], res.mu_upper_grid[1:], label="μ upper bound")
+ax.axhline(1.0, color="0.3", ls="--", lw=1, label="edge of the box")
+ax.plot([res.peak_frequency_rad_s], [res.mu_lower], "v", label="lower bound on sup μ")
+ax.set_xlabel("ω [rad/s]"); ax.set_ylabel("μ"); ax.legend(fontsize=8); ax.grid(True, which="both", alpha=0.3)
+plt.show()
+
+# %% [markdown]
+# The destabilising perturbation, independently: the physical model at those parameters, closed
+# with the same controller, has a pole on the imaginary axis (its rightmost real part ≈ 0, ≥ 0),
+# and a slightly smaller perturbation (99 % of it, inside the certified margin when the bounds
+# meet) leaves it stable.
+
+# %%
+worst = dict(res.worst_parameters)
+print("destabilising parameters:", {k: f"{v:.6g}" for k, v in worst.items()})
+for scale in (1.0, 0.99):
+    delta = [scale * d for d in res.worst_delta]
+    loop = robust.perturbed_loop(rig_box.box, K_b, delta)
+    print(f"{scale:.2f} δ*: rightmost closed-loop pole {robust.spectral_abscissa(loop):+.3e} 1/s")
+pipeline = results.read_json(paths.result("robustness_mu"))["values"]["controllers"]["resynthesised_tuned"]
+print("pipeline (analysis/robustness_mu.py, finer grid): μ in",
+      [pipeline["nominals"]["fitted"]["mu"][k] for k in ("lower", "upper")])
+
+# %% [markdown]
+# So the Appendix B design keeps the fitted rig stable over the whole box, but only just: its
+# margin is a few per cent above 1.  The pipeline's stage does the same for every controller
+# (figure below), confirms the worst cases by simulation on the linear model and the MuJoCo rig,
+# and finds the full-order designs for the fitted rig itself fragile: their static gain equals the
+# suspension stiffness, and a fraction of a per cent of the box destabilises them.
+
+# %%
+display(Image(filename=str(paths.figure("robustness_mu"))))

@@ -1154,3 +1154,34 @@ claims:
     stage: eq_5_21_hinf_assumptions
     result: n4s4.bullets
     from_printed: true
+
+  # ---------------------------------------------------------------- robustness (beyond the thesis)
+  - id: robustness.mu_bounds_bracket
+    category: check
+    source: "replication check: μ upper and lower bounds (analysis/robustness_mu.py)"
+    statement: "For every controller whose loop with the physical model is nominally stable, the μ lower bound (a destabilising parameter perturbation, confirmed on the physical model) does not exceed the upper bound (D/G scaling, AB13MD and LMI), and the upper bound on SLICOT's published AB13MD example equals its published value."
+    unit: "-"
+    kind: boolean
+    thesis_result: checks.expected
+    stage: robustness_mu
+    result: checks.bounds_bracket
+
+  - id: robustness.worst_cases_confirmed
+    category: check
+    source: "replication check: worst cases simulated (analysis/robustness_mu.py)"
+    statement: "Beyond the boundary the destabilising parameters grow in simulation (linear model and MuJoCo rig) at the rate the sampled loop's eigenvalues give; inside the certified margin they decay (or, where sampling at the road test's rate itself destabilises the loop, grow at its rate); and the worst-norm parameters give a larger measured sine gain on the MuJoCo rig than the nominal."
+    unit: "-"
+    kind: boolean
+    thesis_result: checks.expected
+    stage: robustness_mu
+    result: checks.worst_cases_confirmed
+
+  - id: robustness.prediction.real_system_closed_loop
+    source: "§5.3 (a prediction from the data, not a measurement)"
+    statement: "On the real rig the N4S4 controller lowers the acceleration norm from the open loop's (to 0.33, §5.3). Predicted here: is an N4S4 controller stable over every rig the Table 4.1 fit allows, with a worst-case norm below the open loop's?"
+    unit: "-"
+    kind: hardware
+    thesis_ref: hinf_norms.real_system.closed_loop
+    stage: robustness_mu
+    result: prediction_section_5_3
+    note: "shown beside the measurement it predicts; only the rig can confirm or refute it"

@@ -29,11 +29,11 @@ from typing import Sequence
 import control as ct
 import numpy as np
 
-from qcar.science import models
+from qcar.science import iso2631, models
 
 __all__ = [
     "IllPosedLoopError", "generalized_plant", "common_dt", "close_loop", "open_loop",
-    "bilinear_to_continuous", "bilinear_to_discrete", "without_d22", "restore_d22",
+    "bilinear_to_continuous", "bilinear_to_discrete", "without_d22", "restore_d22", "multi_objective_plant",
 ]
 
 
@@ -399,3 +399,53 @@ def restore_d22(K0: ct.StateSpace, D22: np.ndarray) -> ct.StateSpace:
     Ak2 = Ak - Bk @ D22 @ M @ Ck
     Bk2 = Bk @ (np.eye(D22.shape[0]) - D22 @ M @ Dk)
     return ct.ss(Ak2, Bk2, M @ Ck, M @ Dk, _dt(K0))
+
+
+def multi_objective_plant(G: ct.StateSpace, a_ref_m_s2: float, stroke_m: float, force_limit_N: float) -> ct.StateSpace:
+    """The §6.2 comfort / rattle-space / effort problem: ``[x_r; F] → [W_k ẍ_s / a_ref; (x_s − x_u) / stroke; F / F_max; y]``.
+
+    One copy of the model's states followed by the ISO 2631-1 W_k filter's
+    (:func:`qcar.science.iso2631.wk`): ``x = [x_G; x_W]``; y is the suspension deflection.
+
+    Parameters
+    ----------
+    G : control.StateSpace
+        A physical model with inputs ``[ROAD, FORCE]`` and outputs including
+        ``ACCELERATION`` and ``DEFLECTION`` (:func:`qcar.science.models.physical_model`).
+    a_ref_m_s2 : float
+        Comfort normalisation [m/s²] (weighted).
+    stroke_m : float
+        Rattle-space normalisation [m].
+    force_limit_N : float
+        Effort normalisation [N].
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``["w:road_displacement_m", "u:actuator_force_N"]``, outputs
+        ``["z:comfort", "z:rattle", "z:effort", "y:suspension_deflection_m"]``.
+
+    Raises
+    ------
+    ValueError
+        If G lacks the acceleration or deflection output.
+    """
+    for o in (models.ACCELERATION, models.DEFLECTION):
+        if o not in G.output_labels:
+            raise ValueError(f"G: needs the output {o!r}, has {list(G.output_labels)}")
+    W = ct.ss(iso2631.wk())
+    A, B = np.asarray(G.A), np.asarray(G.B)
+    ia, idf = G.output_labels.index(models.ACCELERATION), G.output_labels.index(models.DEFLECTION)
+    Ca, Da = np.asarray(G.C)[ia:ia + 1], np.asarray(G.D)[ia:ia + 1]
+    Cd = np.asarray(G.C)[idf:idf + 1]
+    Aw, Bw, Cw, Dw = (np.asarray(m) for m in (W.A, W.B, W.C, W.D))
+    n, nw = A.shape[0], Aw.shape[0]
+    Abig = np.block([[A, np.zeros((n, nw))], [Bw @ Ca, Aw]])
+    Bbig = np.vstack([B, Bw @ Da])
+    C = np.vstack([np.hstack([Dw @ Ca, Cw]) / a_ref_m_s2,
+                   np.hstack([Cd, np.zeros((1, nw))]) / stroke_m,
+                   np.zeros((1, n + nw)),
+                   np.hstack([Cd, np.zeros((1, nw))])])
+    D = np.vstack([Dw @ Da / a_ref_m_s2, np.zeros((1, 2)), [[0.0, 1.0 / force_limit_N]], np.zeros((1, 2))])
+    return ct.ss(Abig, Bbig, C, D, inputs=["w:road_displacement_m", "u:actuator_force_N"],
+                 outputs=["z:comfort", "z:rattle", "z:effort", "y:suspension_deflection_m"])

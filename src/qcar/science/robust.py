@@ -229,6 +229,17 @@ def _upper_at(N: ct.StateSpace, nw: int, structure: mu.Structure, w: float) -> f
     return mu.upper_bound(M, structure, method="slicot").value
 
 
+def _crossing_frequency(N: ct.StateSpace, nw: int, d: np.ndarray) -> float | None:
+    """|Im| of the rightmost pole of the loop closed with Δ = diag(d) [rad/s] (None if ill-posed)."""
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (N.A, N.B, N.C, N.D))
+    Dl = np.diag(d)
+    K = np.eye(nw) - D[:nw, :nw] @ Dl
+    if np.linalg.cond(K) > 1e12:
+        return None
+    lam = np.linalg.eigvals(A + B[:, :nw] @ Dl @ np.linalg.solve(K, C[:nw]))
+    return float(abs(lam[np.argmax(lam.real)].imag))
+
+
 def _box_abscissa(N: ct.StateSpace, nw: int, s: float, rng: np.random.Generator,
                   starts: int = 6) -> tuple[float, np.ndarray]:
     """max over ‖δ‖∞ ≤ s of the closed loop's spectral abscissa (vertices, then a local search)."""
@@ -257,7 +268,7 @@ def _box_abscissa(N: ct.StateSpace, nw: int, s: float, rng: np.random.Generator,
 
 def stability(u: uncertain.ParametricUncertainty, K: ct.StateSpace, *, measurement: str = models.DEFLECTION,
               w_min: float = 1e-2, w_max: float = 1e4, n_frequencies: int = 300, seed: int = 0,
-              search_limit: float = 10.0, lmi_points: int = 40) -> StabilityResult:
+              search_limit: float = 10.0, lmi_points: int = 40, search_starts: int = 6) -> StabilityResult:
     """Bracket sup_ω μ of the loop's uncertainty channels, and find a destabilising perturbation.
 
     Parameters
@@ -280,6 +291,9 @@ def stability(u: uncertain.ParametricUncertainty, K: ct.StateSpace, *, measureme
     lmi_points : int
         Most grid frequencies at which the LMI bound is computed too (always at the current
         maximum, until the maximum is an LMI value); the smaller of the two valid bounds is kept.
+    search_starts : int
+        Local searches (from the best vertices and random points) per box size of the
+        destabilisation search; fewer is faster, and the δ found is confirmed either way.
 
     Returns
     -------
@@ -303,6 +317,11 @@ def stability(u: uncertain.ParametricUncertainty, K: ct.StateSpace, *, measureme
     # ω = 0 is on the grid on purpose: real μ can be discontinuous there (a real pole crossing the
     # origin, e.g. a stiffness reaching zero, is seen at ω = 0 and at no ω > 0).
     w = np.concatenate([[0.0], np.logspace(np.log10(w_min), np.log10(w_max), n_frequencies)])
+    # A lightly damped closed-loop pole λ makes μ peak within about |Re λ| of Im λ, far narrower than
+    # a logarithmic grid's spacing: the pole frequencies and their half-widths join the grid.
+    poles = np.linalg.eigvals(np.asarray(N.A, dtype=float)) if N.nstates else np.zeros(0)
+    near = [lam.imag + k * abs(lam.real) for lam in poles if lam.imag > 0 for k in (-1.0, -0.5, 0.0, 0.5, 1.0)]
+    w = np.unique(np.concatenate([w, [x for x in near if x > 0]]))
     # μ asks for any real δ, physical or not: the search box goes beyond the parameters' positivity
     # (a mass at δ = −1/r makes the loop ill-posed, which counts as destabilising, as it does for μ).
     limit = float(search_limit)
@@ -332,18 +351,14 @@ def stability(u: uncertain.ParametricUncertainty, K: ct.StateSpace, *, measureme
             refined = min(-res.fun, mu.upper_bound(M_try, structure, method="lmi").value)
             if refined > peak:
                 peak, peak_w = float(refined), float(10 ** res.x)
-    M_peak = _responses(N, np.array([peak_w]))[0][:nw, :nw]
-    lmi = mu.upper_bound(M_peak, structure, method="lmi").value if peak > 0 else 0.0
-    matrix_lower = mu.lower_bound(M_peak, structure, seed=seed).value if peak > 0 else 0.0
-
     # Parameter search: the smallest box holding a destabilising δ (bisection on the box size).
     worst = None
-    top_val, top_x = _box_abscissa(N, nw, limit, rng)
+    top_val, top_x = _box_abscissa(N, nw, limit, rng, search_starts)
     if top_val >= 0:
         lo_s, hi_s, worst = 0.0, limit, top_x
         for _ in range(40):
             mid = 0.5 * (lo_s + hi_s)
-            val, x = _box_abscissa(N, nw, mid, rng)
+            val, x = _box_abscissa(N, nw, mid, rng, search_starts)
             if val >= 0:
                 hi_s, worst = mid, x
             else:
@@ -367,6 +382,19 @@ def stability(u: uncertain.ParametricUncertainty, K: ct.StateSpace, *, measureme
                                                                    (dd[u.names.index(n)] if n in u.names else 0.0)))
                                 for n in uncertain.PARAMETERS}
                 break
+    if worst_abs is not None and np.isfinite(worst_abs):
+        # The destabilising δ puts a pole on the imaginary axis at ω_c, where μ(M(jω_c)) ≥ 1/‖δ‖∞: the upper
+        # bound is taken there too, so that a peak between grid points cannot leave it below the lower bound.
+        w_c = _crossing_frequency(N, nw, np.asarray(worst, dtype=float))
+        if w_c is not None:
+            M_c = _responses(N, np.array([w_c]))[0][:nw, :nw]
+            at_c = min(mu.upper_bound(M_c, structure, method="slicot").value,
+                       mu.upper_bound(M_c, structure, method="lmi").value)
+            if at_c > peak:
+                peak, peak_w = float(at_c), float(w_c)
+    M_peak = _responses(N, np.array([peak_w]))[0][:nw, :nw]
+    lmi = mu.upper_bound(M_peak, structure, method="lmi").value if peak > 0 else 0.0
+    matrix_lower = mu.lower_bound(M_peak, structure, seed=seed).value if peak > 0 else 0.0
     lower = max(search_lower, matrix_lower)
     return StabilityResult(u.names, True, float(peak), float(lmi), float(peak_w), float(lower),
                            None if worst_params is None else [float(x) for x in worst], worst_params,
