@@ -160,7 +160,15 @@ def test_passive_car_margin_is_the_damper_reaching_zero():
     assert r.nominally_stable
     assert r.mu_lower <= 0.5 + 1e-9 <= r.mu_upper + 2e-9
     assert r.mu_lower == pytest.approx(0.5, rel=1e-5)
-    assert r.mu_upper == pytest.approx(0.5, rel=5e-4)  # the grid's and the solver's accuracy
+    # The grid holds the lightly damped mode's frequency (ζ ≈ 0.05, a peak narrower than the grid's
+    # spacing); there the D/G bound of a real perturbation is itself a little above μ, so the upper
+    # bound on sup μ is that bound, computed here independently of the grid (the solver's accuracy).
+    N = uncertain.uncertain_loop(u, ct.ss([], [], [], [[0.0]]))
+    lam = np.linalg.eigvals(np.asarray(N.A))
+    w_mode = float(lam[np.argmax(lam.real)].imag)
+    M = np.asarray(N(1j * w_mode))[:len(ALL), :len(ALL)]
+    at_mode = mu.upper_bound(M, u.structure(), method="lmi").value
+    assert r.mu_upper == pytest.approx(max(0.5, at_mode), rel=5e-4)
     assert r.robustly_stable is True
     assert r.worst_abscissa_1_s >= 0
 

@@ -29,7 +29,7 @@ from typing import Sequence
 import control as ct
 import numpy as np
 
-from qcar.science import iso2631, models
+from qcar.science import models
 
 __all__ = [
     "IllPosedLoopError", "generalized_plant", "common_dt", "close_loop", "open_loop",
@@ -430,6 +430,10 @@ def multi_objective_plant(G: ct.StateSpace, a_ref_m_s2: float, stroke_m: float, 
     ValueError
         If G lacks the acceleration or deflection output.
     """
+    # Imported here: scipy.signal, which iso2631 needs, changes round-off-level results of the other
+    # users of this module when it is loaded with it (rank tests on singular values near 1e-16).
+    from qcar.science import iso2631
+
     for o in (models.ACCELERATION, models.DEFLECTION):
         if o not in G.output_labels:
             raise ValueError(f"G: needs the output {o!r}, has {list(G.output_labels)}")

@@ -317,10 +317,12 @@ def stability(u: uncertain.ParametricUncertainty, K: ct.StateSpace, *, measureme
     # ω = 0 is on the grid on purpose: real μ can be discontinuous there (a real pole crossing the
     # origin, e.g. a stiffness reaching zero, is seen at ω = 0 and at no ω > 0).
     w = np.concatenate([[0.0], np.logspace(np.log10(w_min), np.log10(w_max), n_frequencies)])
-    # A lightly damped closed-loop pole λ makes μ peak within about |Re λ| of Im λ, far narrower than
-    # a logarithmic grid's spacing: the pole frequencies and their half-widths join the grid.
+    # A lightly damped closed-loop pole λ makes μ peak within about |Re λ| of Im λ: where that is
+    # narrower than the logarithmic grid's spacing, the pole's frequency and half-widths join the grid.
     poles = np.linalg.eigvals(np.asarray(N.A, dtype=float)) if N.nstates else np.zeros(0)
-    near = [lam.imag + k * abs(lam.real) for lam in poles if lam.imag > 0 for k in (-1.0, -0.5, 0.0, 0.5, 1.0)]
+    spacing = 10 ** ((np.log10(w_max) - np.log10(w_min)) / max(n_frequencies - 1, 1)) - 1.0
+    near = [lam.imag + k * abs(lam.real) for lam in poles if lam.imag > 0 and 2 * abs(lam.real) < spacing * lam.imag
+            for k in (-1.0, -0.5, 0.0, 0.5, 1.0)]
     w = np.unique(np.concatenate([w, [x for x in near if x > 0]]))
     # μ asks for any real δ, physical or not: the search box goes beyond the parameters' positivity
     # (a mass at δ = −1/r makes the loop ill-posed, which counts as destabilising, as it does for μ).
@@ -382,9 +384,10 @@ def stability(u: uncertain.ParametricUncertainty, K: ct.StateSpace, *, measureme
                                                                    (dd[u.names.index(n)] if n in u.names else 0.0)))
                                 for n in uncertain.PARAMETERS}
                 break
-    if worst_abs is not None and np.isfinite(worst_abs):
-        # The destabilising δ puts a pole on the imaginary axis at ω_c, where μ(M(jω_c)) ≥ 1/‖δ‖∞: the upper
-        # bound is taken there too, so that a peak between grid points cannot leave it below the lower bound.
+    if worst_abs is not None and np.isfinite(worst_abs) and search_lower > peak:
+        # The grid missed the peak: the destabilising δ puts a pole on the imaginary axis at ω_c, where
+        # μ(M(jω_c)) ≥ 1/‖δ‖∞, so the upper bound is taken there too (only then: at ω_c itself the D/G
+        # bound of a real perturbation can be a little more conservative than at the grid's peak).
         w_c = _crossing_frequency(N, nw, np.asarray(worst, dtype=float))
         if w_c is not None:
             M_c = _responses(N, np.array([w_c]))[0][:nw, :nw]
