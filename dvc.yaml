@@ -1094,9 +1094,9 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - figures/robustness_mu.png: {cache: false}
-      - results/robustness_mu.json: {cache: false}
-      - results/reads/robustness_mu.json: {cache: false}
+      - figures/robustness_mu.png: {cache: false, persist: true}
+      - results/robustness_mu.json: {cache: false, persist: true}
+      - results/reads/robustness_mu.json: {cache: false, persist: true}
 
   fig_4_3_to_4_15_model_comparison:
     cmd: python analysis/fig_4_3_to_4_15_model_comparison.py
