@@ -1094,7 +1094,7 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - figures/robustness_mu.png: {cache: false, persist: true}
+      - figures/fig_6_2_robustness_mu.png: {cache: false, persist: true}
       - results/robustness_mu.json: {cache: false, persist: true}
       - results/reads/robustness_mu.json: {cache: false, persist: true}
 
@@ -2071,7 +2071,7 @@ stages:
       - results/fig_2_4_amplitude_peaks.json
       - results/fig_2_5_suspension_peaks.json
       - results/fig_4_11_sine_sum_inputs.json
-      - figures/robustness_mu.png
+      - figures/fig_6_2_robustness_mu.png
       - figures/fig_rig.png
       - figures/fig_2_4_amplitude_peaks.png
       - figures/fig_2_5_suspension_peaks.png

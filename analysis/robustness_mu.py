@@ -31,7 +31,8 @@ uncertainty of :func:`qcar.repro.uncertainty.description`:
 The μ upper bound is checked on SLICOT's published AB13MD example in the
 tests (tests/test_mu.py); the stage records the same check.
 
-Writes results/robustness_mu.json and figures/robustness_mu.png (μ upper bound
+Writes results/robustness_mu.json and figures/fig_6_2_robustness_mu.png (named like the report's other figures
+of no thesis figure, by the section it belongs to, §6.2's future work; μ upper bound
 against frequency per controller and nominal, the lower bound marked).
 """
 
@@ -53,6 +54,7 @@ from qcar.science import iso2631, models, mu, norms, robust, uncertain, verify
 from qcar.repro import paths, plotting, results, roadtests, standin, uncertainty
 
 NAME = "robustness_mu"
+FIGURE = "fig_6_2_robustness_mu"
 SYNTHESIS_STAGE = "tab_5_synthesis"
 REAL_SYSTEM_STAGE = "fig_5_22_to_5_27_real_system"
 COMPARISON_STAGE = "tab_6_2_controller_comparison"
@@ -364,7 +366,7 @@ def figure(nodes: list[dict[str, Any]], labels: dict[str, str]) -> None:
     fig.suptitle("Robust stability over uncertainty.description(nominal)'s box: stable for the whole box where "
                  "μ < 1 at every ω (dashed); ▽ lower bound on sup μ from a destabilising δ", fontsize=9)
     fig.subplots_adjust(bottom=0.36, top=0.9, wspace=0.08)
-    plotting.save(fig, paths.figure(NAME))
+    plotting.save(fig, paths.figure(FIGURE))
 
 
 def main() -> None:

@@ -369,4 +369,4 @@ print("pipeline (analysis/robustness_mu.py, finer grid): μ in",
 # suspension stiffness, and a fraction of a per cent of the box destabilises them.
 
 # %%
-display(Image(filename=str(paths.figure("robustness_mu"))))
+display(Image(filename=str(paths.figure("fig_6_2_robustness_mu"))))
