@@ -14,6 +14,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -94,6 +95,7 @@ stages:
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -154,6 +156,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -201,6 +204,7 @@ stages:
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -245,6 +249,7 @@ stages:
       - src/qcar/repro/standin.py
       - src/qcar/science/__init__.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -545,6 +550,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/lmi.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
@@ -626,6 +632,7 @@ stages:
       - src/qcar/repro/roadtests.py
       - src/qcar/repro/series.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -705,6 +712,7 @@ stages:
       - src/qcar/repro/roadtests.py
       - src/qcar/repro/series.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -782,6 +790,7 @@ stages:
       - src/qcar/repro/roadtests.py
       - src/qcar/repro/series.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -865,6 +874,7 @@ stages:
       - src/qcar/repro/series.py
       - src/qcar/repro/standin.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1008,6 +1018,89 @@ stages:
       - results/tab_6_2_controller_comparison.md: {cache: false, persist: true}
       - results/reads/tab_6_2_controller_comparison.json: {cache: false, persist: true}
 
+  robustness_mu:
+    cmd: python analysis/robustness_mu.py
+    deps:
+      - analysis/robustness_mu.py
+      - src/qcar/__init__.py
+      - src/qcar/repro/__init__.py
+      - src/qcar/repro/paths.py
+      - src/qcar/repro/plotting.py
+      - src/qcar/repro/reads.py
+      - src/qcar/repro/results.py
+      - src/qcar/repro/roadtests.py
+      - src/qcar/repro/series.py
+      - src/qcar/repro/standin.py
+      - src/qcar/repro/uncertainty.py
+      - src/qcar/science/__init__.py
+      - src/qcar/science/consistency.py
+      - src/qcar/science/iso2631.py
+      - src/qcar/science/models.py
+      - src/qcar/science/mu.py
+      - src/qcar/science/norms.py
+      - src/qcar/science/plant.py
+      - src/qcar/science/precision.py
+      - src/qcar/science/printed.py
+      - src/qcar/science/printed_inputs.py
+      - src/qcar/science/robust.py
+      - src/qcar/science/thesis.py
+      - src/qcar/science/uncertain.py
+      - src/qcar/science/verify.py
+      - src/qcar/sim/__init__.py
+      - src/qcar/sim/backends.py
+      - src/qcar/sim/catalog.py
+      - src/qcar/sim/controller.py
+      - src/qcar/sim/experiment.py
+      - src/qcar/sim/parallel.py
+      - src/qcar/sim/recording.py
+      - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
+      - src/qcar/sim/runner.py
+      - src/qcar/sim/sensors.py
+      - src/qcar/sim/signals.py
+      - src/qcar/sim/sweep.py
+      - results/fig_4_6_sine_test_rig.json
+      - results/tab_5_synthesis.json
+      - results/fig_5_22_to_5_27_real_system.json
+      - results/tab_6_2_controller_comparison.json
+    params:
+      - rig
+      - road_test
+      - robustness_mu
+      - sensors
+      - uncertainty
+      - src/qcar/data/thesis.yaml:
+          - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
+          - appendix_a.controller.A
+          - appendix_a.controller.B
+          - appendix_a.controller.C
+          - appendix_a.controller.D
+          - appendix_b.controller.A
+          - appendix_b.controller.B
+          - appendix_b.controller.C
+          - appendix_b.controller.D
+          - appendix_b.plant.A
+          - appendix_b.plant.B
+          - appendix_b.plant.printed_format
+          - appendix_c.controller.A
+          - appendix_c.controller.B
+          - appendix_c.controller.C
+          - appendix_c.controller.D
+          - road_profiles.n_sines
+          - transfer_functions.denominator
+          - tuned_parameters.c_N_s_m
+          - tuned_parameters.k_s_N_m
+          - tuned_parameters.k_t_N_m
+          - tuned_parameters.m_s_kg
+          - tuned_parameters.m_u_kg
+    outs:
+      - figures/fig_6_2_robustness_mu.png: {cache: false, persist: true}
+      - results/robustness_mu.json: {cache: false, persist: true}
+      - results/reads/robustness_mu.json: {cache: false, persist: true}
+
   fig_4_3_to_4_15_model_comparison:
     cmd: python analysis/fig_4_3_to_4_15_model_comparison.py
     deps:
@@ -1131,6 +1224,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/derivation.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1174,6 +1268,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1204,6 +1299,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1238,22 +1334,29 @@ stages:
       - src/qcar/repro/plotting.py
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
+      - src/qcar/repro/roadtests.py
+      - src/qcar/repro/series.py
       - src/qcar/repro/standin.py
+      - src/qcar/repro/uncertainty.py
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/derivation.py
       - src/qcar/science/frf.py
       - src/qcar/science/ident.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/lmi.py
       - src/qcar/science/models.py
+      - src/qcar/science/mu.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
       - src/qcar/science/precision.py
       - src/qcar/science/printed.py
       - src/qcar/science/printed_inputs.py
+      - src/qcar/science/robust.py
       - src/qcar/science/synthesis.py
       - src/qcar/science/thesis.py
       - src/qcar/science/transient.py
+      - src/qcar/science/uncertain.py
       - src/qcar/science/verify.py
       - src/qcar/sim/__init__.py
       - src/qcar/sim/backends.py
@@ -1264,6 +1367,7 @@ stages:
       - src/qcar/sim/parallel.py
       - src/qcar/sim/recording.py
       - src/qcar/sim/rig.py
+      - src/qcar/sim/roadtest.py
       - src/qcar/sim/runner.py
       - src/qcar/sim/sensors.py
       - src/qcar/sim/signals.py
@@ -1564,6 +1668,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/ident.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1628,6 +1733,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1691,6 +1797,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1760,6 +1867,7 @@ stages:
       - src/qcar/repro/reads.py
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1924,6 +2032,7 @@ stages:
       - results/fig_5_16_to_5_21_n4s4.json
       - results/fig_5_22_to_5_27_real_system.json
       - results/tab_6_2_controller_comparison.json
+      - results/robustness_mu.json
       - results/fig_4_3_to_4_15_model_comparison.json
       - results/eq_2_13_to_4_40_formulas.json
       - results/eq_2_8_to_2_26_formulas.json
@@ -2054,9 +2163,11 @@ stages:
       - results/tab_5_hinf_norms.json
       - results/tab_5_synthesis.json
       - results/tab_6_2_controller_comparison.json
+      - results/robustness_mu.json
       - results/fig_2_4_amplitude_peaks.json
       - results/fig_2_5_suspension_peaks.json
       - results/fig_4_11_sine_sum_inputs.json
+      - figures/fig_6_2_robustness_mu.png
       - figures/fig_rig.png
       - figures/fig_2_4_amplitude_peaks.png
       - figures/fig_2_5_suspension_peaks.png

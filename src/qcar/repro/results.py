@@ -325,6 +325,16 @@ PARAMS_SCHEMA: dict[str, dict[str, Any]] = {
     "montecarlo_roadtests": {"study_seed": _SEED, "linear_draws": _COUNT, "linear_chunk": _COUNT,
                              "mujoco_draws": _COUNT, "mujoco_chunk": _COUNT, "mujoco_duration_s": _positive(),
                              "workers": _COUNT, "worst_recordings": _integer(0)},
+    "robustness_mu": {"n_frequencies": _integer(2), "search_limit": _positive(), "lmi_points": _integer(0),
+                      "search_starts": _integer(1), "seed": _SEED, "worst_case_starts": _integer(1),
+                      "bracket_rtol": _number(0.0), "growth_factor": _number(1.0, lo_open=True),
+                      "max_tail_s": _positive(), "beyond_scales": _numbers(lo=1.0, lo_open=True, increasing=True),
+                      "confirmation_road_scale": _positive(), "linear_range_m": _positive(),
+                      "resolution_floor_m": _positive(), "envelope_window_s": _positive(),
+                      "growth_rate_rtol": _positive(), "unconstrained_force_limit_N": _positive(),
+                      "unconstrained_stroke_m": _positive(), "sine_amplitude_m": _positive(),
+                      "sine_settle_s": _number(0.0), "settle_time_constants": _positive(),
+                      "sine_settle_max_s": _positive()},
 }
 
 
