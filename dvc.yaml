@@ -319,6 +319,7 @@ stages:
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -420,6 +421,7 @@ stages:
       - src/qcar/repro/standin.py
       - src/qcar/science/__init__.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1115,6 +1117,7 @@ stages:
       - src/qcar/repro/standin.py
       - src/qcar/science/__init__.py
       - src/qcar/science/ident.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1183,6 +1186,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/frf.py
       - src/qcar/science/ident.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1499,6 +1503,7 @@ stages:
       - src/qcar/repro/standin.py
       - src/qcar/science/__init__.py
       - src/qcar/science/ident.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1538,6 +1543,7 @@ stages:
       - src/qcar/repro/results.py
       - src/qcar/science/__init__.py
       - src/qcar/science/derivation.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1563,6 +1569,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
@@ -1632,6 +1639,7 @@ stages:
       - src/qcar/science/__init__.py
       - src/qcar/science/consistency.py
       - src/qcar/science/frf.py
+      - src/qcar/science/iso2631.py
       - src/qcar/science/models.py
       - src/qcar/science/norms.py
       - src/qcar/science/plant.py
