@@ -362,8 +362,9 @@ def figure(nodes: list[dict[str, Any]], labels: dict[str, str]) -> None:
         ax.set_xlabel("ω [rad/s]   (◀ at the left edge: ω = 0)")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=1, frameon=False)
-    axes[0][0].set_ylabel("μ upper bound over the parameter box")
-    fig.suptitle("Robust stability over uncertainty.description(nominal)'s box: stable for the whole box where "
+    for i, ax in enumerate(axes[0]):
+        ax.set_ylabel("μ upper bound over the parameter box (dimensionless)" if i == 0 else "μ (dimensionless)")
+    fig.suptitle("Robust stability over each nominal's uncertainty box: stable for the whole box where "
                  "μ < 1 at every ω (dashed); ▽ lower bound on sup μ from a destabilising δ", fontsize=9)
     fig.subplots_adjust(bottom=0.36, top=0.9, wspace=0.08)
     plotting.save(fig, paths.figure(FIGURE))
