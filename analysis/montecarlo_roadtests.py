@@ -24,6 +24,12 @@ from qcar.sim import roadtest, study
 from qcar.repro import montecarlo, paths, plotting, results
 
 NAME = "montecarlo_roadtests"
+#: how each road is named in the figure (the study's road keys are identifiers)
+ROAD_LABELS = {"iso_8608_C": "ISO 8608 class C road"}
+
+
+def _road_label(name: str) -> str:
+    return ROAD_LABELS.get(name, name.replace("_", " "))
 
 
 def _hist(ax, res, key, names, scale, xlabel, label_prefix="", style="-", vline=None):
@@ -34,7 +40,7 @@ def _hist(ax, res, key, names, scale, xlabel, label_prefix="", style="-", vline=
         if v.size:
             # each histogram sums to 1, so the rig's fewer draws compare with the linear model's
             ax.hist(v, bins=40, histtype="step", color=color, ls=style, weights=np.full(v.size, 1.0 / v.size),
-                    label=f"{label_prefix}{name}")
+                    label=f"{label_prefix}{_road_label(name)}")
     if vline is not None:
         ax.axvline(vline, color="r", lw=1, ls=":", label="XTB38 continuous force")
     ax.set_xlabel(xlabel)
@@ -69,7 +75,7 @@ def main() -> None:
             "worst_recordings_in": f"build/montecarlo/{case}-{path}-n{s['n_draws']}-<hash of the study and code>/",
             "p_unstable": {"value": s["p_unstable"], "standard_error": s["p_unstable_standard_error"],
                            "note": f"{s['n_unstable']} of {s['n_draws']} draws have a sampled loop with spectral "
-                                   "radius >= 1, {s['n_marginal']} draws within 1e-6 of 1 (the controller keeps a slow, lightly damped "
+                                   f"radius >= 1, {s['n_marginal']} draws within 1e-6 of 1 (the controller keeps a slow, lightly damped "
                                    "pole near the unit circle); a prediction from the uncertainty description, "
                                    "not a measurement"}}
     fig, axes = plotting.figure(nrows=2, ncols=3, figsize=(13, 8.0), layout="constrained")
@@ -87,7 +93,7 @@ def main() -> None:
                 _hist(ax, mj["results"], key, mj["roads"], scale, xlabel,
                       f"MuJoCo rig (saturated, first {mj['duration_s']:g} s), ",
                       style="--")
-            ax.set_ylabel("share of the stable draws")
+            ax.set_ylabel("share of the stable draws (dimensionless)")
             if col == 0:
                 ax.set_title(f"{case}: {s['n_draws']} draws, P(unstable) = {s['p_unstable']:.1%}", fontsize=9)
         axes[row, 0].legend(fontsize=6, loc="upper right")
