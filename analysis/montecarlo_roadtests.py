@@ -78,7 +78,7 @@ def main() -> None:
                                    f"radius >= 1, {s['n_marginal']} draws within 1e-6 of 1 (the controller keeps a slow, lightly damped "
                                    "pole near the unit circle); a prediction from the uncertainty description, "
                                    "not a measurement"}}
-    fig, axes = plotting.figure(nrows=2, ncols=3, figsize=(13, 8.0), layout="constrained")
+    fig, axes = plotting.figure(nrows=2, ncols=3, figsize=(16, 8.0), layout="constrained")
     for row, case in enumerate(montecarlo.CASES):
         lin = runs[(case, "linear")]
         s = lin["summary"]
@@ -96,8 +96,12 @@ def main() -> None:
             ax.set_ylabel("share of the stable draws (dimensionless)")
             if col == 0:
                 ax.set_title(f"{case}: {s['n_draws']} draws, P(unstable) = {s['p_unstable']:.1%}", fontsize=9)
-        axes[row, 0].legend(fontsize=6, loc="upper right")
-        axes[row, 2].legend(handles=axes[row, 2].get_lines()[:1], fontsize=6, loc="upper right")
+        # one legend per row, right of its last panel, where it covers no histogram
+        handles, names = axes[row, 0].get_legend_handles_labels()
+        limit_handles, limit_names = axes[row, 2].get_legend_handles_labels()
+        extra = [(h, n) for h, n in zip(limit_handles, limit_names) if n == "XTB38 continuous force"]
+        plotting.legend_right(axes[row, 2], handles=handles + [h for h, _ in extra],
+                              labels=names + [n for _, n in extra], fontsize=6)
     fig.suptitle("Monte Carlo of the §5.2 road tests: re-synthesised H∞ controller (tuned design) over the "
                  "uncertainty description (stable draws)", fontsize=10)
     plotting.save(fig, paths.figure(NAME))
