@@ -1333,6 +1333,7 @@ stages:
       - src/qcar/__init__.py
       - src/qcar/repro/__init__.py
       - src/qcar/repro/claims.py
+      - src/qcar/repro/montecarlo.py
       - src/qcar/repro/notebooks.py
       - src/qcar/repro/paths.py
       - src/qcar/repro/plotting.py
@@ -1375,6 +1376,7 @@ stages:
       - src/qcar/sim/runner.py
       - src/qcar/sim/sensors.py
       - src/qcar/sim/signals.py
+      - src/qcar/sim/study.py
       - src/qcar/sim/sweep.py
       - notebooks/01_modelling.py
       - notebooks/02_identification.py
@@ -1398,15 +1400,22 @@ stages:
     params:
       - eq_2_13_to_4_40_formulas
       - fig_4_7_bode_tuned
+      - identification
       - mjcf_quarter_car
+      - montecarlo_roadtests
       - rig
+      - road_test
       - sensors
       - sine_sum
       - sine_test
       - step_test
       - tab_5_synthesis
+      - uncertainty
       - src/qcar/data/thesis.yaml:
           - actuator_xtb38.continuous_force_N
+          - actuator_xtb38.max_velocity_m_s
+          - actuator_xtb38.peak_acceleration_m_s2
+          - actuator_xtb38.peak_force_N
           - appendix_a.controller.A
           - appendix_a.controller.B
           - appendix_a.controller.C
@@ -1452,12 +1461,14 @@ stages:
           - hinf_norms.n4s4.open_loop
           - hinf_norms.tuned.closed_loop
           - hinf_norms.tuned.open_loop
+          - road_profiles.n_sines
           - sine_test.duration_s
           - sine_test.table_4_1
           - statements.step_response_damping_ratio.source
           - table_4_2.mathematical
           - table_4_2.n4s4
           - table_4_2.tuned
+          - transfer_functions.denominator
           - tuned_parameters.c_N_s_m
           - tuned_parameters.k_s_N_m
           - tuned_parameters.k_t_N_m
@@ -2202,8 +2213,10 @@ stages:
       - figures/fig_5_22_to_5_27_rig_recordings.png
     params:
       - rig.gravity_m_s2
+      - rig.stroke_m
       - road_test.duration_s
       - tab_5_synthesis.hinfsyn_tolgam
+      - uncertainty.box_sigmas
       - src/qcar/data/thesis.yaml:
           - captions.fig_2_4
           - captions.fig_2_5

@@ -370,3 +370,47 @@ print("pipeline (analysis/robustness_mu.py, finer grid): μ in",
 
 # %%
 display(Image(filename=str(paths.figure("fig_6_2_robustness_mu"))))
+
+# %% [markdown]
+# ### The road tests over the same data (Monte Carlo)
+#
+# μ answers "stable for every rig in the box?"; a lab also asks "how well, on the rigs the data make
+# likely?".  Draw rigs from the same description (each draw's parameters and sensor noise seeded by
+# the study seed and the draw's index alone, so the first $N$ draws are the same whatever $N$),
+# close the loop on each with the same controller, and run the §5.2 roads.  On the linear model
+# all draws × roads advance together; the probability of instability is the share of draws whose
+# sampled loop has a spectral radius $\ge 1$, with the binomial standard error
+# $\sqrt{p(1-p)/N}$.  Change `N` and rerun: the quantiles settle, and the error shrinks as
+# $1/\sqrt{N}$.
+
+# %%
+from qcar.repro import montecarlo
+from qcar.sim import study
+
+N = 40 if FAST else 100
+seed = int(results.params(montecarlo.SECTION)["study_seed"])
+mc_spec = montecarlo.spec("linear", seed)
+mc = study.run_chunk(mc_spec, montecarlo.draws("fitted", N, seed), 0)
+force_limit = results.read_json(paths.result("montecarlo_roadtests"))["values"]["force_limit_N"]
+mine = study.summary(mc, [name for name, _ in mc_spec.roads], force_limit)
+theirs = results.read_json(paths.result("montecarlo_roadtests"))["values"]["cases"]["fitted"]["linear"]["summary"]
+rows = ["| | this notebook | pipeline |", "|---|---|---|",
+        f"| draws | {mine['n_draws']} | {theirs['n_draws']} |",
+        f"| P(unstable) | {mine['p_unstable']:.3f} ± {mine['p_unstable_standard_error']:.3f} "
+        f"| {theirs['p_unstable']:.3f} ± {theirs['p_unstable_standard_error']:.3f} |"]
+for road, road_name in (("road_1", "road 1"), ("iso_8608_C", "ISO 8608 road")):
+    for key, what, unit in (("force_peak_N", "peak force", "N"),
+                            ("iso2631_weighted_rms_m_s2", "ISO 2631 weighted RMS", "m/s²")):
+        a, b = mine["roads"][road][key], theirs["roads"][road][key]
+        rows.append(f"| {road_name}, {what}: median (5 %–95 %) | {a['q50']:.3g} ({a['q05']:.3g}–{a['q95']:.3g}) {unit} "
+                    f"| {b['q50']:.3g} ({b['q05']:.3g}–{b['q95']:.3g}) {unit} |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# The unsaturated linear loop asks for far more than the XTB38's continuous force on road 1, so on
+# a real rig the force saturates; the pipeline's stage runs the first draws on the MuJoCo rig as
+# well (saturation and stroke stops) and on a Dask cluster for larger studies
+# (`python -m qcar montecarlo`).  Its distributions, linear and MuJoCo:
+
+# %%
+display(Image(filename=str(paths.figure("montecarlo_roadtests"))))
