@@ -1393,10 +1393,15 @@ stages:
       - results/tab_5_hinf_norms.json
       - results/tab_5_synthesis.json
       - results/mjcf_quarter_car.json
+      - results/robustness_mu.json
+      - results/montecarlo_roadtests.json
       - figures/fig_rig.png
       - figures/fig_4_14_all_acceleration.png
       - figures/fig_4_15_all_deflection.png
       - figures/fig_5_10_to_5_15_tuned.png
+      - figures/fig_6_2_robustness_mu.png
+      - figures/montecarlo_roadtests.png
+      - figures/fig_5_22_to_5_27_real_system.png
     params:
       - eq_2_13_to_4_40_formulas
       - fig_4_7_bode_tuned
@@ -2052,6 +2057,7 @@ stages:
       - results/fig_5_22_to_5_27_real_system.json
       - results/tab_6_2_controller_comparison.json
       - results/robustness_mu.json
+      - results/montecarlo_roadtests.json
       - results/fig_4_3_to_4_15_model_comparison.json
       - results/eq_2_13_to_4_40_formulas.json
       - results/eq_2_8_to_2_26_formulas.json
@@ -2183,10 +2189,12 @@ stages:
       - results/tab_5_synthesis.json
       - results/tab_6_2_controller_comparison.json
       - results/robustness_mu.json
+      - results/montecarlo_roadtests.json
       - results/fig_2_4_amplitude_peaks.json
       - results/fig_2_5_suspension_peaks.json
       - results/fig_4_11_sine_sum_inputs.json
       - figures/fig_6_2_robustness_mu.png
+      - figures/montecarlo_roadtests.png
       - figures/fig_rig.png
       - figures/fig_2_4_amplitude_peaks.png
       - figures/fig_2_5_suspension_peaks.png

@@ -9,7 +9,9 @@ case: the probability that the sampled loop is unstable, the distributions of
 deflection, body acceleration, its ISO 2631 weighted RMS and the force
 against the XTB38 continuous force.  The published Appendix controllers are
 unstable on their own physical plants at the nominal and are not run
-(``published_nominal_radius``).  The Dask scale-out is qcar.sim.study; the
+(``published_nominal_radius``).  The worst ISO 2631 weighted RMS over the
+fitted box is searched per road on the linear model and run on the MuJoCo
+rig (``worst_case_iso2631``, checked in ``checks``).  The Dask scale-out is qcar.sim.study; the
 study folders (chunks, worst runs as recordings) are under build/montecarlo/.
 
 Writes results/montecarlo_roadtests.json and figures/montecarlo_roadtests.png.
@@ -68,6 +70,9 @@ def main() -> None:
                                                           chunk_size=int(p["mujoco_chunk"]), study_seed=seed,
                                                           duration_s=float(p["mujoco_duration_s"]),
                                                           n_worst=int(p["worst_recordings"]), client=client)
+        # the worst comfort over the fitted box: searched on the linear model, run on the MuJoCo rig
+        wc = montecarlo.worst_cases("fitted", runs[("fitted", "linear")], seed, client=client)
+    values["worst_case_iso2631"] = wc
     for (case, path), r in runs.items():
         s = r["summary"]
         values["cases"].setdefault(case, {})[path] = {
@@ -78,6 +83,20 @@ def main() -> None:
                                    f"radius >= 1, {s['n_marginal']} draws within 1e-6 of 1 (the controller keeps a slow, lightly damped "
                                    "pole near the unit circle); a prediction from the uncertainty description, "
                                    "not a measurement"}}
+    ok = {road: r["linear"]["beats_the_draws"] and r["linear"]["local_optimum"] and r["mujoco"]["confirmed"]
+          for road, r in wc["roads"].items()}
+    values["checks"] = {
+        "expected": {"value": True, "note": "what each check must give"},
+        "worst_case_confirmed": {
+            "value": bool(all(ok.values())),
+            "note": f"per road, the searched worst ISO 2631 weighted RMS over the fitted box is a local optimum of "
+                    f"the search, at least that of the worst draws of the {wc['in_box_draws']} of {wc['n_draws']} that lie "
+                    "in the box (re-simulated the same way), and on the MuJoCo rig (whole road, saturation and stops) "
+                    "larger than both the nominal's and that draw's: "
+                    + "; ".join(f"{_road_label(road)} {'yes' if ok[road] else 'no'} (linear {r['linear']['value']:.4g}, "
+                                f"rig {r['mujoco']['worst']:.4g} against nominal {r['mujoco']['nominal']:.4g} and "
+                                f"draw {r['mujoco']['largest_in_box_draw']:.4g} m/s²)"
+                                for road, r in wc["roads"].items())}}
     fig, axes = plotting.figure(nrows=2, ncols=3, figsize=(16, 8.0), layout="constrained")
     for row, case in enumerate(montecarlo.CASES):
         lin = runs[(case, "linear")]
@@ -88,6 +107,10 @@ def main() -> None:
             ax = axes[row, col]
             _hist(ax, lin["results"], key, lin["roads"], scale, xlabel, "linear (no saturation), ",
                   vline=limit if key == "force_peak_N" else None)
+            if case == "fitted" and key == "iso2631_weighted_rms_m_s2":
+                for name, color in zip(lin["roads"], ("c", "m", "0.3")):
+                    ax.axvline(wc["roads"][name]["linear"]["value"], color=color, lw=1.2, ls="-.",
+                               label=f"worst over the box, {_road_label(name)}")
             if case == "fitted":
                 mj = runs[("fitted", "mujoco")]
                 _hist(ax, mj["results"], key, mj["roads"], scale, xlabel,

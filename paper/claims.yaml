@@ -1176,6 +1176,16 @@ claims:
     stage: robustness_mu
     result: checks.worst_cases_confirmed
 
+  - id: robustness.worst_comfort_confirmed
+    category: check
+    source: "replication check: worst ISO 2631 weighted RMS over the fitted box (analysis/montecarlo_roadtests.py)"
+    statement: "On each §5.2 road and the ISO 8608 road, the worst ISO 2631 weighted RMS body acceleration that the search finds over the fitted rig's box (re-synthesised Appendix B controller, linear model) is a local optimum, is at least that of the worst Monte Carlo draws inside the box (re-simulated without sensor noise), and is the largest of the three on the MuJoCo rig (against the nominal and that draw)."
+    unit: "-"
+    kind: boolean
+    thesis_result: checks.expected
+    stage: montecarlo_roadtests
+    result: checks.worst_case_confirmed
+
   - id: robustness.prediction.real_system_closed_loop
     source: "§5.3 (a prediction from the data, not a measurement)"
     statement: "On the real rig the N4S4 controller lowers the acceleration norm from the open loop's (to 0.33, §5.3). Predicted here: is an N4S4 controller stable over every rig the Table 4.1 fit allows, with a worst-case norm below the open loop's?"

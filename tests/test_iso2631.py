@@ -25,6 +25,31 @@ def test_weighted_rms_of_a_sine_is_gain_times_rms():
     assert iso2631.weighted_rms(a[int(10 * fs):], fs) == pytest.approx(expected, rel=0.02)
 
 
+
+def test_the_sections_multiply_to_wk():
+    f = np.geomspace(0.05, 400.0, 200)
+    prod = np.ones(f.size, complex)
+    for b, a in iso2631.wk_sections():
+        prod *= np.polyval(b, 2j * np.pi * f) / np.polyval(a, 2j * np.pi * f)
+    np.testing.assert_allclose(prod, iso2631.wk()(2j * np.pi * f), rtol=1e-9)
+
+
+@pytest.mark.parametrize("f0", [0.5, 2.0, 6.25, 31.25])  # whole samples per period
+def test_weighted_rms_of_a_steady_sine_is_the_tustin_filters_gain(f0):
+    """The discrete filter's gain at f0 is W_k's at the Tustin-warped frequency (fs/π) tan(π f0/fs), exactly."""
+    fs = 1000.0
+    n_periods = int(f0 * 40) + 1
+    t = np.arange(int(round((60 + n_periods / f0) * fs))) / fs
+    a = np.sin(2 * np.pi * f0 * t)
+    y = iso2631.weighted_rms(a, fs)  # whole record: the steady state's RMS is taken below from the tail
+    from scipy import signal
+    tail = signal.sosfilt(iso2631.sos(fs), a)[-int(round(n_periods / f0 * fs)):]
+    warped = fs / np.pi * np.tan(np.pi * f0 / fs)
+    expected = iso2631.gain(iso2631.wk(), np.array([warped]))[0] / np.sqrt(2)
+    assert np.sqrt(np.mean(tail**2)) == pytest.approx(expected, rel=1e-9)
+    assert 0 < y < 1.5 * expected
+
+
 def test_static_gain_search_finds_the_known_optimum():
     # ẋ = -x + w + u, z = [x; u], y = x: with u = k y the norm is ||[1; k] / (s + 1 - k)||,
     # minimised over k < 1 at k* = -(√2 - 1)... checked here against a dense scan.

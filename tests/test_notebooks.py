@@ -91,6 +91,20 @@ def test_there_are_four_notebooks_and_the_stage_runs_and_writes_each():
         assert (paths.ROOT / dep).exists(), f"notebooks stage dependency {dep} is missing"
 
 
+
+def test_every_result_and_figure_a_notebook_reads_is_a_dependency_of_the_stage():
+    """A notebook that reads a stage's output must re-run when it changes (dvc.yaml lists these by hand)."""
+    deps = set(yaml.safe_load(paths.DVC_YAML.read_text())["stages"]["notebooks"]["deps"])
+    found = 0
+    for src in SOURCES:
+        text = src.read_text()
+        read = {f"results/{n}.json" for n in re.findall(r"paths\.result\(\s*[\"']([A-Za-z0-9_]+)[\"']", text)}
+        read |= {f"figures/{n}.png" for n in re.findall(r"paths\.figure\(\s*[\"']([A-Za-z0-9_]+)[\"']", text)}
+        found += len(read)
+        missing = sorted(read - deps)
+        assert not missing, f"{src.name} reads {missing}: add them to the notebooks stage's deps in dvc.yaml"
+    assert found >= 4, "the pattern no longer matches how the notebooks read stage outputs"
+
 @pytest.mark.parametrize("src", SOURCES, ids=NAMES)
 def test_notebook_defines_no_model(src):
     assert model_definitions(_code(src)) == []

@@ -209,3 +209,50 @@ def test_an_existing_scheduler_is_used_by_address_and_by_dask_configuration(tmp_
             study.run_study(tmp_path / "b", spec, draws, chunk_size=2, timeout_s=120, log=logged.append)
             assert address in logged[0]
     assert _files(tmp_path / "a") == _files(tmp_path / "b")
+
+
+def _grid_rows(box, axis_values):
+    from itertools import product
+
+    from qcar.science import uncertain
+    rows = []
+    for d in product(axis_values, repeat=len(box.names)):
+        p = box.perturbed(list(d))
+        rows.append([getattr(p, k) for k in uncertain.PARAMETERS])
+    return np.array(rows)
+
+
+def test_worst_case_search_beats_a_brute_force_grid_and_its_value_is_the_reference_simulation():
+    from qcar.science import iso2631, uncertain
+
+    road = _roads(3000)[1]
+    spec = study.StudySpec(K_LAG, (road,), FS)
+    box = uncertain.ParametricUncertainty(P, {"k_s": 0.3, "c": 0.4})
+    wc = study.worst_case(spec, box, road="chirp", metric="iso2631_weighted_rms_m_s2")
+    grid = study.linear_chunk(spec, _grid_rows(box, np.linspace(-1.0, 1.0, 9)), 0)
+    assert wc.local_optimum and np.all(grid["stable"])
+    assert wc.value >= grid["iso2631_weighted_rms_m_s2"].max() * (1 - 1e-12)
+    assert wc.value > wc.nominal
+    # the value at the parameters found, from python-control's simulation and the ISO 2631 filter
+    row = np.array([wc.parameters[k] for k in uncertain.PARAMETERS])
+    ref = _reference(row, K_LAG, road[1])
+    expect = iso2631.weighted_rms(ref["acc"], FS)
+    assert wc.value == pytest.approx(expect, rel=1e-6)
+
+
+def test_worst_case_is_infinite_where_the_box_holds_an_unstable_loop_and_bad_inputs_are_named():
+    from qcar.science import uncertain
+
+    spec = study.StudySpec(ct.ss([], [], [], [[0.95 * P.k_s]], inputs=[models.DEFLECTION], outputs=[models.FORCE]),
+                           _roads(500), FS)
+    # u = +0.95 k_s y nearly cancels the spring: with k_s ± 10 % the net stiffness k_s (1 + 0.1 δ) - 0.95 k_s
+    # is positive at the nominal and negative at δ = -1
+    box = uncertain.ParametricUncertainty(P, {"k_s": 0.1})
+    wc = study.worst_case(spec, box, road="sine", metric="deflection_peak_m")
+    assert math.isfinite(wc.nominal) and math.isinf(wc.value) and wc.delta == [-1.0] and not wc.local_optimum
+    with pytest.raises(study.StudyError, match="road must be one of"):
+        study.worst_case(spec, box, road="nope")
+    with pytest.raises(study.StudyError, match="metric must be one of"):
+        study.worst_case(spec, box, road="sine", metric="comfort")
+    with pytest.raises(study.StudyError, match="min_step <= step"):
+        study.worst_case(spec, box, road="sine", step=0.1, min_step=0.2)

@@ -29,6 +29,8 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from pathlib import Path
 from typing import Any, Callable
 
@@ -36,11 +38,12 @@ import numpy as np
 
 from qcar.science import models, uncertain
 from qcar.sim import roadtest, study
+from qcar.sim.sensors import SensorModel
 
 from qcar.repro import paths, results, roadtests, standin, uncertainty
 
 __all__ = ["SECTION", "CASES", "STUDY_ROOT", "controller", "draws", "spec", "study_folder", "run_case",
-           "published_nominal_radii"]
+           "published_nominal_radii", "worst_case_road", "worst_cases"]
 
 SECTION = "montecarlo_roadtests"
 # case -> (uncertainty nominal, index in the draws' spawn key)
@@ -214,3 +217,130 @@ def published_nominal_radii() -> dict[str, float]:
         row = np.array([[float(getattr(p, k)) for k in uncertain.PARAMETERS]])
         out[key] = float(study.closed_loop_radius(row, models.DESIGNS[key].controller(), fs)[0])
     return out
+
+
+def _in_box(box: uncertain.ParametricUncertainty, rows: np.ndarray) -> np.ndarray:
+    """Which parameter rows lie in the box (``|δ| ≤ 1`` for every uncertain parameter)."""
+    ok = np.ones(rows.shape[0], bool)
+    for name, r in box.radii.items():
+        k = uncertain.PARAMETERS.index(name)
+        p0 = float(getattr(box.nominal, name))
+        ok &= np.abs(rows[:, k] / p0 - 1.0) <= r * (1.0 + 1e-12) if r > 0 else rows[:, k] == p0
+    return ok
+
+
+def _delta(box: uncertain.ParametricUncertainty, row: np.ndarray) -> list[float]:
+    return [float((row[uncertain.PARAMETERS.index(n)] / getattr(box.nominal, n) - 1.0) / r) if r > 0 else 0.0
+            for n, r in box.radii.items()]
+
+
+def worst_case_road(case: str, road: str, draws_done: np.ndarray, study_seed: int,
+                    metric: str = "iso2631_weighted_rms_m_s2", study_values: np.ndarray | None = None,
+                    n_check: int = 8) -> dict[str, Any]:
+    """The worst value of ``metric`` over the case's box on one road, found by search and run on the MuJoCo rig.
+
+    :func:`qcar.sim.study.worst_case` searches the box of
+    :func:`qcar.repro.uncertainty.description` on the linear model (exact sensors,
+    no saturation), started from every vertex, the nominal and the worst three of the
+    study's draws that lie in the box.  The search is checked against the draws: its
+    value must be at least that of the ``n_check`` worst draws in the box, simulated
+    the same way (exact sensors).  Then the worst parameters, the nominal and the
+    worst of those draws run the whole road on the MuJoCo rig (saturation and stroke
+    stops, exact sensors): the rig confirms the worst case where it ranks the worst
+    parameters above both.
+
+    Parameters
+    ----------
+    case : str
+        A key of :data:`CASES`.
+    road : str
+        One of the study's roads.
+    draws_done : numpy.ndarray
+        (n, 5) the study's draws [SI].
+    study_seed : int
+        The study's seed.
+    metric : str
+        One of :data:`qcar.sim.study.METRICS`.
+    study_values : numpy.ndarray, optional
+        (n,) the study's values of ``metric`` on this road (with its sensors), to pick the
+        draws to check; None: all draws in the box are re-simulated.
+    n_check : int
+        How many of the worst draws in the box are re-simulated exactly.
+
+    Returns
+    -------
+    dict
+        ``linear`` (the search's value, nominal, δ, parameters, evaluations,
+        ``local_optimum``, ``largest_in_box_draw`` and its index, ``beats_the_draws``,
+        ``draws_checked``) and ``mujoco`` (the metric at the worst parameters, the nominal and
+        the worst draw, ``force_saturated`` at the worst parameters, ``confirmed``).
+    """
+    box = uncertainty.description(CASES[case][0]).box
+    full = spec("linear", study_seed)
+    names = [n for n, _ in full.roads]
+    j = names.index(road)
+    lin = dataclasses.replace(full, roads=(full.roads[j],), sensors=SensorModel())
+    inside = np.flatnonzero(_in_box(box, draws_done))
+    if study_values is not None and inside.size > n_check:
+        v = np.where(np.isfinite(study_values[inside]), study_values[inside], np.inf)
+        inside = inside[np.sort(np.argsort(-v, kind="stable")[:n_check])]
+    exact = study.linear_chunk(lin, draws_done[inside], 0) if inside.size else None
+    vals = np.where(exact["stable"], exact[metric][:, 0], np.inf) if exact is not None else np.array([])
+    order = np.argsort(-vals, kind="stable")[:3]
+    wc = study.worst_case(lin, box, road=road, metric=metric,
+                          starts=[_delta(box, draws_done[inside[i]]) for i in order])
+    top = int(inside[order[0]]) if order.size else None
+    rig_rows = [np.array([wc.parameters[k] for k in uncertain.PARAMETERS]),
+                np.array([float(getattr(box.nominal, k)) for k in uncertain.PARAMETERS])]
+    if top is not None:
+        rig_rows.append(draws_done[top])
+    rig_full = spec("mujoco", study_seed)
+    one = dataclasses.replace(rig_full, roads=(rig_full.roads[j],), sensors=SensorModel())
+    rig_res = study.mujoco_chunk(one, np.array(rig_rows), 0)
+    rv = [float(x) if not d else math.inf for x, d in zip(rig_res[metric][:, 0], rig_res["diverged"][:, 0])]
+    return {
+        "linear": {"value": wc.value, "nominal": wc.nominal, "delta": wc.delta, "parameters": wc.parameters,
+                   "evaluations": wc.evaluations, "local_optimum": wc.local_optimum,
+                   "largest_in_box_draw": float(vals[order[0]]) if order.size else None,
+                   "largest_in_box_draw_index": top, "draws_checked": int(inside.size),
+                   "beats_the_draws": bool(not order.size or wc.value >= vals[order[0]])},
+        "mujoco": {"worst": rv[0], "nominal": rv[1], "largest_in_box_draw": rv[2] if top is not None else None,
+                   "force_saturated": bool(rig_res["force_saturated"][0, 0]),
+                   "confirmed": bool(rv[0] > rv[1] and (top is None or rv[0] >= rv[2]))},
+    }
+
+
+def worst_cases(case: str, study_result: dict[str, Any], study_seed: int,
+                metric: str = "iso2631_weighted_rms_m_s2", client: Any = None) -> dict[str, Any]:
+    """:func:`worst_case_road` on every road of a study, one Dask task per road when a client is given.
+
+    Parameters
+    ----------
+    case : str
+        A key of :data:`CASES`.
+    study_result : dict
+        :func:`run_case`'s result for the case on the linear path (its ``results`` and ``roads``).
+    study_seed : int
+        The study's seed.
+    metric : str
+        One of :data:`qcar.sim.study.METRICS`.
+    client : distributed.Client, optional
+        Run the roads as tasks there; else one after the other here.
+
+    Returns
+    -------
+    dict
+        ``metric``, ``box_radii``, ``n_draws``, ``in_box_draws`` and ``roads`` (per road,
+        :func:`worst_case_road`'s result).
+    """
+    res, names = study_result["results"], list(study_result["roads"])
+    draws_done = np.asarray(res["params"], float)
+    box = uncertainty.description(CASES[case][0]).box
+    args = [(case, road, draws_done, study_seed, metric, np.asarray(res[metric], float)[:, j])
+            for j, road in enumerate(names)]
+    if client is not None:
+        per_road = client.gather([client.submit(worst_case_road, *a, pure=False) for a in args])
+    else:
+        per_road = [worst_case_road(*a) for a in args]
+    return {"metric": metric, "box_radii": dict(box.radii), "n_draws": int(draws_done.shape[0]),
+            "in_box_draws": int(_in_box(box, draws_done).sum()), "roads": dict(zip(names, per_road))}

@@ -80,7 +80,7 @@ from qcar.sim.sensors import SensorModel
 
 __all__ = ["PATHS", "METRICS", "StudyError", "StudySpec", "road_set", "draw_seed", "params_of", "closed_loop_radius",
            "linear_chunk", "mujoco_chunk", "run_chunk", "chunk_bounds", "write_npz", "read_chunks", "cluster", "run_study",
-           "summary", "worst_draws", "record_draw"]
+           "summary", "worst_draws", "WorstCase", "worst_case", "record_draw"]
 
 PATHS = ("linear", "mujoco")
 # Per draw and road, in SI units; the force is the applied one (the demand when unsaturated).
@@ -318,8 +318,7 @@ def _radius(Ad: np.ndarray, Bd: np.ndarray, C: np.ndarray, K: DiscreteController
 def _metrics(defl: Sequence[np.ndarray], acc: Sequence[np.ndarray], force: Sequence[np.ndarray],
              fs: float) -> dict[str, np.ndarray]:
     """Row-wise metrics of equal-length records; rows that are not finite throughout give nan."""
-    W = iso2631.wk()
-    b, a = signal.bilinear(np.asarray(W.num[0][0], float), np.asarray(W.den[0][0], float), fs=fs)
+    sections = iso2631.sos(fs)
     out = {k: np.full(len(defl), np.nan) for k in METRICS}
     for i, (d, ac, f) in enumerate(zip(defl, acc, force)):
         if not (np.all(np.isfinite(d)) and np.all(np.isfinite(ac)) and np.all(np.isfinite(f))):
@@ -328,7 +327,7 @@ def _metrics(defl: Sequence[np.ndarray], acc: Sequence[np.ndarray], force: Seque
         out["deflection_rms_m"][i] = np.sqrt(np.mean(d**2))
         out["acceleration_peak_m_s2"][i] = np.max(np.abs(ac))
         out["acceleration_rms_m_s2"][i] = np.sqrt(np.mean(ac**2))
-        out["iso2631_weighted_rms_m_s2"][i] = np.sqrt(np.mean(signal.lfilter(b, a, ac) ** 2))
+        out["iso2631_weighted_rms_m_s2"][i] = np.sqrt(np.mean(signal.sosfilt(sections, ac) ** 2))
         out["force_peak_N"][i] = np.max(np.abs(f))
         out["force_rms_N"][i] = np.sqrt(np.mean(f**2))
     return out
@@ -873,6 +872,141 @@ def worst_draws(res: Mapping[str, np.ndarray], k: int, metric: str = "iso2631_we
     score = np.where(np.isfinite(v) & (rad[:, None] < 1.0), v, np.inf)
     keys = sorted(((-score[i, j], -rad[i], i, j) for i in range(m) for j in range(R)))
     return [(int(np.asarray(res["index"])[i]), int(j)) for _, _, i, j in keys[:k]]
+
+
+@dataclass(frozen=True)
+class WorstCase:
+    """The largest value of a road-test metric found over a box of parameters.
+
+    Parameters
+    ----------
+    metric : str
+        The metric (a key of :data:`METRICS`) and its unit, as in a study's results.
+    road : str
+        The road it is measured on.
+    value : float
+        Its value at ``delta`` (a lower bound on the worst case over the box; ``inf`` if a
+        destabilising δ was found).
+    nominal : float
+        Its value at δ = 0.
+    delta : list of float
+        The normalised perturbation attaining it, in the box's ``names`` order.
+    parameters : dict of str to float
+        The physical parameters there [SI].
+    evaluations : int
+        Parameter sets simulated.
+    local_optimum : bool
+        No step of the final pattern (``± min_step`` along each parameter, inside the box)
+        increases the value.
+    """
+
+    metric: str
+    road: str
+    value: float
+    nominal: float
+    delta: list[float]
+    parameters: dict[str, float]
+    evaluations: int
+    local_optimum: bool
+
+
+def worst_case(spec: StudySpec, box: uncertain.ParametricUncertainty, *, road: str,
+               metric: str = "iso2631_weighted_rms_m_s2", starts: Sequence[Sequence[float]] = (),
+               step: float = 0.5, min_step: float = 1.0 / 32.0) -> WorstCase:
+    """The worst value of a metric over the box, found by a batched pattern search on the linear path.
+
+    Every vertex of the box, the nominal and ``starts`` are simulated together; from the
+    worst of them a compass search moves by ``± step`` along each normalised parameter
+    (clipped to the box) while that makes the metric worse, and halves the step when it
+    does not, down to ``min_step``.  Each pattern is one vectorised call of
+    :func:`linear_chunk`, so a search costs a few dozen simulations of the road, not
+    hundreds.  An unstable sampled loop scores ``inf`` (the worst case is then
+    instability).  The sensors are taken exact, so the search sees the rig's response, not
+    noise.
+
+    Parameters
+    ----------
+    spec : StudySpec
+        The study (its controller, sample rate and force limit; its ``path`` is ignored).
+    box : qcar.science.uncertain.ParametricUncertainty
+        Nominal parameters and relative radii: ``p = p₀ (1 + r δ)``, ``|δ| ≤ 1``.
+    road : str
+        Name of one of ``spec.roads``.
+    metric : str
+        One of :data:`METRICS`.
+    starts : sequence of sequences of float
+        Further starting δ (for example a Monte Carlo study's worst draws), clipped to the box.
+    step, min_step : float
+        First and last step of the compass search (in δ).
+
+    Returns
+    -------
+    WorstCase
+        The worst value found, where, and the nominal value.
+
+    Raises
+    ------
+    StudyError
+        If ``road`` is not one of the study's roads, ``metric`` is not one of
+        :data:`METRICS`, or the steps are not ``0 < min_step <= step``.
+
+    Examples
+    --------
+    >>> import numpy as np, control as ct
+    >>> from qcar.science import models, uncertain
+    >>> from qcar.sim import study
+    >>> t = np.arange(0, 2.0, 1e-3)
+    >>> spec = study.StudySpec(ct.ss([], [], [], [[0.0]]), (("bump", 0.01 * (t > 0.1)),), 1000.0)
+    >>> box = uncertain.ParametricUncertainty(models.QuarterCarParams.tuned(), {"c": 0.5})
+    >>> wc = study.worst_case(spec, box, road="bump", metric="deflection_peak_m")
+    >>> wc.delta, wc.value > wc.nominal
+    ([-1.0], True)
+    """
+    names = [n for n, _ in spec.roads]
+    if road not in names:
+        raise StudyError(f"worst_case: road must be one of {names}, got {road!r}")
+    if metric not in METRICS:
+        raise StudyError(f"worst_case: metric must be one of {list(METRICS)}, got {metric!r}")
+    if not (0 < min_step <= step):
+        raise StudyError(f"worst_case: expected 0 < min_step <= step, got step={step!r}, min_step={min_step!r}")
+    one = StudySpec(spec.controller, (spec.roads[names.index(road)],), spec.sample_rate_Hz,
+                    force_limit_N=spec.force_limit_N)
+    n = len(box.names)
+    seen: dict[tuple[float, ...], float] = {}
+
+    def score(deltas: list[np.ndarray]) -> list[float]:
+        keys = [tuple(float(x) for x in np.clip(d, -1.0, 1.0)) for d in deltas]
+        new = sorted({k for k in keys if k not in seen})
+        if new:
+            rows = np.array([[getattr(box.perturbed(list(k)), p) for p in uncertain.PARAMETERS] for k in new])
+            res = linear_chunk(one, rows, 0)
+            for k, stable, v in zip(new, res["stable"], res[metric][:, 0]):
+                seen[k] = float(v) if stable and np.isfinite(v) else math.inf
+        return [seen[k] for k in keys]
+
+    nominal = score([np.zeros(n)])[0]
+    pts = [np.array(v, float) for v in np.ndindex(*(2,) * n)] if n <= 8 else []
+    pts = [2.0 * p - 1.0 for p in pts] + [np.zeros(n)] + [np.asarray(s, float) for s in starts]
+    vals = score(pts)
+    i = int(np.argmax(vals))
+    best, best_val = np.clip(pts[i], -1.0, 1.0), vals[i]
+    h = float(step)
+    local = False
+    while math.isfinite(best_val):
+        moves = [best + s * h * e for e in np.eye(n) for s in (1.0, -1.0)]
+        moves = [m for m in moves if not np.array_equal(np.clip(m, -1.0, 1.0), best)]
+        mv = score(moves) if moves else []
+        if mv and max(mv) > best_val:
+            i = int(np.argmax(mv))
+            best, best_val = np.clip(moves[i], -1.0, 1.0), mv[i]
+        elif h / 2.0 >= min_step:
+            h /= 2.0
+        else:
+            local = True
+            break
+    p = box.perturbed(list(best))
+    return WorstCase(metric, road, float(best_val), float(nominal), [float(x) for x in best],
+                     {k: float(getattr(p, k)) for k in uncertain.PARAMETERS}, len(seen), local)
 
 
 def record_draw(spec: StudySpec, row: np.ndarray, draw: int, road: int, folder: Path) -> recording.Recording:
