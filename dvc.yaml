@@ -1400,7 +1400,7 @@ stages:
       - figures/fig_4_15_all_deflection.png
       - figures/fig_5_10_to_5_15_tuned.png
       - figures/fig_6_2_robustness_mu.png
-      - figures/montecarlo_roadtests.png
+      - figures/fig_6_2_montecarlo_roadtests.png
       - figures/fig_5_22_to_5_27_real_system.png
     params:
       - eq_2_13_to_4_40_formulas
@@ -2020,7 +2020,7 @@ stages:
           - tuned_parameters.m_s_kg
           - tuned_parameters.m_u_kg
     outs:
-      - figures/montecarlo_roadtests.png: {cache: false, persist: true}
+      - figures/fig_6_2_montecarlo_roadtests.png: {cache: false, persist: true}
       - results/montecarlo_roadtests.json: {cache: false, persist: true}
       - results/reads/montecarlo_roadtests.json: {cache: false, persist: true}
 
@@ -2194,7 +2194,7 @@ stages:
       - results/fig_2_5_suspension_peaks.json
       - results/fig_4_11_sine_sum_inputs.json
       - figures/fig_6_2_robustness_mu.png
-      - figures/montecarlo_roadtests.png
+      - figures/fig_6_2_montecarlo_roadtests.png
       - figures/fig_rig.png
       - figures/fig_2_4_amplitude_peaks.png
       - figures/fig_2_5_suspension_peaks.png

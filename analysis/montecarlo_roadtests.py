@@ -14,7 +14,8 @@ fitted box is searched per road on the linear model and run on the MuJoCo
 rig (``worst_case_iso2631``, checked in ``checks``).  The Dask scale-out is qcar.sim.study; the
 study folders (chunks, worst runs as recordings) are under build/montecarlo/.
 
-Writes results/montecarlo_roadtests.json and figures/montecarlo_roadtests.png.
+Writes results/montecarlo_roadtests.json and figures/fig_6_2_montecarlo_roadtests.png (named, like the
+μ figure, by the section of the thesis whose open question it answers).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from qcar.sim import roadtest, study
 from qcar.repro import montecarlo, paths, plotting, results
 
 NAME = "montecarlo_roadtests"
+FIGURE = "fig_6_2_montecarlo_roadtests"
 #: how each road is named in the figure (the study's road keys are identifiers)
 ROAD_LABELS = {"iso_8608_C": "ISO 8608 class C road"}
 
@@ -127,7 +129,7 @@ def main() -> None:
                               labels=names + [n for _, n in extra], fontsize=6)
     fig.suptitle("Monte Carlo of the §5.2 road tests: re-synthesised H∞ controller (tuned design) over the "
                  "uncertainty description (stable draws)", fontsize=10)
-    plotting.save(fig, paths.figure(NAME))
+    plotting.save(fig, paths.figure(FIGURE))
     results.write_json(paths.result(NAME), {"stage": NAME, "values": values})
     for (case, path), r in runs.items():
         s = r["summary"]

@@ -237,6 +237,128 @@ print("drawn by the pipeline; the real-system stand-in (Figs. 5.22-5.27) is")
 print("   ", paths.figure("fig_5_22_to_5_27_real_system").relative_to(paths.ROOT))
 
 # %% [markdown]
+# ## Robustness: what to expect on your rig
+#
+# Each controller above is designed on one nominal model; a rig is never that model.  What the
+# thesis's data allow the rig to be is collected in one place, `qcar.repro.uncertainty`: here the
+# rig fitted to Table 4.1, its stiffnesses and damping log-normal with the fit's parameter
+# covariance, its masses as their printed digits allow.  Each parameter is written
+# $p = p_0 (1 + r\,\delta)$ with a radius $r$ and a normalised $\delta \in [-1, 1]$, and the model is
+# pulled apart at its parameters so that the closed loop is $M(s)$ from the perturbations' outputs
+# $z$ to their inputs $w = \Delta z$, $\Delta = \mathrm{diag}(\delta)$.  The loop is stable for every
+# $\|\delta\|_\infty < 1/\sup_\omega \mu(M(j\omega))$: μ below 1 at every frequency means stable for
+# every rig the box holds.  The controller: the H∞ design re-synthesised for the Appendix B plant.
+
+# %%
+from qcar.repro import roadtests, uncertainty
+from qcar.science import robust, uncertain
+
+rig_box = uncertainty.description("fitted")
+display(Markdown(uncertainty.table(rig_box)))
+K_b = roadtests.synthesised_controller("tuned")
+M = uncertain.uncertain_loop(rig_box.box, K_b)
+print("closed loop [w; road] -> [z; acceleration]:")
+print(f"  {M.ninputs} inputs, {M.noutputs} outputs, {M.nstates} states")
+
+# %% [markdown]
+# The upper bound on μ comes from D/G scalings at each frequency (SLICOT AB13MD, re-checked from its
+# certificate, and an LMI as a second method); the lower bound from the smallest box that holds a
+# destabilising $\delta$, found by search and rebuilt on the physical model.
+
+# %%
+res = robust.stability(rig_box.box, K_b, n_frequencies=20 if FAST else 60,
+                       lmi_points=3, search_starts=2)
+print(f"sup μ in [{res.mu_lower:.6g}, {res.mu_upper:.6g}]"
+      f" (LMI at the peak: {res.mu_upper_lmi:.6g}),")
+print(f"  at ω = {res.peak_frequency_rad_s:.4g} rad/s")
+if res.robustly_stable:
+    verdict = "stable for every rig in the box"
+else:
+    verdict = "not proven for the whole box"
+print(f"robust stability margin k_m in [{res.margin_lower:.4g}, {res.margin_upper:.4g}]:")
+print(f"  {verdict}")
+fig, ax = plt.subplots(figsize=(7, 3.2))
+ax.loglog(res.frequencies_rad_s[1:], res.mu_upper_grid[1:], label="μ upper bound")
+ax.axhline(1.0, color="0.3", ls="--", lw=1, label="edge of the box")
+ax.plot([res.peak_frequency_rad_s], [res.mu_lower], "v", label="lower bound on sup μ")
+ax.set_xlabel("ω [rad/s]")
+ax.set_ylabel("μ (dimensionless)")
+ax.legend(fontsize=8)
+ax.grid(True, which="both", alpha=0.3)
+plt.show()
+
+# %% [markdown]
+# The destabilising perturbation, independently: the physical model at those parameters, closed
+# with the same controller, has a pole on the imaginary axis (its rightmost real part ≈ 0, ≥ 0),
+# and a slightly smaller perturbation (99 % of it, inside the certified margin when the bounds
+# meet) leaves it stable.
+
+# %%
+worst = dict(res.worst_parameters)
+print("destabilising parameters [SI]:")
+for k, v in worst.items():
+    print(f"  {k} = {v:.6g}")
+for scale in (1.0, 0.99):
+    delta = [scale * d for d in res.worst_delta]
+    loop = robust.perturbed_loop(rig_box.box, K_b, delta)
+    rightmost = robust.spectral_abscissa(loop)
+    print(f"{scale:.2f} δ*: rightmost closed-loop pole {rightmost:+.3e} 1/s")
+
+# %% [markdown]
+# So the Appendix B design keeps the fitted rig stable over the whole box, but only just: its
+# margin is a few per cent above 1.  The pipeline's stage does the same for every controller
+# (figure below), confirms the worst cases by simulation on the linear model and the MuJoCo rig,
+# and finds the full-order designs for the fitted rig itself fragile: their static gain equals the
+# suspension stiffness, and a fraction of a per cent of the box destabilises them.
+
+# %%
+display(Image(filename=str(paths.figure("fig_6_2_robustness_mu")), width=720))
+
+# %% [markdown]
+# ### The road tests over the same data (Monte Carlo)
+#
+# μ answers "stable for every rig in the box?"; a lab also asks "how well, on the rigs the data make
+# likely?".  Draw rigs from the same description (each draw's parameters and sensor noise seeded by
+# the study seed and the draw's index alone, so the first $N$ draws are the same whatever $N$),
+# close the loop on each with the same controller, and run the §5.2 roads, measuring the peak
+# force and the ISO 2631-1 weighted RMS of the body acceleration.  On the linear model
+# all draws × roads advance together; the probability of instability is the share of draws whose
+# sampled loop has a spectral radius $\ge 1$, with the binomial standard error
+# $\sqrt{p(1-p)/N}$.  Change `N` and rerun: the quantiles settle, and the error shrinks as
+# $1/\sqrt{N}$.
+
+# %%
+from qcar.repro import montecarlo
+from qcar.sim import roadtest, study
+
+N = 40 if FAST else 100
+seed = int(results.params(montecarlo.SECTION)["study_seed"])
+mc_spec = montecarlo.spec("linear", seed)
+mc = study.run_chunk(mc_spec, montecarlo.draws("fitted", N, seed), 0)
+force_limit = roadtest.xtb38_limits()["continuous_force_N"]
+mine = study.summary(mc, [name for name, _ in mc_spec.roads], force_limit)
+p, se = mine["p_unstable"], mine["p_unstable_standard_error"]
+rows = ["| | over the draws |", "|---|---|",
+        f"| draws | {mine['n_draws']} |",
+        f"| P(unstable) | {p:.3f} ± {se:.3f} |"]
+for road, road_name in (("road_1", "road 1"), ("iso_8608_C", "ISO 8608 road")):
+    for key, what, unit in (("force_peak_N", "peak force", "N"),
+                            ("iso2631_weighted_rms_m_s2", "weighted RMS", "m/s²")):
+        a = mine["roads"][road][key]
+        rows.append(f"| {road_name}, {what}: median (5 %–95 %) "
+                    f"| {a['q50']:.3g} ({a['q05']:.3g}–{a['q95']:.3g}) {unit} |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# The unsaturated linear loop asks for far more than the XTB38's continuous force on road 1, so on
+# a real rig the force saturates; the pipeline's stage runs the first draws on the MuJoCo rig as
+# well (saturation and stroke stops) and on a Dask cluster for larger studies
+# (`python -m qcar montecarlo`).  Its distributions, linear and MuJoCo:
+
+# %%
+display(Image(filename=str(paths.figure("fig_6_2_montecarlo_roadtests")), width=720))
+
+# %% [markdown]
 # ## Exercises
 #
 # 1. Set `EPS` ten times smaller and rerun.  Does the optimal γ of the regularised problem approach
@@ -301,116 +423,3 @@ here["synthesis.tuned.optimal_gamma"] = gamma_opt["tuned"]
 # the pipeline's agreement is the largest over all its regularised problems, not one
 here["replication.riccati_lmi_agreement"] = None
 display(Markdown(notebooks.check_table(here)))
-
-# %% [markdown]
-# ## Robustness: what to expect on your rig
-#
-# Each controller above is designed on one nominal model; a rig is never that model.  What the
-# thesis's data allow the rig to be is collected in one place, `qcar.repro.uncertainty`: here the
-# rig fitted to Table 4.1, its stiffnesses and damping log-normal with the fit's parameter
-# covariance, its masses as their printed digits allow.  Each parameter is written
-# $p = p_0 (1 + r\,\delta)$ with a radius $r$ and a normalised $\delta \in [-1, 1]$, and the model is
-# pulled apart at its parameters so that the closed loop is $M(s)$ from the perturbations' outputs
-# $z$ to their inputs $w = \Delta z$, $\Delta = \mathrm{diag}(\delta)$.  The loop is stable for every
-# $\|\delta\|_\infty < 1/\sup_\omega \mu(M(j\omega))$: μ below 1 at every frequency means stable for
-# every rig the box holds.  The controller: the H∞ design re-synthesised for the Appendix B plant.
-
-# %%
-from qcar.repro import roadtests, uncertainty
-from qcar.science import robust, uncertain
-
-rig_box = uncertainty.description("fitted")
-display(Markdown(uncertainty.table(rig_box)))
-K_b = roadtests.synthesised_controller("tuned")
-M = uncertain.uncertain_loop(rig_box.box, K_b)
-print("closed loop [w; road] -> [z; acceleration]:", M.ninputs, "inputs,", M.noutputs, "outputs,",
-      M.nstates, "states")
-
-# %% [markdown]
-# The upper bound on μ comes from D/G scalings at each frequency (SLICOT AB13MD, re-checked from its
-# certificate, and an LMI as a second method); the lower bound from the smallest box that holds a
-# destabilising $\delta$, found by search and rebuilt on the physical model.
-
-# %%
-res = robust.stability(rig_box.box, K_b, n_frequencies=20 if FAST else 60, lmi_points=3, search_starts=2)
-print(f"sup μ in [{res.mu_lower:.6g}, {res.mu_upper:.6g}] (LMI at the peak: {res.mu_upper_lmi:.6g}), "
-      f"at ω = {res.peak_frequency_rad_s:.4g} rad/s")
-print(f"robust stability margin k_m in [{res.margin_lower:.4g}, {res.margin_upper:.4g}]: "
-      f"{'stable for every rig in the box' if res.robustly_stable else 'not proven for the whole box'}")
-fig, ax = plt.subplots(figsize=(7, 3.2))
-ax.loglog(res.frequencies_rad_s[1:], res.mu_upper_grid[1:], label="μ upper bound")
-ax.axhline(1.0, color="0.3", ls="--", lw=1, label="edge of the box")
-ax.plot([res.peak_frequency_rad_s], [res.mu_lower], "v", label="lower bound on sup μ")
-ax.set_xlabel("ω [rad/s]"); ax.set_ylabel("μ"); ax.legend(fontsize=8); ax.grid(True, which="both", alpha=0.3)
-plt.show()
-
-# %% [markdown]
-# The destabilising perturbation, independently: the physical model at those parameters, closed
-# with the same controller, has a pole on the imaginary axis (its rightmost real part ≈ 0, ≥ 0),
-# and a slightly smaller perturbation (99 % of it, inside the certified margin when the bounds
-# meet) leaves it stable.
-
-# %%
-worst = dict(res.worst_parameters)
-print("destabilising parameters:", {k: f"{v:.6g}" for k, v in worst.items()})
-for scale in (1.0, 0.99):
-    delta = [scale * d for d in res.worst_delta]
-    loop = robust.perturbed_loop(rig_box.box, K_b, delta)
-    print(f"{scale:.2f} δ*: rightmost closed-loop pole {robust.spectral_abscissa(loop):+.3e} 1/s")
-pipeline = results.read_json(paths.result("robustness_mu"))["values"]["controllers"]["resynthesised_tuned"]
-print("pipeline (analysis/robustness_mu.py, finer grid): μ in",
-      [pipeline["nominals"]["fitted"]["mu"][k] for k in ("lower", "upper")])
-
-# %% [markdown]
-# So the Appendix B design keeps the fitted rig stable over the whole box, but only just: its
-# margin is a few per cent above 1.  The pipeline's stage does the same for every controller
-# (figure below), confirms the worst cases by simulation on the linear model and the MuJoCo rig,
-# and finds the full-order designs for the fitted rig itself fragile: their static gain equals the
-# suspension stiffness, and a fraction of a per cent of the box destabilises them.
-
-# %%
-display(Image(filename=str(paths.figure("fig_6_2_robustness_mu"))))
-
-# %% [markdown]
-# ### The road tests over the same data (Monte Carlo)
-#
-# μ answers "stable for every rig in the box?"; a lab also asks "how well, on the rigs the data make
-# likely?".  Draw rigs from the same description (each draw's parameters and sensor noise seeded by
-# the study seed and the draw's index alone, so the first $N$ draws are the same whatever $N$),
-# close the loop on each with the same controller, and run the §5.2 roads.  On the linear model
-# all draws × roads advance together; the probability of instability is the share of draws whose
-# sampled loop has a spectral radius $\ge 1$, with the binomial standard error
-# $\sqrt{p(1-p)/N}$.  Change `N` and rerun: the quantiles settle, and the error shrinks as
-# $1/\sqrt{N}$.
-
-# %%
-from qcar.repro import montecarlo
-from qcar.sim import study
-
-N = 40 if FAST else 100
-seed = int(results.params(montecarlo.SECTION)["study_seed"])
-mc_spec = montecarlo.spec("linear", seed)
-mc = study.run_chunk(mc_spec, montecarlo.draws("fitted", N, seed), 0)
-force_limit = results.read_json(paths.result("montecarlo_roadtests"))["values"]["force_limit_N"]
-mine = study.summary(mc, [name for name, _ in mc_spec.roads], force_limit)
-theirs = results.read_json(paths.result("montecarlo_roadtests"))["values"]["cases"]["fitted"]["linear"]["summary"]
-rows = ["| | this notebook | pipeline |", "|---|---|---|",
-        f"| draws | {mine['n_draws']} | {theirs['n_draws']} |",
-        f"| P(unstable) | {mine['p_unstable']:.3f} ± {mine['p_unstable_standard_error']:.3f} "
-        f"| {theirs['p_unstable']:.3f} ± {theirs['p_unstable_standard_error']:.3f} |"]
-for road, road_name in (("road_1", "road 1"), ("iso_8608_C", "ISO 8608 road")):
-    for key, what, unit in (("force_peak_N", "peak force", "N"),
-                            ("iso2631_weighted_rms_m_s2", "ISO 2631 weighted RMS", "m/s²")):
-        a, b = mine["roads"][road][key], theirs["roads"][road][key]
-        rows.append(f"| {road_name}, {what}: median (5 %–95 %) | {a['q50']:.3g} ({a['q05']:.3g}–{a['q95']:.3g}) {unit} "
-                    f"| {b['q50']:.3g} ({b['q05']:.3g}–{b['q95']:.3g}) {unit} |")
-display(Markdown("\n".join(rows)))
-
-# %% [markdown]
-# The unsaturated linear loop asks for far more than the XTB38's continuous force on road 1, so on
-# a real rig the force saturates; the pipeline's stage runs the first draws on the MuJoCo rig as
-# well (saturation and stroke stops) and on a Dask cluster for larger studies
-# (`python -m qcar montecarlo`).  Its distributions, linear and MuJoCo:
-
-# %%
-display(Image(filename=str(paths.figure("montecarlo_roadtests"))))

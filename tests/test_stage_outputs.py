@@ -174,9 +174,9 @@ def test_a_damaged_rig_recording_stops_the_stage_naming_the_folder_and_keeps_its
     proc = _run(root, "fig_3_1_nonparametric_frf", ROOT / "analysis" / "fig_3_1_nonparametric_frf.py")
     assert proc.returncode == 1
     assert proc.stderr.strip().splitlines() == [
-        "fig_3_1_nonparametric_frf: data/recordings/sine_sum/run1: samples.csv has 3 complete row(s), meta.json's "
-        "'n_samples' says 4 and the experiment has 4: the recording is truncated or damaged; repeat the run or move "
-        "it out (nothing written: the outputs of its last successful run are in place)"]
+        "fig_3_1_nonparametric_frf: data/recordings/sine_sum/run1: samples.csv: 3 rows, but meta.json (status "
+        "'complete') counts 4 samples; the file is truncated or was changed; repeat the run or move it out "
+        "(nothing written: the outputs of its last successful run are in place)"]
     assert _snapshot(root) == before
 
 

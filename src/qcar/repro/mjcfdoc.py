@@ -8,8 +8,7 @@ Examples
 --------
 >>> from qcar.repro import mjcfdoc
 >>> from qcar.sim import rig
->>> from qcar.repro import results
-from qcar.science import models
+>>> from qcar.science import models
 >>> text = mjcfdoc.readme(rig.RigConfig(params=models.QuarterCarParams.tuned()))
 >>> text.splitlines()[0]
 '# Quarter-car rig (MJCF)'

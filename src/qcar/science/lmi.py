@@ -284,7 +284,7 @@ def hinf_lmi(P: ct.StateSpace, nmeas: int, ncon: int, *, region: PoleRegion | No
         If the solver fails or reports the problem infeasible in both scalings,
         the reconstruction stays ill-conditioned, or no controller passes the
         independent verification (for a discrete plant: for any of the bilinear
-        scalings α = 1, 1/4, 4).
+        scalings α = 1, 1/4, 4, at back-offs raised tenfold up to 0.1).
     """
     import warnings
 
@@ -380,23 +380,31 @@ def _hinf_lmi_discrete(P: ct.StateSpace, nmeas: int, ncon: int, *, backoff: floa
     dt = synthesis.plant._dt(P)
     Pc = synthesis.plant.bilinear_to_continuous(P)
     reasons = []
-    for alpha in (1.0, 0.25, 4.0):
-        r = math.sqrt(alpha)
-        Pa = ct.ss(alpha * np.asarray(Pc.A), r * np.asarray(Pc.B), r * np.asarray(Pc.C), np.asarray(Pc.D))
-        try:
-            rc = hinf_lmi(Pa, nmeas, ncon, backoff=backoff, bound=bound, check_riccati=check_riccati)
-            Ka = rc.K
-            Kc = ct.ss(np.asarray(Ka.A) / alpha, np.asarray(Ka.B) / r, np.asarray(Ka.C) / r, np.asarray(Ka.D))
-            K = synthesis.plant.bilinear_to_discrete(Kc, dt)
-        except (SynthesisError, ValueError) as exc:
-            reasons.append(f"α={alpha:g}: {exc}")
-            continue
-        target = rc.info["gamma_backoff"]
-        ok, value, poles, why = synthesis.verify_controller(P, K, target, what=f"{P.name or 'plant'} LMI (discrete)")
-        if ok:
-            info = dict(rc.info, bilinear_alpha=alpha, verification=why, discrete_via_bilinear=True)
-            return SynthesisResult(K=K, gamma=max(target, value), achieved_norm=value,
-                                   method="LMI (Scherer-Gahinet-Chilali), Clarabel, bilinear", verified=True,
-                                   closed_loop_poles=poles, info=info)
-        reasons.append(f"α={alpha:g}: discrete loop: {why}")
+    # Close to γ_min the reconstructed controller is ill-conditioned, and the bilinear map back to
+    # z amplifies that: a loop verified in s can miss γ in z by a few per cent (seen on SLICOT's
+    # SB10DD example with other BLAS kernels).  Backing off further buys a better-conditioned
+    # controller, as the continuous path does after a failed verification.
+    backoffs = [backoff * 10.0**k for k in range(4) if backoff * 10.0**k <= 0.1] or [backoff]
+    for b in backoffs:
+        for alpha in (1.0, 0.25, 4.0):
+            r = math.sqrt(alpha)
+            Pa = ct.ss(alpha * np.asarray(Pc.A), r * np.asarray(Pc.B), r * np.asarray(Pc.C), np.asarray(Pc.D))
+            try:
+                rc = hinf_lmi(Pa, nmeas, ncon, backoff=b, bound=bound, check_riccati=check_riccati)
+                Ka = rc.K
+                Kc = ct.ss(np.asarray(Ka.A) / alpha, np.asarray(Ka.B) / r, np.asarray(Ka.C) / r, np.asarray(Ka.D))
+                K = synthesis.plant.bilinear_to_discrete(Kc, dt)
+            except (SynthesisError, ValueError) as exc:
+                reasons.append(f"backoff {b:g}, α={alpha:g}: {exc}")
+                continue
+            target = rc.info["gamma_backoff"]
+            ok, value, poles, why = synthesis.verify_controller(P, K, target,
+                                                                what=f"{P.name or 'plant'} LMI (discrete)")
+            if ok:
+                info = dict(rc.info, bilinear_alpha=alpha, verification=why, discrete_via_bilinear=True,
+                            discrete_backoff=b)
+                return SynthesisResult(K=K, gamma=max(target, value), achieved_norm=value,
+                                       method="LMI (Scherer-Gahinet-Chilali), Clarabel, bilinear", verified=True,
+                                       closed_loop_poles=poles, info=info)
+            reasons.append(f"backoff {b:g}, α={alpha:g}: discrete loop: {why}")
     raise SynthesisError("LMI design for the discrete plant failed: " + "; ".join(reasons))

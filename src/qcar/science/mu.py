@@ -371,7 +371,12 @@ def _upper_slicot(M: np.ndarray, structure: Structure) -> UpperBound:
     smax = float(np.linalg.norm(M, 2))
     if smax == 0.0:
         return UpperBound(0.0, np.eye(structure.n, dtype=complex), np.zeros((structure.n,) * 2, dtype=complex), 0)
-    _, d, g, _ = slycot.ab13md(M / smax, nblock, itype)
+    try:
+        _, d, g, _ = slycot.ab13md(M / smax, nblock, itype)
+    except slycot.exceptions.SlycotError:
+        # AB13MD's internal eigenvalue or SVD step can fail on some matrices (seen at ω = 0 with
+        # some BLAS kernels): the LMI bound is the second method, and certificate-checked as well
+        return upper_bound(M, structure, method="lmi")
     D = np.diag(np.asarray(d, dtype=float) ** 2).astype(complex)
     G = np.diag(np.asarray(g, dtype=float)).astype(complex)
     value = min(_pencil_bound(M / smax, D, G), 1.0) * smax
