@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import os
 import re
-import shutil
 import socket
 import subprocess
 import sys
@@ -93,18 +91,6 @@ def _free_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-@pytest.fixture(scope="module")
-def c_target(tmp_path_factory):
-    cc = shutil.which(os.environ.get("CC", "cc"))
-    if cc is None:
-        pytest.skip("no C compiler (cc) on PATH: the C reference target cannot be built")
-    out = tmp_path_factory.mktemp("qcar_target") / "qcar_target"
-    build = subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", str(out),
-                            str(TARGET_DIR / "qcar_target.c"), "-lm"], capture_output=True, text=True, timeout=120)
-    assert build.returncode == 0, build.stderr
-    return out
 
 
 def test_the_c_reference_target_passes(c_target):

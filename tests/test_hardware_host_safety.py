@@ -6,7 +6,6 @@ import dataclasses
 import errno
 import json
 import os
-import shutil
 import signal
 import socket
 import subprocess
@@ -113,18 +112,6 @@ def test_after_an_emulator_fault_the_host_sends_no_enable_and_keeps_the_sample_o
     assert log.end_reason == f"target fault {fault}"
     stop = [s for s in (P.decode(d)[1] for d in [e._ended[2]])][0]
     assert P.StopReason(stop.reason).name == reason
-
-
-@pytest.fixture(scope="module")
-def c_target(tmp_path_factory):
-    cc = shutil.which(os.environ.get("CC", "cc"))
-    if cc is None:
-        pytest.skip("no C compiler (cc) on PATH: the C reference target cannot be built")
-    out = tmp_path_factory.mktemp("qcar_target") / "qcar_target"
-    build = subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", str(out),
-                            str(TARGET_DIR / "qcar_target.c"), "-lm"], capture_output=True, text=True, timeout=120)
-    assert build.returncode == 0, build.stderr
-    return out
 
 
 def _free_port() -> int:
